@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# The test command of the README: installs what the tests need (LIGGGHTS,
+# the plugin build), then runs every test.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+liggghts/install.sh
+cargo test --locked "$@"

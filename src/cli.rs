@@ -1,0 +1,198 @@
+//! Command-line definitions (clap) — the contract of spec §9. Only
+//! definitions live here; each command's work is in `commands/<name>.rs`.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(name = "ft4cal", version, about = "Calibrate DEM cohesion models against the FT4 powder rheometer")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print a two-level factorial design (full or fractional) with its aliasing.
+    Design(DesignArgs),
+    /// Render the LIGGGHTS decks, meshes and a manifest for a scene.
+    GenDeck(GenDeckArgs),
+    /// Run the FT4 tests of one scene and write DIR/responses.json.
+    Run(RunArgs),
+    /// Run every design point of a study (resumable) into DIR/results.csv.
+    Sweep(SweepArgs),
+    /// Fit response equations to a sweep's results and write a model file.
+    Fit(FitArgs),
+    /// Find the parameters whose predicted responses best match a target powder.
+    Invert(InvertArgs),
+    /// design → sweep → fit → invert → validation run → report.
+    Calibrate(CalibrateArgs),
+    /// Compare native and LIGGGHTS contact forces step by step.
+    Crosscheck(CrosscheckArgs),
+}
+
+/// Output format of commands that print a result.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum Format {
+    /// Human-readable table.
+    #[default]
+    Text,
+    /// Comma-separated values.
+    Csv,
+    /// One JSON document on stdout.
+    Json,
+}
+
+/// Which engine simulates the scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Runner {
+    /// Debian's LIGGGHTS (with the ft4cal plugin driver when a plugin model is used).
+    Liggghts,
+    /// The native Rust DEM.
+    Native,
+}
+
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    /// A factor and its range, NAME=LOW:HIGH (physical units). Repeat per factor.
+    #[arg(long = "factor", value_name = "NAME=LOW:HIGH")]
+    pub factors: Vec<String>,
+    /// A generator NAME=WORD, e.g. `E=ABCD` or `mu=Young*dia*cohE*e`. Repeat.
+    #[arg(long = "generator", value_name = "NAME=WORD")]
+    pub generators: Vec<String>,
+    /// Number of factorial runs (8, 16, 32, …); picks minimum-aberration generators.
+    #[arg(long)]
+    pub runs: Option<usize>,
+    /// Number of centre points appended after the factorial runs.
+    #[arg(long, default_value_t = 0)]
+    pub center: usize,
+    /// Read factors and design from a study file instead.
+    #[arg(long, conflicts_with_all = ["factors", "generators"])]
+    pub study: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct GenDeckArgs {
+    /// Scene file (TOML).
+    #[arg(long)]
+    pub scene: PathBuf,
+    /// Output directory for decks, meshes and manifest.json.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scene file (TOML).
+    #[arg(long)]
+    pub scene: PathBuf,
+    #[arg(long, value_enum)]
+    pub runner: Runner,
+    /// Tests to run, comma-separated: shear, compress, wallfric (default: the scene's).
+    #[arg(long, value_delimiter = ',')]
+    pub tests: Option<Vec<String>>,
+    /// Output directory; DIR/responses.json is written there.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// MPI ranks per LIGGGHTS stage.
+    #[arg(long, default_value_t = 1)]
+    pub ranks: usize,
+    /// CPU cores available to independent stages run side by side.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Study file (TOML).
+    #[arg(long)]
+    pub study: PathBuf,
+    #[arg(long, value_enum)]
+    pub runner: Runner,
+    /// Output directory: design.json, results.csv and one folder per run.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Design points run at once.
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// MPI ranks per LIGGGHTS stage.
+    #[arg(long, default_value_t = 1)]
+    pub ranks: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    /// A sweep directory (design.json + results.csv).
+    #[arg(long)]
+    pub results: PathBuf,
+    /// Fix the model terms: factor names and A*B interactions, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub terms: Option<Vec<String>>,
+    /// Significance level of Lenth's test used for term selection.
+    #[arg(long, default_value_t = 0.05)]
+    pub alpha: f64,
+    /// Model file to write (JSON). Figures go beside it.
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct InvertArgs {
+    /// Model file (JSON), as written by `fit` or by hand.
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Targets file (TOML) with [[material]] entries.
+    #[arg(long)]
+    pub targets: PathBuf,
+    /// Name of the material in the targets file.
+    #[arg(long)]
+    pub material: String,
+    /// Responses in the objective, comma-separated (default: all in both model and target).
+    #[arg(long, value_delimiter = ',')]
+    pub responses: Option<Vec<String>>,
+    /// Weight of a response in the objective, KEY=W. Repeat.
+    #[arg(long = "weight", value_name = "KEY=W")]
+    pub weights: Vec<String>,
+    /// Search bound of a factor in physical units, NAME=LOW:HIGH. Repeat.
+    #[arg(long = "bound", value_name = "NAME=LOW:HIGH")]
+    pub bounds: Vec<String>,
+    /// Seed of the multi-start points.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    #[arg(long)]
+    pub study: PathBuf,
+    #[arg(long)]
+    pub targets: PathBuf,
+    #[arg(long)]
+    pub material: String,
+    #[arg(long, value_enum)]
+    pub runner: Runner,
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    #[arg(long, default_value_t = 1)]
+    pub ranks: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct CrosscheckArgs {
+    /// Only scenarios whose name contains this string.
+    #[arg(long)]
+    pub filter: Option<String>,
+    /// Working directory for the LIGGGHTS runs (default: a temporary one).
+    #[arg(long)]
+    pub work: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}

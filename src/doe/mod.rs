@@ -1,0 +1,1 @@
+//! Two-level designs, response-equation fits and their inversion.

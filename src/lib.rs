@@ -1,0 +1,22 @@
+//! ft4cal — calibrate DEM contact models for cohesive powders against the
+//! FT4 powder rheometer.
+//!
+//! Data flow (see `README.md`): a study file becomes a two-level design
+//! ([`doe::design`]); every design point is simulated by an engine (LIGGGHTS
+//! or the native [`dem`]); the time series of each stage become responses
+//! ([`responses`]); the results table is fitted ([`doe::fit`]) and the fitted
+//! response equations are inverted for a target powder ([`doe::invert`]).
+//!
+//! SI units inside; names carry their unit (`stress_pa`, `diameter_m`).
+//! Reports convert once, at the edge.
+
+pub mod config;
+pub mod deck;
+pub mod dem;
+pub mod doe;
+pub mod engine;
+pub mod parse;
+pub mod report;
+pub mod responses;
+pub mod sweep;
+pub mod util;

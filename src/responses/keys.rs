@@ -1,0 +1,83 @@
+//! The canonical response keys of spec §9, with their fixed units.
+
+use serde::{Deserialize, Serialize};
+
+/// One calibration response. The string form is the canonical key used in
+/// `responses.json`, `results.csv`, model files and targets files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ResponseKey {
+    /// Steady shear stress during pre-shear [kPa].
+    PreShearStress,
+    /// Slope of the yield locus τ = slope·σ + τ0 [-].
+    YieldSlope,
+    /// Intercept τ0 of the yield locus [kPa].
+    YieldIntercept,
+    /// Piston travel / initial bed height at the top stress [%].
+    Compressibility,
+    /// atan(slope of the wall τ–σ fit) [°].
+    WallFrictionAngle,
+}
+
+impl ResponseKey {
+    /// Every key, in the order of spec §9.
+    pub const ALL: [ResponseKey; 5] = [
+        ResponseKey::PreShearStress,
+        ResponseKey::YieldSlope,
+        ResponseKey::YieldIntercept,
+        ResponseKey::Compressibility,
+        ResponseKey::WallFrictionAngle,
+    ];
+
+    /// The canonical key, e.g. `pre_shear_stress`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ResponseKey::PreShearStress => "pre_shear_stress",
+            ResponseKey::YieldSlope => "yield_slope",
+            ResponseKey::YieldIntercept => "yield_intercept",
+            ResponseKey::Compressibility => "compressibility",
+            ResponseKey::WallFrictionAngle => "wall_friction_angle",
+        }
+    }
+
+    /// The fixed reporting unit of the key.
+    pub fn unit(self) -> &'static str {
+        match self {
+            ResponseKey::PreShearStress | ResponseKey::YieldIntercept => "kPa",
+            ResponseKey::YieldSlope => "-",
+            ResponseKey::Compressibility => "%",
+            ResponseKey::WallFrictionAngle => "deg",
+        }
+    }
+
+    /// Parse a canonical key; `None` for anything else.
+    pub fn parse(s: &str) -> Option<ResponseKey> {
+        ResponseKey::ALL.into_iter().find(|k| k.as_str() == s)
+    }
+
+    /// The accepted keys, comma-separated, for error messages.
+    pub fn accepted() -> String {
+        ResponseKey::ALL.map(|k| k.as_str()).join(", ")
+    }
+}
+
+impl std::fmt::Display for ResponseKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_round_trip_through_strings_and_serde() {
+        for k in ResponseKey::ALL {
+            assert_eq!(ResponseKey::parse(k.as_str()), Some(k));
+            let json = serde_json::to_string(&k).unwrap();
+            assert_eq!(json, format!("\"{}\"", k.as_str()));
+        }
+        assert_eq!(ResponseKey::parse("tau0"), None);
+    }
+}

@@ -1,0 +1,21 @@
+//! Small helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+/// The `ft4cal` binary under test.
+pub fn ft4cal() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("ft4cal").expect("ft4cal binary")
+}
+
+/// Path of a file in the repository.
+pub fn repo(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+/// Is a program on PATH (e.g. `liggghts`)?
+pub fn have_program(name: &str) -> bool {
+    std::env::var_os("PATH")
+        .map(|p| std::env::split_paths(&p).any(|d| d.join(name).is_file()))
+        .unwrap_or(false)
+}

@@ -1,0 +1,3 @@
+//! The one integration-test binary: real files, real processes.
+
+mod helpers;
