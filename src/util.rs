@@ -41,3 +41,37 @@ mod tests {
         assert_eq!(names.len(), 1, "temporary file left behind");
     }
 }
+
+/// `x` with `digits` significant digits, in plain or exponent notation
+/// (whichever a person reads more easily), e.g. `0.01235`, `2.5e7`.
+pub fn sig(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&mag) {
+        let decimals = (digits as i32 - 1 - mag).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+    } else {
+        let s = format!("{:.*e}", digits.saturating_sub(1), x);
+        match s.split_once('e') {
+            Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            _ => s,
+        }
+    }
+}
+
+#[cfg(test)]
+mod sig_tests {
+    use super::sig;
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(sig(0.0123456, 4), "0.01235");
+        assert_eq!(sig(2.5e7, 4), "2.5e7");
+        assert_eq!(sig(1.61, 4), "1.61");
+        assert_eq!(sig(-350.0, 3), "-350");
+        assert_eq!(sig(1e-9, 3), "1e-9");
+    }
+}

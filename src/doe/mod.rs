@@ -1,1 +1,18 @@
-//! Two-level designs, response-equation fits and their inversion.
+//! Two-level designs of experiments, response-equation fits and their inversion.
+//!
+//! Coded units everywhere in this module: `x = (v - c) / h` with
+//! `c = (high + low)/2`, `h = (high - low)/2`, so low = −1, high = +1 and the
+//! centre point is 0 (spec §2).
+
+pub mod design;
+pub mod factor;
+pub mod fit;
+pub mod invert;
+pub mod lenth;
+pub mod model;
+pub mod standard;
+pub mod word;
+
+pub use design::{Design, DesignError, Run};
+pub use factor::Factor;
+pub use word::Word;

@@ -1,0 +1,409 @@
+//! Full and fractional two-level factorial designs (2^(k−p)), their defining
+//! relation, resolution and alias chains.
+//!
+//! A 2^(k−p) design has k−p *base* factors that run through every ±1
+//! combination in standard (Yates) order — the first base factor alternates
+//! fastest — and p *generated* factors whose columns are products of base
+//! columns, `E = ABCD`. Each generator gives a defining word `I = ABCDE`; the
+//! defining relation is the group of all their products; the resolution is
+//! the length of its shortest word; the alias chain of an effect `W` is
+//! `{W·D : D in the defining relation}`.
+
+use super::factor::Factor;
+use super::standard;
+use super::word::{letter, letter_index, Word};
+
+/// Why a design cannot be built.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum DesignError {
+    #[error("a design needs at least one factor (give --factor NAME=LOW:HIGH)")]
+    NoFactors,
+    #[error("too many factors ({0}); at most 32 are supported")]
+    TooManyFactors(usize),
+    #[error("factor `{0}` is given twice")]
+    DuplicateFactor(String),
+    #[error("generator `{generator}`: {message}")]
+    BadGenerator { generator: String, message: String },
+    #[error("generators are not independent: {0}")]
+    NotIndependent(String),
+    #[error("{runs} runs: {message}")]
+    BadRunCount { runs: usize, message: String },
+}
+
+/// One run of the design, coded values in factor order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// 1-based run number in standard order; centre points come last.
+    pub run: usize,
+    pub center: bool,
+    pub coded: Vec<f64>,
+}
+
+/// A validated two-level design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    pub factors: Vec<Factor>,
+    /// `(generated factor, its word over base factors)`, in the order given.
+    pub generators: Vec<(usize, Word)>,
+    pub center_points: usize,
+}
+
+impl Design {
+    /// A design from factors and generator strings (`E=ABCD` or
+    /// `mu=Young*dia*cohE*e`). No generators: the full factorial.
+    pub fn new(factors: Vec<Factor>, generators: &[String], center_points: usize) -> Result<Design, DesignError> {
+        check_factors(&factors)?;
+        let names: Vec<String> = factors.iter().map(|f| f.name.clone()).collect();
+        let mut raw: Vec<(usize, Word, String)> = Vec::new();
+        for g in generators {
+            let (target, word) = parse_generator(g, &names)?;
+            if raw.iter().any(|(t, _, _)| *t == target) {
+                return Err(bad(g, format!("`{}` already has a generator", names[target])));
+            }
+            if word.contains(target) {
+                return Err(bad(g, format!("the word for `{}` contains `{}` itself", names[target], names[target])));
+            }
+            raw.push((target, word, g.clone()));
+        }
+        let resolved = resolve_generators(&raw, &names)?;
+        let design = Design { factors, generators: resolved, center_points };
+        design.check_distinct_columns()?;
+        Ok(design)
+    }
+
+    /// A design of `runs` factorial runs with the minimum-aberration
+    /// generators of [`standard`]; the first k−p factors are the base factors.
+    pub fn with_runs(factors: Vec<Factor>, runs: usize, center_points: usize) -> Result<Design, DesignError> {
+        check_factors(&factors)?;
+        let k = factors.len();
+        if !runs.is_power_of_two() || runs < 2 {
+            return Err(DesignError::BadRunCount { runs, message: "a two-level factorial has a power of two runs (4, 8, 16, 32, …)".into() });
+        }
+        let base = runs.trailing_zeros() as usize;
+        if base > k {
+            return Err(DesignError::BadRunCount { runs, message: format!("the full factorial of {k} factors has only {} runs", 1usize << k) });
+        }
+        if runs < k + 1 {
+            return Err(DesignError::BadRunCount {
+                runs,
+                message: format!("too few for {k} factors: {runs} runs estimate at most {} main effects; use at least {} runs", runs - 1, (k + 1).next_power_of_two()),
+            });
+        }
+        let generators: Vec<String> = if base == k {
+            Vec::new()
+        } else {
+            let table = standard::generators(k, runs).ok_or_else(|| DesignError::BadRunCount {
+                runs,
+                message: format!("no built-in minimum-aberration design for {k} factors in {runs} runs (available: {}); give --generator", standard::available()),
+            })?;
+            table.iter().map(|s| s.to_string()).collect()
+        };
+        Design::new(factors, &generators, center_points)
+    }
+
+    pub fn names(&self) -> Vec<String> {
+        self.factors.iter().map(|f| f.name.clone()).collect()
+    }
+
+    /// Indices of the base factors (those without a generator), in factor order.
+    pub fn base_factors(&self) -> Vec<usize> {
+        (0..self.factors.len()).filter(|i| !self.generators.iter().any(|(t, _)| t == i)).collect()
+    }
+
+    /// Number of factorial runs, 2^(k−p).
+    pub fn factorial_runs(&self) -> usize {
+        1 << self.base_factors().len()
+    }
+
+    /// The defining words `I = target·word`, one per generator.
+    pub fn defining_words(&self) -> Vec<Word> {
+        self.generators.iter().map(|&(t, w)| w.times(Word::factor(t))).collect()
+    }
+
+    /// Every non-identity word of the defining relation (all products of the
+    /// defining words), sorted by length then letters.
+    pub fn defining_relation(&self) -> Vec<Word> {
+        let gens = self.defining_words();
+        let mut words: Vec<Word> = (1u64..(1 << gens.len()))
+            .map(|mask| (0..gens.len()).filter(|i| mask & (1 << i) != 0).fold(Word::IDENTITY, |acc, i| acc.times(gens[i])))
+            .collect();
+        sort_words(&mut words);
+        words
+    }
+
+    /// Resolution (length of the shortest defining word); `None` for a full
+    /// factorial, in which no effects are aliased.
+    pub fn resolution(&self) -> Option<usize> {
+        self.defining_relation().iter().map(|w| w.len()).min()
+    }
+
+    /// Word-length pattern (A_3, A_4, …, A_k): number of defining words of each
+    /// length from 3 up. Minimum aberration minimises it lexicographically.
+    pub fn word_length_pattern(&self) -> Vec<usize> {
+        let k = self.factors.len();
+        let dr = self.defining_relation();
+        (3..=k.max(3)).map(|l| dr.iter().filter(|w| w.len() == l).count()).collect()
+    }
+
+    /// Alias chain of `effect`: every other word with the same column, sorted.
+    pub fn aliases(&self, effect: Word) -> Vec<Word> {
+        let mut a: Vec<Word> = self.defining_relation().into_iter().map(|d| effect.times(d)).collect();
+        sort_words(&mut a);
+        a
+    }
+
+    /// Main effects and two-factor interactions, in model order (A, B, …, AB, AC, …).
+    pub fn low_order_effects(&self) -> Vec<Word> {
+        let k = self.factors.len();
+        let mut e: Vec<Word> = (0..k).map(Word::factor).collect();
+        for i in 0..k {
+            for j in i + 1..k {
+                e.push(Word::factor(i).times(Word::factor(j)));
+            }
+        }
+        e
+    }
+
+    /// Does any main effect share its column with a two-factor interaction?
+    pub fn main_effects_alias_interactions(&self) -> bool {
+        self.defining_relation().iter().any(|w| w.len() <= 3)
+    }
+
+    /// Generators in name syntax, e.g. `mu=Young*dia*cohE*e`.
+    pub fn generator_names(&self) -> Vec<String> {
+        let names = self.names();
+        self.generators.iter().map(|&(t, w)| format!("{}={}", names[t], w.name(&names))).collect()
+    }
+
+    /// The runs: factorial runs in standard order, then centre points.
+    pub fn runs(&self) -> Vec<Run> {
+        let k = self.factors.len();
+        let base = self.base_factors();
+        let mut runs = Vec::with_capacity(self.factorial_runs() + self.center_points);
+        for r in 0..self.factorial_runs() {
+            let mut coded = vec![0.0; k];
+            for (bit, &f) in base.iter().enumerate() {
+                coded[f] = if (r >> bit) & 1 == 1 { 1.0 } else { -1.0 };
+            }
+            for &(t, w) in &self.generators {
+                coded[t] = w.sign(&coded);
+            }
+            runs.push(Run { run: r + 1, center: false, coded });
+        }
+        for c in 0..self.center_points {
+            runs.push(Run { run: self.factorial_runs() + c + 1, center: true, coded: vec![0.0; k] });
+        }
+        runs
+    }
+
+    /// Physical values of a run, in factor order.
+    pub fn physical(&self, run: &Run) -> Vec<f64> {
+        self.factors.iter().zip(&run.coded).map(|(f, &x)| f.physical(x)).collect()
+    }
+
+    fn check_distinct_columns(&self) -> Result<(), DesignError> {
+        let names = self.names();
+        for (a, &(ta, wa)) in self.generators.iter().enumerate() {
+            if wa.len() < 2 {
+                let same = if wa.is_identity() { "a constant column".to_string() } else { format!("the same column as `{}`", wa.name(&names)) };
+                return Err(DesignError::NotIndependent(format!("`{}` would be {same} (a word needs at least two base factors)", names[ta])));
+            }
+            for &(tb, wb) in &self.generators[a + 1..] {
+                if wa == wb {
+                    return Err(DesignError::NotIndependent(format!("`{}` and `{}` would have the same column `{}`", names[ta], names[tb], wa.name(&names))));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn bad(g: &str, message: String) -> DesignError {
+    DesignError::BadGenerator { generator: g.to_string(), message }
+}
+
+fn check_factors(factors: &[Factor]) -> Result<(), DesignError> {
+    if factors.is_empty() {
+        return Err(DesignError::NoFactors);
+    }
+    if factors.len() > 32 {
+        return Err(DesignError::TooManyFactors(factors.len()));
+    }
+    for (i, f) in factors.iter().enumerate() {
+        if factors[..i].iter().any(|g| g.name == f.name) {
+            return Err(DesignError::DuplicateFactor(f.name.clone()));
+        }
+    }
+    Ok(())
+}
+
+fn sort_words(words: &mut [Word]) {
+    // Length first, then letter order (ABCE before ADEF).
+    words.sort_by_key(|w| (w.len(), w.factors().collect::<Vec<_>>()));
+}
+
+/// Resolve one factor reference: an exact name, else (a single character) a letter.
+fn factor_ref(s: &str, names: &[String]) -> Option<usize> {
+    names.iter().position(|n| n == s).or_else(|| {
+        let mut cs = s.chars();
+        match (cs.next(), cs.next()) {
+            (Some(c), None) => letter_index(c).filter(|&i| i < names.len()),
+            _ => None,
+        }
+    })
+}
+
+/// Parse `TARGET=WORD`. WORD is names joined by `*`, or letters by position.
+fn parse_generator(g: &str, names: &[String]) -> Result<(usize, Word), DesignError> {
+    let letters_known: String = (0..names.len()).map(letter).collect();
+    let accepted = format!(
+        "expected NAME=WORD, WORD being factor names joined by `*` (e.g. {}={}) or factor letters by position ({})",
+        names.last().map_or("E", |s| s.as_str()),
+        names.iter().take(names.len().saturating_sub(1)).cloned().collect::<Vec<_>>().join("*"),
+        names.iter().enumerate().map(|(i, n)| format!("{}={n}", letter(i))).collect::<Vec<_>>().join(", ")
+    );
+    let (lhs, rhs) = g.split_once('=').ok_or_else(|| bad(g, accepted.clone()))?;
+    let (lhs, rhs) = (lhs.trim(), rhs.trim());
+    let target = factor_ref(lhs, names).ok_or_else(|| bad(g, format!("unknown factor `{lhs}`; {accepted}")))?;
+    let mut word = Word::IDENTITY;
+    let mut add = |i: usize, part: &str| -> Result<(), DesignError> {
+        if word.contains(i) {
+            return Err(bad(g, format!("`{part}` appears twice in the word")));
+        }
+        word = word.times(Word::factor(i));
+        Ok(())
+    };
+    if rhs.contains('*') || names.iter().any(|n| n == rhs) {
+        for part in rhs.split('*').map(str::trim) {
+            let i = names.iter().position(|n| n == part).or_else(|| factor_ref(part, names));
+            let i = i.ok_or_else(|| bad(g, format!("unknown factor `{part}`; known factors: {}", names.join(", "))))?;
+            add(i, part)?;
+        }
+    } else {
+        if rhs.is_empty() {
+            return Err(bad(g, format!("empty word; {accepted}")));
+        }
+        for c in rhs.chars() {
+            let i = letter_index(c)
+                .filter(|&i| i < names.len())
+                .ok_or_else(|| bad(g, format!("`{c}` is not a factor letter (letters here: {letters_known}) nor is `{rhs}` a factor name; {accepted}")))?;
+            add(i, &c.to_string())?;
+        }
+    }
+    Ok((target, word))
+}
+
+/// Substitute generated factors inside words until every word uses base
+/// factors only; a cycle (`D=AE`, `E=BD`) means the generators are not
+/// independent.
+fn resolve_generators(raw: &[(usize, Word, String)], names: &[String]) -> Result<Vec<(usize, Word)>, DesignError> {
+    let targets: Vec<usize> = raw.iter().map(|r| r.0).collect();
+    fn resolve(i: usize, raw: &[(usize, Word, String)], targets: &[usize], stack: &mut Vec<usize>, names: &[String]) -> Result<Word, DesignError> {
+        if stack.contains(&i) {
+            let cycle: Vec<String> = stack.iter().map(|&j| raw[j].2.clone()).collect();
+            return Err(DesignError::NotIndependent(format!("{} define each other in a cycle", cycle.join(", "))));
+        }
+        stack.push(i);
+        let mut out = Word::IDENTITY;
+        for f in raw[i].1.factors() {
+            match targets.iter().position(|&t| t == f) {
+                Some(j) => out = out.times(resolve(j, raw, targets, stack, names)?),
+                None => out = out.times(Word::factor(f)),
+            }
+        }
+        stack.pop();
+        Ok(out)
+    }
+    (0..raw.len())
+        .map(|i| Ok((raw[i].0, resolve(i, raw, &targets, &mut Vec::new(), names)?)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn factors(k: usize) -> Vec<Factor> {
+        (0..k).map(|i| Factor::new(letter(i).to_string(), -1.0, 1.0).unwrap()).collect()
+    }
+
+    fn gens(g: &[&str]) -> Vec<String> {
+        g.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn full_factorial_is_in_standard_order() {
+        let d = Design::new(factors(3), &[], 1).unwrap();
+        let runs = d.runs();
+        assert_eq!(runs.len(), 9);
+        assert_eq!(runs[0].coded, vec![-1.0, -1.0, -1.0]);
+        assert_eq!(runs[1].coded, vec![1.0, -1.0, -1.0]);
+        assert_eq!(runs[2].coded, vec![-1.0, 1.0, -1.0]);
+        assert_eq!(runs[7].coded, vec![1.0, 1.0, 1.0]);
+        assert!(runs[8].center && runs[8].coded == vec![0.0; 3]);
+        assert_eq!(d.resolution(), None);
+    }
+
+    #[test]
+    fn half_fraction_e_abcd_is_resolution_five() {
+        let d = Design::new(factors(5), &gens(&["E=ABCD"]), 0).unwrap();
+        assert_eq!(d.resolution(), Some(5));
+        assert_eq!(d.factorial_runs(), 16);
+        assert!(!d.main_effects_alias_interactions());
+        // E is aliased with ABCD; AB with CDE.
+        assert_eq!(d.aliases(Word::factor(4)).iter().map(|w| w.letters()).collect::<Vec<_>>(), vec!["ABCD"]);
+        assert_eq!(d.aliases(Word(0b11))[0].letters(), "CDE");
+    }
+
+    #[test]
+    fn quarter_fraction_of_six_is_resolution_four() {
+        let d = Design::new(factors(6), &gens(&["E=ABC", "F=BCD"]), 0).unwrap();
+        assert_eq!(d.resolution(), Some(4));
+        let dr: Vec<String> = d.defining_relation().iter().map(|w| w.letters()).collect();
+        assert_eq!(dr, vec!["ABCE", "ADEF", "BCDF"]);
+    }
+
+    #[test]
+    fn name_and_letter_syntax_agree() {
+        let names = ["Young", "dia", "cohE", "e", "mu"];
+        let f: Vec<Factor> = names.iter().map(|n| Factor::new(*n, 0.0, 1.0).unwrap()).collect();
+        let a = Design::new(f.clone(), &gens(&["mu=Young*dia*cohE*e"]), 0).unwrap();
+        let b = Design::new(f, &gens(&["E=ABCD"]), 0).unwrap();
+        assert_eq!(a.generators, b.generators);
+        assert_eq!(a.generator_names(), vec!["mu=Young*dia*cohE*e"]);
+    }
+
+    #[test]
+    fn bad_generators_are_refused_with_reasons() {
+        let e = Design::new(factors(4), &gens(&["D=ABX"]), 0).unwrap_err();
+        assert!(e.to_string().contains("`X` is not a factor letter"), "{e}");
+        let e = Design::new(factors(4), &gens(&["D=A"]), 0).unwrap_err();
+        assert!(matches!(e, DesignError::NotIndependent(_)), "{e}");
+        let e = Design::new(factors(5), &gens(&["D=AB", "E=AB"]), 0).unwrap_err();
+        assert!(e.to_string().contains("same column"), "{e}");
+        let e = Design::new(factors(5), &gens(&["D=AE", "E=BD"]), 0).unwrap_err();
+        assert!(e.to_string().contains("cycle"), "{e}");
+        let e = Design::new(factors(4), &gens(&["Q=ABC"]), 0).unwrap_err();
+        assert!(e.to_string().contains("unknown factor `Q`"), "{e}");
+        let e = Design::new(factors(4), &gens(&["D=ABD"]), 0).unwrap_err();
+        assert!(e.to_string().contains("contains `D` itself"), "{e}");
+    }
+
+    #[test]
+    fn generated_factors_inside_words_are_substituted() {
+        // F = DE with D = AB, E = AC gives F = BC.
+        let d = Design::new(factors(6), &gens(&["D=AB", "E=AC", "F=DE"]), 0).unwrap();
+        assert_eq!(d.generators[2].1.letters(), "BC");
+    }
+
+    #[test]
+    fn run_counts_are_checked() {
+        let e = Design::with_runs(factors(8), 8, 0).unwrap_err();
+        assert!(e.to_string().contains("too few for 8 factors"), "{e}");
+        let e = Design::with_runs(factors(4), 12, 0).unwrap_err();
+        assert!(e.to_string().contains("power of two"), "{e}");
+        let e = Design::with_runs(factors(3), 16, 0).unwrap_err();
+        assert!(e.to_string().contains("only 8 runs"), "{e}");
+        assert_eq!(Design::with_runs(factors(4), 16, 0).unwrap().generators.len(), 0);
+    }
+}

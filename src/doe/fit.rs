@@ -1,0 +1,517 @@
+//! Least-squares fits of response equations in coded units, with aliasing
+//! worked out before solving and term selection for saturated designs.
+//!
+//! Model: `y = c0 + Σ ci·xi + Σ_{i<j} cij·xi·xj` (or the terms the user
+//! fixes). Before solving, candidate term columns are compared over the runs
+//! actually present: columns equal up to sign are *aliased* and merged into
+//! one term named after its first member; columns that are linear
+//! combinations of earlier ones (e.g. after a failed run) are *inestimable*
+//! and dropped. The remaining matrix has full column rank, so the QR solve
+//! never produces NaN or large cancelling coefficients.
+
+use super::factor::Factor;
+use super::lenth::{lenth, Lenth};
+use super::word::Word;
+use faer::linalg::solvers::SolveLstsq;
+use faer::Mat;
+use serde::Serialize;
+
+/// One observed run of one response.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation {
+    pub run: usize,
+    pub coded: Vec<f64>,
+    pub y: f64,
+}
+
+impl Observation {
+    /// All factors at 0 (a centre point)?
+    pub fn is_center(&self) -> bool {
+        self.coded.iter().all(|x| x.abs() < 1e-9)
+    }
+
+    /// All factors at ±1 (a factorial run)?
+    pub fn is_factorial(&self) -> bool {
+        self.coded.iter().all(|x| (x.abs() - 1.0).abs() < 1e-9)
+    }
+}
+
+/// How terms are chosen when the user does not fix them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Selection {
+    /// Lenth's test when the full model leaves fewer than 3 residual degrees
+    /// of freedom, else every estimable term.
+    Auto,
+    /// Always Lenth's test on the factorial effects.
+    Lenth,
+    /// Every estimable main effect and two-factor interaction.
+    All,
+}
+
+#[derive(Debug, Clone)]
+pub struct FitOptions {
+    /// Fixed model terms (non-intercept); `None` = main effects + 2FI with selection.
+    pub terms: Option<Vec<Word>>,
+    pub selection: Selection,
+    /// Significance level of Lenth's test and of the curvature test.
+    pub alpha: f64,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions { terms: None, selection: Selection::Auto, alpha: 0.05 }
+    }
+}
+
+/// Why a response could not be fitted.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum FitError {
+    #[error("response `{0}`: no usable runs")]
+    NoData(String),
+    #[error("response `{name}`: observation of run {run} has {got} coded values, the design has {want} factors")]
+    Shape { name: String, run: usize, got: usize, want: usize },
+    #[error("response `{name}`: value of run {run} is not finite ({y})")]
+    NotFinite { name: String, run: usize, y: f64 },
+}
+
+/// A term merged with the terms it cannot be told apart from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AliasGroup {
+    pub term: String,
+    /// Aliased terms with the sign relating them (`-` = negated column).
+    pub aliases: Vec<String>,
+}
+
+/// Centre-point curvature: mean of centre runs minus mean of factorial runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Curvature {
+    pub center_mean: f64,
+    pub factorial_mean: f64,
+    pub difference: f64,
+    /// Standard error of the difference from the fit's residual scatter
+    /// (`None` without residual degrees of freedom).
+    pub standard_error: Option<f64>,
+    /// |difference| > t(1−α/2; df)·standard_error.
+    pub significant: Option<bool>,
+}
+
+/// Mean response at −1, 0 and +1 of one factor (main-effects plot data).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MainEffect {
+    pub factor: String,
+    pub low: f64,
+    pub center: Option<f64>,
+    pub high: f64,
+}
+
+/// Mean response at the four corners of a factor pair (interaction plot data).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Interaction {
+    pub factors: [String; 2],
+    /// `[[a−b−, a−b+], [a+b−, a+b+]]`.
+    pub means: [[f64; 2]; 2],
+}
+
+/// Estimated effect (2 × coefficient) of a candidate term on the factorial runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Effect {
+    pub term: String,
+    pub effect: f64,
+    pub active: Option<bool>,
+}
+
+/// The fit of one response.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResponseFit {
+    pub name: String,
+    pub intercept: f64,
+    /// Kept terms and coefficients (coded units), model order.
+    #[serde(skip)]
+    pub terms: Vec<(Word, f64)>,
+    pub term_names: Vec<String>,
+    pub selection: String,
+    pub aliases: Vec<AliasGroup>,
+    pub inestimable: Vec<String>,
+    pub effects: Vec<Effect>,
+    pub lenth: Option<Lenth>,
+    pub runs_used: Vec<usize>,
+    pub r2: f64,
+    pub adj_r2: Option<f64>,
+    pub relative_prediction_error: Option<f64>,
+    pub residual_sd: Option<f64>,
+    pub curvature: Option<Curvature>,
+    pub main_effects: Vec<MainEffect>,
+    pub interactions: Vec<Interaction>,
+}
+
+/// Fit one response `name` to `obs` over `factors`.
+pub fn fit_response(name: &str, factors: &[Factor], obs: &[Observation], opts: &FitOptions) -> Result<ResponseFit, FitError> {
+    let k = factors.len();
+    let names: Vec<String> = factors.iter().map(|f| f.name.clone()).collect();
+    if obs.is_empty() {
+        return Err(FitError::NoData(name.into()));
+    }
+    for o in obs {
+        if o.coded.len() != k {
+            return Err(FitError::Shape { name: name.into(), run: o.run, got: o.coded.len(), want: k });
+        }
+        if !o.y.is_finite() {
+            return Err(FitError::NotFinite { name: name.into(), run: o.run, y: o.y });
+        }
+    }
+    let candidates: Vec<Word> = match &opts.terms {
+        Some(t) => t.clone(),
+        None => {
+            let mut c: Vec<Word> = (0..k).map(Word::factor).collect();
+            for i in 0..k {
+                for j in i + 1..k {
+                    c.push(Word::factor(i).times(Word::factor(j)));
+                }
+            }
+            c
+        }
+    };
+    let column = |w: Word| -> Vec<f64> { obs.iter().map(|o| w.sign(&o.coded)).collect() };
+    let ones = vec![1.0; obs.len()];
+
+    // 1. Aliasing: merge columns equal up to sign; drop those equal to ±1.
+    let mut reps: Vec<(Word, Vec<f64>)> = Vec::new();
+    let mut aliases: Vec<AliasGroup> = Vec::new();
+    let mut inestimable: Vec<String> = Vec::new();
+    for &w in &candidates {
+        let col = column(w);
+        if same_up_to_sign(&col, &ones).is_some() {
+            inestimable.push(format!("{} (aliased with the intercept)", w.name(&names)));
+            continue;
+        }
+        match reps.iter().position(|(_, c)| same_up_to_sign(&col, c).is_some()) {
+            Some(r) => {
+                let sign = if same_up_to_sign(&col, &reps[r].1) == Some(true) { "" } else { "-" };
+                let rep = reps[r].0.name(&names);
+                match aliases.iter_mut().find(|a| a.term == rep) {
+                    Some(g) => g.aliases.push(format!("{sign}{}", w.name(&names))),
+                    None => aliases.push(AliasGroup { term: rep, aliases: vec![format!("{sign}{}", w.name(&names))] }),
+                }
+            }
+            None => reps.push((w, col)),
+        }
+    }
+    // 2. Rank: drop columns dependent on the intercept and earlier terms.
+    let mut basis: Vec<Vec<f64>> = vec![normalized(&ones)];
+    let mut estimable: Vec<Word> = Vec::new();
+    for (w, col) in &reps {
+        match orthogonal_residual(col, &basis) {
+            Some(q) => {
+                basis.push(q);
+                estimable.push(*w);
+            }
+            None => inestimable.push(format!("{} (linear combination of earlier terms for the runs present)", w.name(&names))),
+        }
+    }
+
+    // 3. Effects on the factorial runs and term selection.
+    let fact: Vec<&Observation> = obs.iter().filter(|o| o.is_factorial()).collect();
+    let effects_fit = least_squares(&fact.iter().map(|o| (*o).clone()).collect::<Vec<_>>(), &estimable);
+    let effect_values: Vec<f64> = effects_fit.as_ref().map(|c| c[1..].iter().map(|b| 2.0 * b).collect()).unwrap_or_default();
+    let full_df = obs.len() as isize - 1 - estimable.len() as isize;
+    let use_lenth = opts.terms.is_none()
+        && match opts.selection {
+            Selection::All => false,
+            Selection::Lenth => true,
+            Selection::Auto => full_df < 3,
+        };
+    let lenth_result = if effect_values.len() == estimable.len() { lenth(&effect_values, opts.alpha) } else { None };
+    let (kept, selection) = if use_lenth {
+        match &lenth_result {
+            Some(l) => {
+                let mut keep: Vec<Word> = estimable.iter().zip(&l.active).filter(|(_, a)| **a).map(|(w, _)| *w).collect();
+                // Hierarchy: a kept interaction keeps its main effects.
+                for w in keep.clone() {
+                    for i in w.factors() {
+                        let m = Word::factor(i);
+                        if w.len() > 1 && !keep.contains(&m) && estimable.contains(&m) {
+                            keep.push(m);
+                        }
+                    }
+                }
+                keep.sort_by_key(|w| estimable.iter().position(|e| e == w));
+                let note = format!(
+                    "Lenth: PSE = {}, ME = {} at alpha = {} ({} of {} effects active; parents of active interactions kept)",
+                    crate::util::sig(l.pse, 4), crate::util::sig(l.margin_of_error, 4), l.alpha, l.active.iter().filter(|a| **a).count(), l.active.len()
+                );
+                (keep, note)
+            }
+            None => (estimable.clone(), "all estimable terms (too few factorial effects for Lenth's test)".to_string()),
+        }
+    } else if opts.terms.is_some() {
+        (estimable.clone(), "terms fixed by the user".to_string())
+    } else {
+        (estimable.clone(), format!("all estimable terms ({full_df} residual degrees of freedom)"))
+    };
+
+    // 4. Final least squares on the kept, full-rank terms.
+    let coef = least_squares(obs, &kept).ok_or_else(|| FitError::NoData(name.into()))?;
+    let predict = |o: &Observation| coef[0] + kept.iter().zip(&coef[1..]).map(|(w, c)| c * w.sign(&o.coded)).sum::<f64>();
+    let n = obs.len() as f64;
+    let p = kept.len() as f64 + 1.0;
+    let mean = obs.iter().map(|o| o.y).sum::<f64>() / n;
+    let ss_tot: f64 = obs.iter().map(|o| (o.y - mean).powi(2)).sum();
+    let ss_res: f64 = obs.iter().map(|o| (o.y - predict(o)).powi(2)).sum();
+    let r2 = if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 1.0 };
+    let df = n - p;
+    let adj_r2 = (df > 0.0 && ss_tot > 0.0).then(|| 1.0 - (ss_res / df) / (ss_tot / (n - 1.0)));
+    let residual_sd = (df > 0.0).then(|| (ss_res / df).sqrt());
+    let nonzero: Vec<f64> = obs.iter().filter(|o| o.y != 0.0).map(|o| ((predict(o) - o.y) / o.y).abs()).collect();
+    let relative_prediction_error = (!nonzero.is_empty()).then(|| nonzero.iter().sum::<f64>() / nonzero.len() as f64);
+
+    let effects = estimable
+        .iter()
+        .zip(effect_values.iter().copied().chain(std::iter::repeat(f64::NAN)))
+        .enumerate()
+        .map(|(i, (w, e))| Effect { term: w.name(&names), effect: e, active: lenth_result.as_ref().map(|l| l.active[i]) })
+        .filter(|e| e.effect.is_finite())
+        .collect();
+
+    Ok(ResponseFit {
+        name: name.into(),
+        intercept: coef[0],
+        terms: kept.iter().copied().zip(coef[1..].iter().copied()).collect(),
+        term_names: kept.iter().map(|w| w.name(&names)).collect(),
+        selection,
+        aliases,
+        inestimable,
+        effects,
+        lenth: lenth_result,
+        runs_used: obs.iter().map(|o| o.run).collect(),
+        r2,
+        adj_r2,
+        relative_prediction_error,
+        residual_sd,
+        curvature: curvature(obs, residual_sd, df, opts.alpha),
+        main_effects: main_effects(&names, obs),
+        interactions: interactions(&names, obs),
+    })
+}
+
+/// `Some(true)` if a == b, `Some(false)` if a == −b, elementwise within 1e-9.
+fn same_up_to_sign(a: &[f64], b: &[f64]) -> Option<bool> {
+    let close = |s: f64| a.iter().zip(b).all(|(x, y)| (x - s * y).abs() < 1e-9);
+    if close(1.0) {
+        Some(true)
+    } else if close(-1.0) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+fn normalized(v: &[f64]) -> Vec<f64> {
+    let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    v.iter().map(|x| x / n).collect()
+}
+
+/// Component of `v` orthogonal to the orthonormal `basis` (modified
+/// Gram–Schmidt, twice for stability), normalised; `None` if it is below
+/// 1e-8 of |v| (numerically dependent).
+fn orthogonal_residual(v: &[f64], basis: &[Vec<f64>]) -> Option<Vec<f64>> {
+    let norm0 = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if norm0 == 0.0 {
+        return None;
+    }
+    let mut r = v.to_vec();
+    for _ in 0..2 {
+        for q in basis {
+            let d: f64 = r.iter().zip(q).map(|(a, b)| a * b).sum();
+            r.iter_mut().zip(q).for_each(|(a, b)| *a -= d * b);
+        }
+    }
+    let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+    (norm > 1e-8 * norm0).then(|| r.iter().map(|x| x / norm).collect())
+}
+
+/// Least squares `[c0, c(terms)…]` by Householder QR (faer); `None` with
+/// fewer observations than coefficients. The caller guarantees full rank.
+fn least_squares(obs: &[Observation], terms: &[Word]) -> Option<Vec<f64>> {
+    let (n, p) = (obs.len(), terms.len() + 1);
+    if n < p {
+        return None;
+    }
+    let a = Mat::<f64>::from_fn(n, p, |i, j| if j == 0 { 1.0 } else { terms[j - 1].sign(&obs[i].coded) });
+    let b = Mat::<f64>::from_fn(n, 1, |i, _| obs[i].y);
+    let x = a.qr().solve_lstsq(&b);
+    let c: Vec<f64> = (0..p).map(|j| x[(j, 0)]).collect();
+    c.iter().all(|v| v.is_finite()).then_some(c)
+}
+
+fn mean_of(obs: &[Observation], pick: impl Fn(&Observation) -> bool) -> Option<f64> {
+    let v: Vec<f64> = obs.iter().filter(|o| pick(o)).map(|o| o.y).collect();
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+fn curvature(obs: &[Observation], residual_sd: Option<f64>, df: f64, alpha: f64) -> Option<Curvature> {
+    let nc = obs.iter().filter(|o| o.is_center()).count() as f64;
+    let nf = obs.iter().filter(|o| o.is_factorial()).count() as f64;
+    let center_mean = mean_of(obs, Observation::is_center)?;
+    let factorial_mean = mean_of(obs, Observation::is_factorial)?;
+    let difference = center_mean - factorial_mean;
+    let standard_error = residual_sd.map(|s| s * (1.0 / nf + 1.0 / nc).sqrt());
+    let significant = standard_error.and_then(|se| {
+        use statrs::distribution::{ContinuousCDF, StudentsT};
+        let t = StudentsT::new(0.0, 1.0, df).ok()?.inverse_cdf(1.0 - alpha / 2.0);
+        Some(difference.abs() > t * se)
+    });
+    Some(Curvature { center_mean, factorial_mean, difference, standard_error, significant })
+}
+
+fn main_effects(names: &[String], obs: &[Observation]) -> Vec<MainEffect> {
+    names
+        .iter()
+        .enumerate()
+        .filter_map(|(i, n)| {
+            Some(MainEffect {
+                factor: n.clone(),
+                low: mean_of(obs, |o| o.is_factorial() && o.coded[i] < 0.0)?,
+                center: mean_of(obs, Observation::is_center),
+                high: mean_of(obs, |o| o.is_factorial() && o.coded[i] > 0.0)?,
+            })
+        })
+        .collect()
+}
+
+fn interactions(names: &[String], obs: &[Observation]) -> Vec<Interaction> {
+    let mut out = Vec::new();
+    for i in 0..names.len() {
+        for j in i + 1..names.len() {
+            let m = |si: f64, sj: f64| mean_of(obs, |o| o.is_factorial() && o.coded[i] * si > 0.0 && o.coded[j] * sj > 0.0);
+            if let (Some(a), Some(b), Some(c), Some(d)) = (m(-1.0, -1.0), m(-1.0, 1.0), m(1.0, -1.0), m(1.0, 1.0)) {
+                out.push(Interaction { factors: [names[i].clone(), names[j].clone()], means: [[a, b], [c, d]] });
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::doe::Design;
+    use rand::{Rng, SeedableRng};
+
+    fn factors(k: usize) -> Vec<Factor> {
+        (0..k).map(|i| Factor::new(format!("x{i}"), -1.0, 1.0).unwrap()).collect()
+    }
+
+    fn observe(d: &Design, mut f: impl FnMut(&[f64]) -> f64) -> Vec<Observation> {
+        d.runs().into_iter().map(|r| Observation { run: r.run, y: f(&r.coded), coded: r.coded }).collect()
+    }
+
+    fn truth(x: &[f64]) -> f64 {
+        1.61 + 0.3 * x[0] - 0.2 * x[1] + 0.05 * x[2] + 0.1 * x[0] * x[1] - 0.07 * x[1] * x[3]
+    }
+
+    fn coef(f: &ResponseFit, name: &str) -> f64 {
+        f.term_names.iter().position(|t| t == name).map_or(0.0, |i| f.terms[i].1)
+    }
+
+    #[test]
+    fn recovers_exact_coefficients_without_noise() {
+        let d = Design::new(factors(4), &[], 1).unwrap();
+        let fit = fit_response("y", &d.factors, &observe(&d, truth), &FitOptions { selection: Selection::All, ..Default::default() }).unwrap();
+        assert!((fit.intercept - 1.61).abs() < 1e-12);
+        assert!((coef(&fit, "x0") - 0.3).abs() < 1e-12);
+        assert!((coef(&fit, "x1*x3") + 0.07).abs() < 1e-12);
+        assert!(coef(&fit, "x2*x3").abs() < 1e-12);
+        assert!((fit.r2 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn recovers_coefficients_within_noise_bound() {
+        // σ = 0.01 on 16 + 4 runs: a coefficient of an orthogonal ±1 column
+        // has standard error σ/√16 = 0.0025 (centre runs add nothing to it);
+        // 4 standard errors = 0.01 bounds all 11 at ~1 − 11·6e-5.
+        let d = Design::new(factors(4), &[], 4).unwrap();
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        let obs = observe(&d, |x| truth(x) + 0.01 * (rng.random::<f64>() - 0.5) * 12f64.sqrt());
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions { selection: Selection::All, ..Default::default() }).unwrap();
+        for (name, want) in [("x0", 0.3), ("x1", -0.2), ("x2", 0.05), ("x3", 0.0), ("x0*x1", 0.1), ("x1*x3", -0.07), ("x0*x2", 0.0)] {
+            assert!((coef(&fit, name) - want).abs() < 0.01, "{name}: {} vs {want}", coef(&fit, name));
+        }
+        assert!(fit.residual_sd.unwrap() < 0.02);
+    }
+
+    #[test]
+    fn aliased_terms_are_merged_not_solved() {
+        // 2^(5-1), E = ABCD: 2FIs are aliased with 3FIs only, but a 2^(4-1)
+        // with D = ABC aliases AB with CD, which the fit must merge.
+        let d = Design::new(factors(4), &["D=ABC".into()], 0).unwrap();
+        let obs = observe(&d, |x| 2.0 + x[0] + 0.5 * x[0] * x[1]);
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions { selection: Selection::All, ..Default::default() }).unwrap();
+        let g = fit.aliases.iter().find(|a| a.term == "x0*x1").expect("AB alias group");
+        assert_eq!(g.aliases, vec!["x2*x3"]);
+        assert!(!fit.term_names.contains(&"x2*x3".to_string()));
+        assert!((coef(&fit, "x0*x1") - 0.5).abs() < 1e-12);
+        assert!(fit.terms.iter().all(|(_, c)| c.is_finite() && c.abs() < 10.0));
+    }
+
+    #[test]
+    fn missing_run_makes_terms_inestimable_instead_of_nan() {
+        let d = Design::new(factors(3), &[], 0).unwrap();
+        let mut obs = observe(&d, |x| 1.0 + x[0] - x[1]);
+        obs.truncate(6); // two runs failed: 6 runs cannot carry 6 terms + intercept
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions { selection: Selection::All, ..Default::default() }).unwrap();
+        assert!(!fit.inestimable.is_empty(), "{fit:?}");
+        assert!(fit.terms.iter().all(|(_, c)| c.is_finite() && c.abs() < 10.0));
+        assert!((coef(&fit, "x0") - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn curvature_is_detected_on_a_quadratic_response() {
+        let d = Design::new(factors(3), &[], 3).unwrap();
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+        let obs = observe(&d, |x| 1.0 + x[0] - 0.8 * x[1] * x[1] + 0.01 * (rng.random::<f64>() - 0.5));
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions { terms: Some(vec![Word(1), Word(2), Word(4)]), ..Default::default() }).unwrap();
+        let c = fit.curvature.unwrap();
+        assert!((c.difference - 0.8).abs() < 0.02, "{c:?}");
+        assert_eq!(c.significant, Some(true));
+        // Without curvature the same test stays quiet.
+        let obs = observe(&d, |x| 1.0 + x[0] + 0.01 * (rng.random::<f64>() - 0.5));
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions { terms: Some(vec![Word(1), Word(2), Word(4)]), ..Default::default() }).unwrap();
+        assert_eq!(fit.curvature.unwrap().significant, Some(false));
+    }
+
+    #[test]
+    fn lenth_selects_the_active_terms_of_a_saturated_design() {
+        // 2^(5-1) has 16 runs for 15 main + 2FI terms: saturated. Lenth's
+        // individual error rate is ~alpha per inactive effect, so over many
+        // noise draws the true terms must always be found and the share of
+        // the 12 inactive ones called active must stay near alpha = 0.05
+        // (bound 0.08: the mean of 1 200 Bernoulli draws at 0.05 has sd 0.006).
+        let d = Design::new(factors(5), &["E=ABCD".into()], 0).unwrap();
+        let mut false_positive = 0usize;
+        let draws = 100;
+        for seed in 0..draws {
+            let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+            let obs = observe(&d, |x| 3.0 + 0.5 * x[0] - 0.4 * x[2] + 0.3 * x[0] * x[2] + 0.002 * (rng.random::<f64>() - 0.5));
+            let fit = fit_response("y", &d.factors, &obs, &FitOptions::default()).unwrap();
+            assert!(fit.selection.starts_with("Lenth"), "{}", fit.selection);
+            let active: Vec<&str> = fit.effects.iter().filter(|e| e.active == Some(true)).map(|e| e.term.as_str()).collect();
+            for t in ["x0", "x2", "x0*x2"] {
+                assert!(active.contains(&t), "seed {seed}: {t} missed; active {active:?}");
+            }
+            false_positive += active.len() - 3;
+            assert!((coef(&fit, "x0*x2") - 0.3).abs() < 0.002);
+        }
+        let rate = false_positive as f64 / (12 * draws) as f64;
+        assert!(rate < 0.08, "false-positive rate {rate}");
+    }
+
+    #[test]
+    fn main_effect_means_by_hand() {
+        let d = Design::new(factors(2), &[], 1).unwrap();
+        let obs = observe(&d, |x| 10.0 + 2.0 * x[0] + x[1]);
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions::default()).unwrap();
+        assert_eq!(fit.main_effects[0], MainEffect { factor: "x0".into(), low: 8.0, center: Some(10.0), high: 12.0 });
+        assert_eq!(fit.interactions[0].means, [[7.0, 9.0], [11.0, 13.0]]);
+    }
+}

@@ -1,0 +1,69 @@
+//! Lenth's method for picking active effects in an unreplicated two-level
+//! factorial (Lenth, Technometrics 31, 1989).
+//!
+//! With m effect estimates c_i: s0 = 1.5·median|c_i|; the pseudo standard
+//! error PSE = 1.5·median{|c_i| : |c_i| < 2.5·s0}; the margin of error
+//! ME = t(1 − α/2; d)·PSE with d = m/3 degrees of freedom. Effects with
+//! |c_i| > ME are called active at level α.
+
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+/// Result of Lenth's test on a set of effects.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Lenth {
+    pub pse: f64,
+    pub margin_of_error: f64,
+    pub alpha: f64,
+    pub degrees_of_freedom: f64,
+    /// Per effect: is |effect| > ME?
+    pub active: Vec<bool>,
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n == 0 {
+        return 0.0;
+    }
+    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+}
+
+/// Lenth's test at level `alpha` (0 < alpha < 1). `None` with fewer than
+/// three effects (the t quantile needs d = m/3 ≥ 1).
+pub fn lenth(effects: &[f64], alpha: f64) -> Option<Lenth> {
+    let m = effects.len();
+    if m < 3 || !(alpha > 0.0 && alpha < 1.0) {
+        return None;
+    }
+    let abs: Vec<f64> = effects.iter().map(|e| e.abs()).collect();
+    let s0 = 1.5 * median(&mut abs.clone());
+    let mut trimmed: Vec<f64> = abs.iter().copied().filter(|&a| a < 2.5 * s0).collect();
+    let pse = 1.5 * median(&mut trimmed);
+    let d = m as f64 / 3.0;
+    let t = StudentsT::new(0.0, 1.0, d).ok()?.inverse_cdf(1.0 - alpha / 2.0);
+    let me = t * pse;
+    Some(Lenth { pse, margin_of_error: me, alpha, degrees_of_freedom: d, active: abs.iter().map(|&a| a > me).collect() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hand_worked_pse_and_margin() {
+        // |c| = 1..7 and 100: median of 8 values = 4.5, s0 = 6.75, cut 16.875
+        // keeps 1..7 (median 4) → PSE = 6; d = 8/3.
+        let e = [1.0, -2.0, 3.0, -4.0, 5.0, 6.0, -7.0, 100.0];
+        let l = lenth(&e, 0.05).unwrap();
+        assert!((l.pse - 6.0).abs() < 1e-12);
+        // t(0.975; 8/3) = 3.5046 (tables interpolate 3.18 at 3 df, 4.30 at 2 df).
+        let t = l.margin_of_error / l.pse;
+        assert!((3.3..3.7).contains(&t), "t = {t}");
+        assert_eq!(l.active, vec![false, false, false, false, false, false, false, true]);
+    }
+
+    #[test]
+    fn too_few_effects() {
+        assert!(lenth(&[1.0, 2.0], 0.05).is_none());
+    }
+}

@@ -1,0 +1,227 @@
+//! Response equations in coded units and the model file of spec §9.
+//!
+//! `y = c0 + Σ ci·xi + Σ cij·xi·xj` (any product of distinct factors is
+//! accepted): a multilinear polynomial in the coded factors.
+
+use super::factor::Factor;
+use super::word::Word;
+use crate::config::ConfigError;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Raw model file as written on disk (spec §9). Unknown keys are rejected.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    pub factors: Vec<ModelFactor>,
+    pub responses: Vec<ResponseEntry>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFactor {
+    pub name: String,
+    pub low: f64,
+    pub high: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResponseEntry {
+    pub name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
+    /// Term name (`"1"`, `"Young"`, `"Young*mu"`) → coefficient, coded units.
+    pub terms: serde_json::Map<String, serde_json::Value>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quality: Option<Quality>,
+    /// How the fit was made (term selection, aliases, effects, plot data);
+    /// informational, ignored by `invert`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<serde_json::Value>,
+}
+
+/// Quality figures of a fitted response (spec §6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Quality {
+    pub r2: Option<f64>,
+    pub adj_r2: Option<f64>,
+    pub relative_prediction_error: Option<f64>,
+}
+
+/// One validated response equation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equation {
+    pub name: String,
+    pub unit: Option<String>,
+    pub intercept: f64,
+    /// Non-intercept terms: factor word → coefficient.
+    pub terms: Vec<(Word, f64)>,
+}
+
+impl Equation {
+    /// ŷ(x) at coded factors `x`.
+    pub fn eval(&self, x: &[f64]) -> f64 {
+        self.intercept + self.terms.iter().map(|(w, c)| c * w.sign(x)).sum::<f64>()
+    }
+
+    /// ∂ŷ/∂x_i at `x` (coded units): Σ over terms containing i of c·Π_{j≠i} x_j.
+    pub fn gradient(&self, x: &[f64]) -> Vec<f64> {
+        let mut g = vec![0.0; x.len()];
+        for &(w, c) in &self.terms {
+            for i in w.factors() {
+                g[i] += c * w.times(Word::factor(i)).sign(x);
+            }
+        }
+        g
+    }
+
+    /// Smallest and largest ŷ over the box `bounds` (coded). A multilinear
+    /// polynomial is linear in each coordinate separately, so its extremes on
+    /// a box are attained at vertices: evaluating the 2^k vertices is exact.
+    pub fn range_over_box(&self, bounds: &[(f64, f64)]) -> (f64, f64) {
+        let k = bounds.len();
+        let mut x = vec![0.0; k];
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in 0..(1u64 << k) {
+            for (i, b) in bounds.iter().enumerate() {
+                x[i] = if v & (1 << i) != 0 { b.1 } else { b.0 };
+            }
+            let y = self.eval(&x);
+            lo = lo.min(y);
+            hi = hi.max(y);
+        }
+        (lo, hi)
+    }
+}
+
+/// A validated model: factors with their fitted ranges, and equations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub factors: Vec<Factor>,
+    pub units: Vec<Option<String>>,
+    pub equations: Vec<Equation>,
+}
+
+impl Model {
+    pub fn names(&self) -> Vec<String> {
+        self.factors.iter().map(|f| f.name.clone()).collect()
+    }
+
+    pub fn equation(&self, name: &str) -> Option<&Equation> {
+        self.equations.iter().find(|e| e.name == name)
+    }
+
+    /// Load and validate a model file.
+    pub fn load(path: &Path) -> Result<Model, ConfigError> {
+        let raw: ModelFile = crate::config::load_json(path)?;
+        Model::from_file(path, &raw)
+    }
+
+    /// Validate a raw model file (`path` is for messages).
+    pub fn from_file(path: &Path, raw: &ModelFile) -> Result<Model, ConfigError> {
+        let mut factors = Vec::new();
+        for (i, f) in raw.factors.iter().enumerate() {
+            let key = format!("factors[{i}]");
+            let factor = Factor::new(&f.name, f.low, f.high)
+                .ok_or_else(|| ConfigError::invalid(path, &key, format!("factor `{}`: need finite low < high, got {} .. {}", f.name, f.low, f.high)))?;
+            if factors.iter().any(|g: &Factor| g.name == f.name) {
+                return Err(ConfigError::invalid(path, key, format!("factor `{}` is listed twice", f.name)));
+            }
+            factors.push(factor);
+        }
+        if factors.len() > 20 {
+            return Err(ConfigError::invalid(path, "factors", "at most 20 factors are supported"));
+        }
+        let names: Vec<String> = factors.iter().map(|f| f.name.clone()).collect();
+        let mut equations = Vec::new();
+        for (ri, r) in raw.responses.iter().enumerate() {
+            let rkey = format!("responses[{ri}] ({})", r.name);
+            if equations.iter().any(|e: &Equation| e.name == r.name) {
+                return Err(ConfigError::invalid(path, rkey, "response listed twice"));
+            }
+            let mut intercept = None;
+            let mut terms: Vec<(Word, f64)> = Vec::new();
+            for (tname, v) in &r.terms {
+                let tkey = format!("{rkey}.terms.\"{tname}\"");
+                let c = v.as_f64().filter(|c| c.is_finite()).ok_or_else(|| ConfigError::invalid(path, &tkey, format!("coefficient must be a finite number, got {v}")))?;
+                if tname.trim() == "1" {
+                    if intercept.replace(c).is_some() {
+                        return Err(ConfigError::invalid(path, tkey, "intercept given twice"));
+                    }
+                    continue;
+                }
+                let w = parse_term(tname, &names).map_err(|m| ConfigError::invalid(path, &tkey, m))?;
+                if terms.iter().any(|(u, _)| *u == w) {
+                    return Err(ConfigError::invalid(path, tkey, format!("term `{}` given twice (A*B and B*A are the same term)", w.name(&names))));
+                }
+                terms.push((w, c));
+            }
+            let intercept = intercept.ok_or_else(|| ConfigError::invalid(path, format!("{rkey}.terms"), "the intercept `\"1\"` is missing"))?;
+            equations.push(Equation { name: r.name.clone(), unit: r.unit.clone(), intercept, terms });
+        }
+        if equations.is_empty() {
+            return Err(ConfigError::invalid(path, "responses", "the model has no responses"));
+        }
+        Ok(Model { factors, units: raw.factors.iter().map(|f| f.unit.clone()).collect(), equations })
+    }
+}
+
+/// Parse a term name: factor names joined by `*`, in any order.
+pub fn parse_term(term: &str, names: &[String]) -> Result<Word, String> {
+    let mut w = Word::IDENTITY;
+    for part in term.split('*').map(str::trim) {
+        let i = names
+            .iter()
+            .position(|n| n == part)
+            .ok_or_else(|| format!("unknown factor `{part}` in term `{term}`; factors are: {}", names.join(", ")))?;
+        if w.contains(i) {
+            return Err(format!("factor `{part}` appears twice in term `{term}`"));
+        }
+        w = w.times(Word::factor(i));
+    }
+    Ok(w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eq() -> Equation {
+        // y = 1 + 2 x0 − 3 x1 + 0.5 x0 x1
+        Equation { name: "y".into(), unit: None, intercept: 1.0, terms: vec![(Word(1), 2.0), (Word(2), -3.0), (Word(3), 0.5)] }
+    }
+
+    #[test]
+    fn eval_and_gradient_by_hand() {
+        let e = eq();
+        assert_eq!(e.eval(&[0.5, -1.0]), 1.0 + 1.0 + 3.0 - 0.25);
+        assert_eq!(e.gradient(&[0.5, -1.0]), vec![2.0 - 0.5, -3.0 + 0.25]);
+    }
+
+    #[test]
+    fn vertex_range_matches_dense_scan() {
+        let e = eq();
+        let b = [(-1.0, 1.0), (-0.5, 2.0)];
+        let (lo, hi) = e.range_over_box(&b);
+        let (mut slo, mut shi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..=100 {
+            for j in 0..=100 {
+                let y = e.eval(&[-1.0 + 0.02 * i as f64, -0.5 + 0.025 * j as f64]);
+                slo = slo.min(y);
+                shi = shi.max(y);
+            }
+        }
+        assert!((lo - slo).abs() < 1e-12 && (hi - shi).abs() < 1e-12);
+    }
+
+    #[test]
+    fn terms_in_either_order() {
+        let names: Vec<String> = ["Young", "mu"].map(String::from).to_vec();
+        assert_eq!(parse_term("mu*Young", &names).unwrap(), parse_term("Young*mu", &names).unwrap());
+        assert!(parse_term("Young*nu", &names).unwrap_err().contains("unknown factor `nu`"));
+    }
+}
