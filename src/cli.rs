@@ -130,9 +130,13 @@ pub struct FitArgs {
     /// Fix the model terms: factor names and A*B interactions, comma-separated.
     #[arg(long, value_delimiter = ',')]
     pub terms: Option<Vec<String>>,
-    /// Significance level of Lenth's test used for term selection.
+    /// Significance level of Lenth's test and of the curvature test.
     #[arg(long, default_value_t = 0.05)]
     pub alpha: f64,
+    /// Term selection without --terms: auto (Lenth when the full model leaves
+    /// < 3 residual degrees of freedom), lenth, or all.
+    #[arg(long, value_enum, default_value_t = ft4cal::doe::fit::Selection::Auto)]
+    pub select: ft4cal::doe::fit::Selection,
     /// Model file to write (JSON). Figures go beside it.
     #[arg(long)]
     pub out: PathBuf,

@@ -1,7 +1,110 @@
-//! `ft4cal design`.
+//! `ft4cal design`: print a two-level design with its aliasing.
 
-use crate::cli::DesignArgs;
+use crate::cli::{DesignArgs, Format};
+use anyhow::Context;
+use ft4cal::config::Study;
+use ft4cal::doe::design_file::{warnings, DesignDoc};
+use ft4cal::doe::factor::parse_range;
+use ft4cal::doe::{Design, Factor};
+use ft4cal::util::sig;
 
-pub fn run(_args: &DesignArgs) -> anyhow::Result<()> {
-    anyhow::bail!("`design` is not implemented yet")
+/// Build the design the arguments describe (study file, or flags).
+pub fn design_from_args(a: &DesignArgs) -> anyhow::Result<Design> {
+    if let Some(path) = &a.study {
+        return Ok(Study::load(path)?.design);
+    }
+    let mut factors = Vec::new();
+    for f in &a.factors {
+        let (name, lo, hi) = parse_range(f).map_err(|m| anyhow::anyhow!("--factor {m}"))?;
+        factors.push(Factor::new(name, lo, hi).context("factor range")?);
+    }
+    if factors.is_empty() {
+        anyhow::bail!("no factors: give --factor NAME=LOW:HIGH (repeat per factor) or --study FILE");
+    }
+    let d = match (a.runs, a.generators.is_empty()) {
+        (Some(runs), true) => Design::with_runs(factors, runs, a.center)?,
+        (None, _) => Design::new(factors, &a.generators, a.center)?,
+        (Some(runs), false) => {
+            let d = Design::new(factors, &a.generators, a.center)?;
+            if d.factorial_runs() != runs {
+                anyhow::bail!("--runs {runs} disagrees with the generators, which give {} runs", d.factorial_runs());
+            }
+            d
+        }
+    };
+    Ok(d)
+}
+
+pub fn run(a: &DesignArgs) -> anyhow::Result<()> {
+    let d = design_from_args(a)?;
+    for w in warnings(&d) {
+        eprintln!("warning: {w}");
+    }
+    match a.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&DesignDoc::new(&d))?),
+        Format::Csv => print!("{}", csv_table(&d)?),
+        Format::Text => print!("{}", text(&d)),
+    }
+    Ok(())
+}
+
+fn csv_table(d: &Design) -> anyhow::Result<String> {
+    let names = d.names();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["run".to_string(), "center".to_string()];
+    header.extend(names.iter().cloned());
+    header.extend(names.iter().map(|n| format!("{n}_coded")));
+    w.write_record(&header)?;
+    for r in d.runs() {
+        let mut row = vec![r.run.to_string(), r.center.to_string()];
+        row.extend(d.physical(&r).iter().map(|v| v.to_string()));
+        row.extend(r.coded.iter().map(|x| format!("{}", *x as i64)));
+        w.write_record(&row)?;
+    }
+    Ok(String::from_utf8(w.into_inner()?)?)
+}
+
+fn roman(r: usize) -> String {
+    ["", "I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X"].get(r).map_or(r.to_string(), |s| s.to_string())
+}
+
+fn text(d: &Design) -> String {
+    let names = d.names();
+    let k = names.len();
+    let p = d.generators.len();
+    let mut s = String::new();
+    let kind = if p == 0 { format!("full factorial 2^{k}") } else { format!("fractional factorial 2^({k}-{p})") };
+    s += &format!("{kind}: {} runs + {} centre point(s)\n", d.factorial_runs(), d.center_points);
+    for (i, f) in d.factors.iter().enumerate() {
+        let role = if d.base_factors().contains(&i) { "base" } else { "generated" };
+        s += &format!("  {} = {:<12} low {:>10}  high {:>10}  ({role})\n", ft4cal::doe::word::letter(i), f.name, sig(f.low, 6), sig(f.high, 6));
+    }
+    if p > 0 {
+        s += &format!("generators: {}\n", d.generator_names().join(", "));
+        let dr: Vec<String> = d.defining_relation().iter().map(|w| format!("{} ({})", w.name(&names), w.letters())).collect();
+        s += &format!("defining relation: I = {}\n", dr.join(" = "));
+        s += &format!("resolution: {}\n", roman(d.resolution().unwrap_or(0)));
+        s += "aliases (words up to length 3 shown):\n";
+        for e in d.low_order_effects() {
+            let a: Vec<String> = d.aliases(e).iter().filter(|w| w.len() <= 3).map(|w| w.name(&names)).collect();
+            if !a.is_empty() {
+                s += &format!("  {} = {}\n", e.name(&names), a.join(" = "));
+            }
+        }
+    } else {
+        s += "resolution: full (no effects aliased)\n";
+    }
+    s += &format!("\n{:>4} {:>6}", "run", "centre");
+    for n in &names {
+        s += &format!(" {:>12}", n);
+    }
+    s += "\n";
+    for r in d.runs() {
+        s += &format!("{:>4} {:>6}", r.run, if r.center { "yes" } else { "" });
+        for (v, x) in d.physical(&r).iter().zip(&r.coded) {
+            s += &format!(" {:>12}", format!("{} ({:+})", sig(*v, 4), *x as i64).replace("(+0)", "(0)"));
+        }
+        s += "\n";
+    }
+    s
 }

@@ -9,6 +9,9 @@ pub mod model;
 pub mod study;
 pub mod targets;
 
+pub use study::Study;
+pub use targets::Targets;
+
 pub use error::ConfigError;
 
 use serde::de::DeserializeOwned;

@@ -396,6 +396,38 @@ mod tests {
         assert_eq!(d.generators[2].1.letters(), "BC");
     }
 
+    proptest::proptest! {
+        /// For random generator sets: every column is balanced, every pair of
+        /// main-effect columns is orthogonal, and every alias the design
+        /// reports has exactly the column of the effect it is listed under.
+        #[test]
+        fn printed_aliases_equal_column_products(base in 2usize..6, words in proptest::collection::vec(3u64..64, 1..4)) {
+            let words: Vec<u64> = words.into_iter().map(|w| w & ((1 << base) - 1)).filter(|w| w.count_ones() >= 2).collect();
+            let mut uniq = words.clone();
+            uniq.sort();
+            uniq.dedup();
+            proptest::prop_assume!(!uniq.is_empty() && uniq.len() == words.len());
+            let k = base + uniq.len();
+            let g: Vec<String> = uniq.iter().enumerate().map(|(j, &w)| format!("{}={}", letter(base + j), Word(w).letters())).collect();
+            let d = Design::new(factors(k), &g, 0).unwrap();
+            let runs = d.runs();
+            let col = |w: Word| runs.iter().map(|r| w.sign(&r.coded)).collect::<Vec<f64>>();
+            for i in 0..k {
+                proptest::prop_assert_eq!(col(Word::factor(i)).iter().sum::<f64>(), 0.0);
+                for j in i + 1..k {
+                    let dot: f64 = col(Word::factor(i)).iter().zip(col(Word::factor(j))).map(|(a, b)| a * b).sum();
+                    // Orthogonal unless the two main effects are aliased (resolution II is refused).
+                    proptest::prop_assert_eq!(dot, 0.0);
+                }
+            }
+            for e in d.low_order_effects() {
+                for a in d.aliases(e) {
+                    proptest::prop_assert_eq!(col(a), col(e));
+                }
+            }
+        }
+    }
+
     #[test]
     fn run_counts_are_checked() {
         let e = Design::with_runs(factors(8), 8, 0).unwrap_err();

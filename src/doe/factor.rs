@@ -36,9 +36,15 @@ impl Factor {
         (physical - self.center()) / self.half_range()
     }
 
-    /// Physical value `v = c + h·x`.
+    /// Physical value `v = c + h·x` (exactly `low`/`high` at x = ∓1).
     pub fn physical(&self, coded: f64) -> f64 {
-        self.center() + self.half_range() * coded
+        if coded == -1.0 {
+            self.low
+        } else if coded == 1.0 {
+            self.high
+        } else {
+            self.center() + self.half_range() * coded
+        }
     }
 }
 

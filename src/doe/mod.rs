@@ -5,11 +5,13 @@
 //! centre point is 0 (spec §2).
 
 pub mod design;
+pub mod design_file;
 pub mod factor;
 pub mod fit;
 pub mod invert;
 pub mod lenth;
 pub mod model;
+pub mod results;
 pub mod standard;
 pub mod word;
 

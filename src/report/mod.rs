@@ -1,1 +1,3 @@
 //! Tables and SVG figures.
+
+pub mod figures;

@@ -1,0 +1,98 @@
+//! The JSON document of a design (`ft4cal design --format json`, and
+//! `design.json` of a sweep directory), spec §9. Keys beyond the spec:
+//! `ranges` (low/high per factor), `word_length_pattern`, `warnings`.
+
+use super::design::Design;
+use super::factor::Factor;
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignDoc {
+    pub factors: Vec<String>,
+    pub generators: Vec<String>,
+    pub defining_relation: Vec<String>,
+    /// Shortest defining word; `null` for a full factorial (nothing aliased).
+    pub resolution: Option<usize>,
+    /// Alias chain of every main effect and two-factor interaction.
+    pub aliases: Map<String, Value>,
+    pub runs: Vec<RunDoc>,
+    /// `name → [low, high]`, physical units.
+    pub ranges: Map<String, Value>,
+    #[serde(default)]
+    pub word_length_pattern: Vec<usize>,
+    #[serde(default)]
+    pub warnings: Vec<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunDoc {
+    pub run: usize,
+    pub center: bool,
+    pub coded: Map<String, Value>,
+    pub physical: Map<String, Value>,
+}
+
+impl DesignDoc {
+    pub fn new(d: &Design) -> DesignDoc {
+        let names = d.names();
+        let aliases = d
+            .low_order_effects()
+            .into_iter()
+            .map(|e| (e.name(&names), Value::from(d.aliases(e).iter().map(|a| a.name(&names)).collect::<Vec<_>>())))
+            .collect();
+        let runs = d
+            .runs()
+            .iter()
+            .map(|r| RunDoc {
+                run: r.run,
+                center: r.center,
+                coded: names.iter().zip(&r.coded).map(|(n, &x)| (n.clone(), Value::from(x as i64))).collect(),
+                physical: names.iter().zip(d.physical(r)).map(|(n, v)| (n.clone(), Value::from(v))).collect(),
+            })
+            .collect();
+        DesignDoc {
+            factors: names.clone(),
+            generators: d.generator_names(),
+            defining_relation: d.defining_relation().iter().map(|w| w.name(&names)).collect(),
+            resolution: d.resolution(),
+            aliases,
+            runs,
+            ranges: d.factors.iter().map(|f| (f.name.clone(), Value::from(vec![f.low, f.high]))).collect(),
+            word_length_pattern: d.word_length_pattern(),
+            warnings: warnings(d),
+        }
+    }
+
+    /// Factors with their ranges, in design order; `Err(name)` for a factor
+    /// without a usable range.
+    pub fn factors(&self) -> Result<Vec<Factor>, String> {
+        self.factors
+            .iter()
+            .map(|n| {
+                let r = self.ranges.get(n).and_then(|v| v.as_array());
+                let lo = r.and_then(|a| a.first()).and_then(Value::as_f64);
+                let hi = r.and_then(|a| a.get(1)).and_then(Value::as_f64);
+                lo.zip(hi).and_then(|(l, h)| Factor::new(n, l, h)).ok_or_else(|| n.clone())
+            })
+            .collect()
+    }
+}
+
+/// Warnings a design deserves (printed on stderr by `design`).
+pub fn warnings(d: &Design) -> Vec<String> {
+    let mut w = Vec::new();
+    if d.main_effects_alias_interactions() {
+        let names = d.names();
+        let hit: Vec<String> = (0..names.len())
+            .filter(|&i| d.aliases(super::Word::factor(i)).iter().any(|a| a.len() == 2))
+            .map(|i| names[i].clone())
+            .collect();
+        w.push(format!(
+            "resolution {} design: main effects are aliased with two-factor interactions ({}); their estimates are confounded — use more runs or other generators",
+            d.resolution().unwrap_or(0),
+            hit.join(", ")
+        ));
+    }
+    w
+}

@@ -1,0 +1,104 @@
+//! SVG figures of fits: main effects and half-normal plots of effects.
+
+use crate::doe::fit::ResponseFit;
+use plotters::prelude::*;
+use statrs::distribution::{ContinuousCDF, Normal};
+use std::path::Path;
+
+/// Why a figure could not be drawn.
+#[derive(Debug, thiserror::Error)]
+#[error("figure {}: {message}", path.display())]
+pub struct FigureError {
+    pub path: std::path::PathBuf,
+    pub message: String,
+}
+
+fn err(path: &Path, e: impl std::fmt::Display) -> FigureError {
+    FigureError { path: path.to_path_buf(), message: e.to_string() }
+}
+
+/// Render into an SVG string, then write it atomically.
+fn write_svg(path: &Path, size: (u32, u32), draw: impl FnOnce(DrawingArea<SVGBackend, plotters::coord::Shift>) -> Result<(), String>) -> Result<(), FigureError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(path, e))?;
+        draw(root.clone()).map_err(|e| err(path, e))?;
+        root.present().map_err(|e| err(path, e))?;
+    }
+    crate::util::write_atomic(path, svg.as_bytes()).map_err(|e| err(path, e))
+}
+
+fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
+    let span = (hi - lo).abs().max(1e-12 * hi.abs().max(1.0));
+    (lo - 0.1 * span)..(hi + 0.1 * span)
+}
+
+/// One panel per factor: mean response at coded −1, 0 (centre runs) and +1,
+/// all panels on a common y axis so effect sizes compare at a glance.
+pub fn main_effects(path: &Path, fit: &ResponseFit, unit: &str) -> Result<(), FigureError> {
+    let n = fit.main_effects.len().max(1);
+    let ys: Vec<f64> = fit.main_effects.iter().flat_map(|m| [Some(m.low), m.center, Some(m.high)]).flatten().collect();
+    let (lo, hi) = ys.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
+    if !lo.is_finite() {
+        return Err(err(path, "no main-effect data"));
+    }
+    let yr = padded(lo, hi);
+    write_svg(path, (220 * n as u32 + 60, 300), |root| {
+        let root = root.titled(&format!("Main effects: {} [{unit}]", fit.name), ("sans-serif", 18)).map_err(|e| e.to_string())?;
+        let panels = root.split_evenly((1, n));
+        for (m, area) in fit.main_effects.iter().zip(panels) {
+            let mut c = ChartBuilder::on(&area)
+                .margin(8)
+                .caption(&m.factor, ("sans-serif", 14))
+                .x_label_area_size(24)
+                .y_label_area_size(48)
+                .build_cartesian_2d(-1.3f64..1.3f64, yr.clone())
+                .map_err(|e| e.to_string())?;
+            c.configure_mesh().x_labels(3).y_labels(5).x_desc("coded").draw().map_err(|e| e.to_string())?;
+            let pts: Vec<(f64, f64)> = [Some((-1.0, m.low)), m.center.map(|c| (0.0, c)), Some((1.0, m.high))].into_iter().flatten().collect();
+            c.draw_series(LineSeries::new(pts.clone(), BLUE.stroke_width(2))).map_err(|e| e.to_string())?;
+            c.draw_series(pts.iter().map(|&p| Circle::new(p, 4, BLUE.filled()))).map_err(|e| e.to_string())?;
+            let grand = fit.intercept;
+            c.draw_series(LineSeries::new(vec![(-1.3, grand), (1.3, grand)], BLACK.mix(0.3))).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    })
+}
+
+/// Half-normal plot: |effect| sorted against half-normal quantiles
+/// Φ⁻¹(0.5 + 0.5·(i − 0.5)/m). Inactive effects fall on a line through the
+/// origin; active ones stand off it. Lenth's margin of error is drawn when known.
+pub fn half_normal(path: &Path, fit: &ResponseFit) -> Result<(), FigureError> {
+    let mut eff: Vec<(String, f64)> = fit.effects.iter().map(|e| (e.term.clone(), e.effect.abs())).collect();
+    if eff.is_empty() {
+        return Err(err(path, "no effects to plot"));
+    }
+    eff.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let m = eff.len() as f64;
+    let normal = Normal::new(0.0, 1.0).map_err(|e| err(path, e))?;
+    let pts: Vec<(f64, f64, String)> = eff.iter().enumerate().map(|(i, (t, e))| (normal.inverse_cdf(0.5 + 0.5 * (i as f64 + 0.5) / m), *e, t.clone())).collect();
+    let ymax = pts.iter().map(|p| p.1).fold(0.0, f64::max).max(fit.lenth.as_ref().map_or(0.0, |l| l.margin_of_error)) * 1.15 + 1e-300;
+    let xmax = pts.last().map_or(1.0, |p| p.0) * 1.1;
+    write_svg(path, (640, 440), |root| {
+        let mut c = ChartBuilder::on(&root)
+            .margin(12)
+            .caption(format!("Half-normal plot of effects: {}", fit.name), ("sans-serif", 18))
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0f64..xmax, 0f64..ymax)
+            .map_err(|e| e.to_string())?;
+        c.configure_mesh().x_desc("half-normal quantile").y_desc("|effect|").draw().map_err(|e| e.to_string())?;
+        c.draw_series(pts.iter().map(|p| Circle::new((p.0, p.1), 4, BLUE.filled()))).map_err(|e| e.to_string())?;
+        let top = pts.len().saturating_sub(5);
+        c.draw_series(pts[top..].iter().map(|p| Text::new(p.2.clone(), (p.0, p.1), ("sans-serif", 12)))).map_err(|e| e.to_string())?;
+        if let Some(l) = &fit.lenth {
+            c.draw_series(LineSeries::new(vec![(0.0, l.margin_of_error), (xmax, l.margin_of_error)], RED.stroke_width(1)))
+                .map_err(|e| e.to_string())?
+                .label(format!("Lenth ME (alpha = {})", l.alpha))
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
+            c.configure_series_labels().background_style(WHITE).border_style(BLACK).draw().map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,211 @@
+//! `design`, `fit` and `invert` through the real binary, on real files.
+
+use crate::helpers::{ft4cal, repo};
+use ft4cal::doe::design_file::DesignDoc;
+use ft4cal::doe::model::Model;
+use ft4cal::doe::{Design, Factor};
+use serde_json::Value;
+use std::path::Path;
+
+fn json_stdout(args: &[&str]) -> Value {
+    let out = ft4cal().args(args).output().unwrap();
+    assert!(out.status.success(), "ft4cal {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+}
+
+#[test]
+fn design_json_has_spec_shape_and_balanced_orthogonal_columns() {
+    let v = json_stdout(&[
+        "design", "--factor", "Young=20e6:30e6", "--factor", "dia=100e-6:300e-6", "--factor", "cohE=5000:10000", "--factor", "e=0.4:0.8",
+        "--factor", "mu=0.1:0.15", "--generator", "mu=Young*dia*cohE*e", "--center", "1", "--format", "json",
+    ]);
+    assert_eq!(v["resolution"], 5);
+    assert_eq!(v["generators"][0], "mu=Young*dia*cohE*e");
+    assert_eq!(v["defining_relation"][0], "Young*dia*cohE*e*mu");
+    assert_eq!(v["aliases"]["Young*dia"][0], "cohE*e*mu");
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 17);
+    assert_eq!(runs[16]["center"], true);
+    assert_eq!(runs[1]["physical"]["Young"], 30e6);
+    let names = ["Young", "dia", "cohE", "e", "mu"];
+    let col = |n: &str| runs[..16].iter().map(|r| r["coded"][n].as_f64().unwrap()).collect::<Vec<_>>();
+    for a in names {
+        assert_eq!(col(a).iter().sum::<f64>(), 0.0, "{a} unbalanced");
+        for b in names {
+            if a < b {
+                let dot: f64 = col(a).iter().zip(col(b)).map(|(x, y)| x * y).sum();
+                assert_eq!(dot, 0.0, "{a} and {b} not orthogonal");
+            }
+        }
+    }
+}
+
+#[test]
+fn letter_generators_and_resolution_three_warning() {
+    let out = ft4cal()
+        .args(["design", "--factor", "A=0:1", "--factor", "B=0:1", "--factor", "C=0:1", "--factor", "D=0:1", "--factor", "E=0:1", "--factor", "F=0:1"])
+        .args(["--generator", "E=ABC", "--generator", "F=BCD", "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["resolution"], 4);
+    assert!(out.stderr.is_empty(), "resolution IV must not warn: {}", String::from_utf8_lossy(&out.stderr));
+    let out = ft4cal().args(["design", "--factor", "A=0:1", "--factor", "B=0:1", "--factor", "C=0:1", "--factor", "D=0:1", "--factor", "E=0:1", "--runs", "8"]).output().unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("main effects are aliased with two-factor interactions"));
+}
+
+#[test]
+fn csv_design_from_a_study_file() {
+    let out = ft4cal().args(["design", "--study", repo("examples/studies/published.toml").to_str().unwrap(), "--format", "csv"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "run,center,young_pa,diameter_m,friction,restitution,young_pa_coded,diameter_m_coded,friction_coded,restitution_coded");
+    assert_eq!(lines.count(), 17);
+}
+
+/// A sweep directory with synthetic responses y = f(coded x), one failed run.
+fn synthetic_sweep(dir: &Path, f: impl Fn(&[f64]) -> f64) {
+    let factors = vec![
+        Factor::new("young_pa", 20e6, 30e6).unwrap(),
+        Factor::new("diameter_m", 100e-6, 300e-6).unwrap(),
+        Factor::new("friction", 0.1, 0.15).unwrap(),
+        Factor::new("restitution", 0.4, 0.8).unwrap(),
+    ];
+    let d = Design::new(factors, &[], 1).unwrap();
+    std::fs::write(dir.join("design.json"), serde_json::to_string(&DesignDoc::new(&d)).unwrap()).unwrap();
+    let mut csv = String::from("run,young_pa,diameter_m,friction,restitution,pre_shear_stress,compressibility,status\n");
+    for r in d.runs() {
+        let p = d.physical(&r);
+        let status = if r.run == 6 { "failed" } else { "ok" };
+        let y = if status == "ok" { format!("{}", f(&r.coded)) } else { String::new() };
+        let c = if r.run == 3 { String::new() } else { format!("{}", 3.0 + r.coded[0]) };
+        csv += &format!("{},{},{},{},{},{y},{c},{status}\n", r.run, p[0], p[1], p[2], p[3]);
+    }
+    std::fs::write(dir.join("results.csv"), csv).unwrap();
+}
+
+#[test]
+fn fit_recovers_coefficients_excludes_failed_runs_and_draws_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    synthetic_sweep(dir.path(), |x| 1.61 + 0.007 * x[0] + 0.219 * x[2] + 0.004 * x[0] * x[2] - 0.006 * x[0] * x[3]);
+    let model_path = dir.path().join("model.json");
+    let out = ft4cal().args(["fit", "--results", dir.path().to_str().unwrap(), "--out", model_path.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("excluded run 6: status `failed`"));
+    let m = Model::load(&model_path).unwrap();
+    let e = m.equation("pre_shear_stress").unwrap();
+    let coef = |name: &str| {
+        let w = ft4cal::doe::model::parse_term(name, &m.names()).unwrap();
+        e.terms.iter().find(|(t, _)| *t == w).map_or(0.0, |(_, c)| *c)
+    };
+    assert!((e.intercept - 1.61).abs() < 1e-9);
+    assert!((coef("friction") - 0.219).abs() < 1e-9);
+    assert!((coef("young_pa*restitution") + 0.006).abs() < 1e-9);
+    assert!(coef("diameter_m").abs() < 1e-9);
+    let raw: Value = serde_json::from_str(&std::fs::read_to_string(&model_path).unwrap()).unwrap();
+    let resp = &raw["responses"].as_array().unwrap().iter().find(|r| r["name"] == "pre_shear_stress").unwrap().clone();
+    assert!(!resp["fit"]["runs_used"].as_array().unwrap().contains(&Value::from(6)));
+    let comp = raw["responses"].as_array().unwrap().iter().find(|r| r["name"] == "compressibility").unwrap();
+    assert_eq!(comp["fit"]["runs_without_this_response"], serde_json::json!([3]));
+    for kind in ["main-effects", "half-normal"] {
+        let svg = std::fs::read_to_string(dir.path().join(format!("model.pre_shear_stress.{kind}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("pre_shear_stress"), "{kind} figure");
+    }
+}
+
+#[test]
+fn fit_with_fixed_terms() {
+    let dir = tempfile::tempdir().unwrap();
+    synthetic_sweep(dir.path(), |x| 2.0 + 0.5 * x[1]);
+    let model_path = dir.path().join("m.json");
+    let out = ft4cal().args(["fit", "--results", dir.path().to_str().unwrap(), "--terms", "diameter_m,friction*young_pa", "--out", model_path.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let raw: Value = serde_json::from_str(&std::fs::read_to_string(&model_path).unwrap()).unwrap();
+    let terms = raw["responses"][0]["terms"].as_object().unwrap();
+    assert_eq!(terms.keys().collect::<Vec<_>>(), vec!["1", "diameter_m", "young_pa*friction"]);
+}
+
+#[test]
+fn invert_published_model_is_no_worse_than_a_dense_grid() {
+    let model = repo("examples/data/published-model.json");
+    let targets = repo("examples/data/lactohale.toml");
+    for material in ["Lactohale 100", "Lactohale 200", "Lactohale 220"] {
+        let v = json_stdout(&["invert", "--model", model.to_str().unwrap(), "--targets", targets.to_str().unwrap(), "--material", material, "--format", "json"]);
+        for key in ["material", "coded", "physical", "predicted", "target", "relative_deviation", "objective", "outside_fitted_range", "reachable"] {
+            assert!(v.get(key).is_some(), "missing `{key}`");
+        }
+        let best = v["objective"].as_f64().unwrap();
+        // Dense grid, 41 points per factor (step 0.05 coded), same objective.
+        let m = Model::load(&model).unwrap();
+        let t = ft4cal::config::Targets::load(&targets).unwrap();
+        let mat = t.material(&targets, material).unwrap();
+        let pairs: Vec<(&ft4cal::doe::model::Equation, f64)> =
+            mat.values.iter().filter_map(|(k, &tv)| m.equation(k.as_str()).map(|e| (e, tv))).collect();
+        let mut grid_best = f64::INFINITY;
+        let n = 41;
+        let mut x = [0.0; 4];
+        for i in 0..n * n * n * n {
+            let mut r = i;
+            for xi in x.iter_mut() {
+                *xi = -1.0 + 2.0 * (r % n) as f64 / (n - 1) as f64;
+                r /= n;
+            }
+            let f: f64 = pairs.iter().map(|(e, tv)| ((e.eval(&x) - tv) / tv).powi(2)).sum();
+            grid_best = grid_best.min(f);
+        }
+        assert!(best <= grid_best + 1e-12, "{material}: invert {best} vs grid {grid_best}");
+    }
+}
+
+#[test]
+fn invert_reports_unknown_material_with_the_available_names() {
+    let out = ft4cal()
+        .args(["invert", "--model", repo("examples/data/published-model.json").to_str().unwrap()])
+        .args(["--targets", repo("examples/data/lactohale.toml").to_str().unwrap(), "--material", "Lactose X"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("no material named \"Lactose X\"") && err.contains("\"Lactohale 100\""), "{err}");
+}
+
+/// Every file under tests/data/bad/ is refused with the message in its
+/// `.expected` sidecar. Studies go through `design --study`, targets through
+/// `invert --targets`, models through `invert --model`.
+#[test]
+fn bad_input_files_are_refused_with_their_messages() {
+    let dir = repo("tests/data/bad");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        if name.ends_with(".expected") {
+            continue;
+        }
+        let expected = std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap_or_else(|_| panic!("{name} has no .expected sidecar"));
+        let p = path.to_str().unwrap();
+        let model = repo("examples/data/published-model.json");
+        let targets = repo("examples/data/lactohale.toml");
+        let args: Vec<&str> = if name.starts_with("study") {
+            vec!["design", "--study", p]
+        } else if name.starts_with("targets") {
+            vec!["invert", "--model", model.to_str().unwrap(), "--targets", p, "--material", "Lactohale 100"]
+        } else if name.starts_with("model") {
+            vec!["invert", "--model", p, "--targets", targets.to_str().unwrap(), "--material", "Lactohale 100"]
+        } else {
+            continue;
+        };
+        let out = ft4cal().args(&args).output().unwrap();
+        assert!(!out.status.success(), "{name} was accepted");
+        let err = String::from_utf8_lossy(&out.stderr);
+        for line in expected.lines().filter(|l| !l.trim().is_empty()) {
+            assert!(err.contains(line.trim()), "{name}: expected `{}` in:\n{err}", line.trim());
+        }
+        assert!(!err.contains("panicked"), "{name} panicked");
+        checked += 1;
+    }
+    assert!(checked >= 8, "only {checked} bad files checked");
+}
