@@ -1,1 +1,69 @@
-//! (placeholder: filled in by its issue)
+//! Engines: run the stages of a scene and hand back responses.
+//!
+//! [`liggghts::run_scene`] renders the decks of a scene ([`crate::deck`]),
+//! runs every stage in its own working directory, parses the stage outputs
+//! ([`crate::parse`]) and extracts the responses ([`crate::responses`]). The
+//! result is a [`RunOutput`], the serde type of `responses.json` (spec §9).
+//!
+//! Failure semantics: a stage that fails (LIGGGHTS `ERROR` line, lost atoms,
+//! NaN, time-out, missing output) is recorded in [`RunOutput::failures`]
+//! with the LIGGGHTS message and the deck line; the responses that depend on
+//! it are absent, never filled in. [`RunOutput::status`] is then
+//! [`RunStatus::Failed`]. `run_scene` returns `Err` only when nothing could
+//! be run (bad scene for decks, missing executable, I/O).
+
+pub mod liggghts;
+pub mod output;
+pub mod process;
+
+pub use output::{Failure, Provenance, RunOutput, RunStatus, StageReport};
+
+use std::path::PathBuf;
+
+/// Options of one run that are not part of the scene.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Tests to run; `None` = the scene's `tests`.
+    pub tests: Option<Vec<crate::config::scene::TestKind>>,
+    /// MPI ranks per stage; `None` = the scene's `numerics.ranks`.
+    pub ranks: Option<usize>,
+    /// CPU cores for stages run side by side (each stage uses `ranks`).
+    /// Default: 1 (stages run one after the other).
+    pub jobs: usize,
+    /// Wall-clock limit per stage [s]; `None` = the scene's `numerics.stage_timeout_s`.
+    pub stage_timeout_s: Option<f64>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions { tests: None, ranks: None, jobs: 1, stage_timeout_s: None }
+    }
+}
+
+/// Why a run could not be carried out at all.
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    /// Deck generation refused the scene (e.g. time step too large).
+    #[error(transparent)]
+    Deck(#[from] crate::deck::DeckError),
+    /// An executable is missing.
+    #[error("{what} not found: {path} ({hint})")]
+    MissingProgram { what: String, path: PathBuf, hint: String },
+    /// Reading or writing a file failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The runner was asked for something it cannot do.
+    #[error("{0}")]
+    Unsupported(String),
+}
+
+impl EngineError {
+    #[allow(dead_code)]
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> EngineError {
+        EngineError::Io { path: path.into(), source }
+    }
+}

@@ -1,0 +1,1 @@
+//! Spawning LIGGGHTS: unbuffered output, time-out, captured logs.
