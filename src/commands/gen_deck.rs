@@ -1,7 +1,25 @@
 //! `ft4cal gen-deck`.
 
 use crate::cli::GenDeckArgs;
+use anyhow::Context;
+use ft4cal::config::scene::Scene;
 
-pub fn run(_args: &GenDeckArgs) -> anyhow::Result<()> {
-    anyhow::bail!("`gen-deck` is not implemented yet")
+pub fn run(args: &GenDeckArgs) -> anyhow::Result<()> {
+    let scene = Scene::load(&args.scene)?;
+    let manifest = ft4cal::deck::generate(&scene, None, scene.numerics.ranks, &args.out)
+        .with_context(|| format!("generating decks for {}", args.scene.display()))?;
+    let g = &manifest.geometry;
+    eprintln!(
+        "{} stage(s), {} mesh(es) in {}; scale s = {:.4}, vessel {:.3} × {:.3} mm, dt = {:.3e} s = {:.2} t_R",
+        manifest.stages.len(),
+        manifest.meshes.len(),
+        args.out.display(),
+        g.scale,
+        2e3 * g.vessel_radius_m,
+        1e3 * g.vessel_height_m,
+        manifest.timestep.dt_s,
+        manifest.timestep.fraction
+    );
+    println!("{}", args.out.join("manifest.json").display());
+    Ok(())
 }

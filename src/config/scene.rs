@@ -394,6 +394,14 @@ pub struct Numerics {
     /// Largest number of windows in any one loop of a stage (cap; a capped
     /// loop is reported as a warning).
     pub max_windows: usize,
+    /// Largest number of windows of the fill's settling loop.
+    pub max_settle_windows: usize,
+    /// Terminal velocity of the settling drag F = -m (g/v_t) v [m/s] (spec §5: 0.1).
+    pub terminal_velocity_m_s: f64,
+    /// Normal-stress controller gain: tool speed per unit relative stress error [m/s].
+    pub controller_gain_m_s: f64,
+    /// Largest tool speed (approach and control) [m/s].
+    pub approach_speed_m_s: f64,
     /// Wall-clock limit of one LIGGGHTS stage [s].
     pub stage_timeout_s: f64,
     /// MPI ranks per stage (the command line may override).
@@ -409,14 +417,18 @@ impl Default for Numerics {
             particles: None,
             dt_fraction: 0.2,
             max_dt_fraction: 0.35,
-            overfill: 1.25,
-            packing_fraction: 0.58,
+            overfill: 1.2,
+            packing_fraction: 0.5,
             skin_fraction: 0.5,
             settle_ke_fraction: 1e-4,
             window_steps: 2000,
             steady_tolerance: 0.03,
             setpoint_tolerance: 0.02,
             max_windows: 30,
+            max_settle_windows: 80,
+            terminal_velocity_m_s: 0.1,
+            controller_gain_m_s: 0.1,
+            approach_speed_m_s: 0.05,
             stage_timeout_s: 1800.0,
             ranks: 1,
             dumps: false,
@@ -500,11 +512,17 @@ impl Default for ShearTest {
 pub struct CompressTest {
     /// Normal stress steps [Pa], increasing; the response is the last one.
     pub steps_pa: Vec<f64>,
+    /// A step is held until the piston moves less than this fraction of the
+    /// bed height per window (and the stress is within tolerance).
+    pub creep_tolerance: f64,
 }
 
 impl Default for CompressTest {
     fn default() -> Self {
-        CompressTest { steps_pa: vec![500.0, 1000.0, 2000.0, 4000.0, 6000.0, 8000.0, 10000.0, 12000.0, 15000.0] }
+        CompressTest {
+            steps_pa: vec![500.0, 1000.0, 2000.0, 4000.0, 6000.0, 8000.0, 10000.0, 12000.0, 15000.0],
+            creep_tolerance: 1e-3,
+        }
     }
 }
 
@@ -766,6 +784,10 @@ impl Scene {
             ("wallfric.consolidation_pa", self.wallfric.consolidation_pa),
             ("wallfric.tip_speed_m_s", self.wallfric.tip_speed_m_s),
             ("wall.young_pa", self.wall_young_pa()),
+            ("numerics.terminal_velocity_m_s", self.numerics.terminal_velocity_m_s),
+            ("numerics.controller_gain_m_s", self.numerics.controller_gain_m_s),
+            ("numerics.approach_speed_m_s", self.numerics.approach_speed_m_s),
+            ("compress.creep_tolerance", self.compress.creep_tolerance),
         ];
         for (k, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -837,8 +859,11 @@ impl Scene {
         if !(n.packing_fraction > 0.3 && n.packing_fraction < 0.74) {
             return bad("numerics.packing_fraction", format!("{} must be in (0.3, 0.74)", n.packing_fraction));
         }
-        if n.window_steps < 100 || n.max_windows < 2 {
-            return bad("numerics.window_steps", "window_steps ≥ 100 and max_windows ≥ 2".into());
+        if n.window_steps < 200 || n.window_steps % 200 != 0 {
+            return bad("numerics.window_steps", format!("{} must be a multiple of 200 (≥ 200)", n.window_steps));
+        }
+        if n.max_windows < 3 || n.max_settle_windows < 1 {
+            return bad("numerics.max_windows", "max_windows ≥ 3 and max_settle_windows ≥ 1".into());
         }
         if n.ranks == 0 {
             return bad("numerics.ranks", "at least 1".into());

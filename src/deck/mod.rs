@@ -1,5 +1,33 @@
 //! Decks: LIGGGHTS input files rendered from `templates/` (tera), STL meshes
 //! generated here, and the geometry scaled to the requested particle count.
+//!
+//! [`generate`] writes, under an output directory:
+//! `manifest.json`, `meshes/*.stl` and one folder per stage with its
+//! `in.deck`. Stages (spec §5) and what they read:
+//!
+//! | stage | reads | writes |
+//! |---|---|---|
+//! | `fill` | — | `fill.restart`, `series.txt` (atoms, ke, ztop) |
+//! | `shear_pre` | `../fill/fill.restart` | `preshear.restart`, `series.txt` |
+//! | `shear_yield_<k>` | `../shear_pre/preshear.restart` | `series.txt` |
+//! | `compress` | `../fill/fill.restart` | `series.txt` (with piston z) |
+//! | `wallfric` | `../fill/fill.restart` | `series.txt` |
+//!
+//! Every `series.txt` is a `fix print` file titled
+//! `# step time target_pa fz tz [z] phase`: set point [Pa], tool force F_z
+//! [N] and torque T_z [N·m], piston height [m] (compress only), and the phase
+//! flag (0 transient, 1 measurement window, 2 relaxation). Log lines
+//! `FT4CAL capped <loop>` mark loops that hit their window cap.
+
+pub mod contact;
+pub mod geometry;
+pub mod mesh;
+pub mod render;
+pub mod timestep;
+
+pub use geometry::ScaledGeometry;
+pub use render::{Manifest, Stage, StageKind, generate, plan};
+pub use timestep::TimeStep;
 
 /// Why decks could not be generated for a scene.
 #[derive(Debug, thiserror::Error)]
@@ -7,6 +35,9 @@ pub enum DeckError {
     /// The time step would exceed the allowed fraction of the Rayleigh time.
     #[error("time step {dt_s:.3e} s is {fraction:.3} of the Rayleigh time {rayleigh_s:.3e} s, above numerics.max_dt_fraction = {max_fraction}; lower numerics.dt_fraction")]
     TimeStepTooLarge { dt_s: f64, rayleigh_s: f64, fraction: f64, max_fraction: f64 },
+    /// The scene cannot be turned into decks.
+    #[error("scene: {0}")]
+    Scene(String),
     /// A template failed to render (a bug in a template or its context).
     #[error("template `{template}`: {message}")]
     Template { template: String, message: String },
