@@ -120,6 +120,12 @@ pub struct SweepArgs {
     /// MPI ranks per LIGGGHTS stage.
     #[arg(long, default_value_t = 1)]
     pub ranks: usize,
+    /// Run again the points whose previous attempt failed.
+    #[arg(long)]
+    pub retry_failed: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]

@@ -10,10 +10,9 @@ use ft4cal::util::{sig, write_atomic};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 
-/// Unit of a factor from its name's suffix (`young_pa` → Pa), if any.
+/// Unit of a factor that is a scene parameter (`young_pa` → Pa), if known.
 pub fn unit_from_name(name: &str) -> Option<String> {
-    let suffixes = [("_pa", "Pa"), ("_m", "m"), ("_j_m3", "J/m3"), ("_per_n", "1/N"), ("_kg_m3", "kg/m3"), ("_s", "s"), ("_deg", "deg")];
-    suffixes.iter().find(|(s, _)| name.ends_with(s)).map(|(_, u)| u.to_string())
+    ft4cal::config::scene::PARAMETERS.iter().find(|p| p.0 == name).map(|p| p.1.to_string())
 }
 
 pub fn run(a: &FitArgs) -> anyhow::Result<()> {

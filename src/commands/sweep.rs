@@ -1,7 +1,26 @@
-//! `ft4cal sweep`.
+//! `ft4cal sweep`: run every design point of a study (resumable).
 
-use crate::cli::SweepArgs;
+use crate::cli::{Runner, SweepArgs};
+use ft4cal::config::Study;
+use ft4cal::engine::RunOptions;
+use ft4cal::sweep::{run_sweep, LiggghtsRunner, SweepOptions};
 
-pub fn run(_args: &SweepArgs) -> anyhow::Result<()> {
-    anyhow::bail!("`sweep` is not implemented yet")
+pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
+    let study = Study::load(&a.study)?;
+    let runner = match a.runner {
+        Runner::Liggghts => LiggghtsRunner { options: RunOptions { ranks: Some(a.ranks.max(1)), jobs: 1, ..Default::default() } },
+        Runner::Native => anyhow::bail!("--runner native: the native engine cannot run whole FT4 scenes yet (it mirrors contact laws only; see `ft4cal crosscheck`); use --runner liggghts"),
+    };
+    let opts = SweepOptions { jobs: a.jobs.max(1), retry_failed: a.retry_failed, progress: !a.quiet };
+    let s = run_sweep(&study, &runner, &a.out, &opts)?;
+    eprintln!(
+        "sweep: {} points, {} already finished, {} run now, {} failed{}",
+        s.total,
+        s.already_done,
+        s.ran,
+        s.failed.len(),
+        if s.failed.is_empty() { String::new() } else { format!(" (runs {:?}; see DIR/results.csv `message`)", s.failed) }
+    );
+    eprintln!("results: {}", a.out.join("results.csv").display());
+    Ok(())
 }

@@ -3,6 +3,9 @@
 //!
 //! ```toml
 //! scene = "../scenes/smoke.toml"   # everything not varied comes from here
+//! tests = ["shear", "compress"]    # optional; default: the scene's tests
+//! [fixed]                          # optional: scene parameters set for every point
+//! particles = 3000
 //! [design]
 //! runs = 16                        # factorial runs; omit for the full factorial
 //! center = 1                       # centre points
@@ -21,6 +24,11 @@ use std::path::{Path, PathBuf};
 #[serde(deny_unknown_fields)]
 struct StudyFile {
     scene: PathBuf,
+    /// Tests to run at every point (default: the scene's).
+    tests: Option<Vec<String>>,
+    /// Scene parameters fixed for the whole study: name = value.
+    #[serde(default)]
+    fixed: OrderedValues,
     #[serde(default)]
     design: DesignSection,
     factors: OrderedFactors,
@@ -60,12 +68,40 @@ impl<'de> Deserialize<'de> for OrderedFactors {
     }
 }
 
+/// `[fixed]` in file order.
+#[derive(Debug, Default)]
+struct OrderedValues(Vec<(String, f64)>);
+
+impl<'de> Deserialize<'de> for OrderedValues {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = OrderedValues;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a table of parameter = number")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<OrderedValues, A::Error> {
+                let mut v = Vec::new();
+                while let Some((k, x)) = m.next_entry::<String, f64>()? {
+                    v.push((k, x));
+                }
+                Ok(OrderedValues(v))
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
 /// A validated study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Study {
     pub path: PathBuf,
     /// The base scene, resolved relative to the study file.
     pub scene: PathBuf,
+    /// Tests run at every point; `None` = the scene's.
+    pub tests: Option<Vec<String>>,
+    /// Scene parameters fixed for the whole study, applied before the factors.
+    pub fixed: Vec<(String, f64)>,
     pub design: Design,
 }
 
@@ -95,6 +131,6 @@ impl Study {
         }
         .map_err(|e| ConfigError::invalid(path, "design", e.to_string()))?;
         let base = path.parent().unwrap_or(Path::new("."));
-        Ok(Study { path: path.to_path_buf(), scene: base.join(&raw.scene), design })
+        Ok(Study { path: path.to_path_buf(), scene: base.join(&raw.scene), tests: raw.tests, fixed: raw.fixed.0, design })
     }
 }

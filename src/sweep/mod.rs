@@ -1,1 +1,178 @@
-//! (placeholder: filled in by its issue)
+//! Sweeps: every design point of a study, run by an engine, collected into
+//! `results.csv` (spec §9). Resumable and safe to interrupt.
+//!
+//! Layout of a sweep directory:
+//! ```text
+//! DIR/design.json          the design (as `ft4cal design --format json`)
+//! DIR/results.csv          run, factors (physical), responses, status, …
+//! DIR/runs/run-001/        one engine output directory per point;
+//!     responses.json       written atomically last: its presence = finished
+//! ```
+//! A point is finished when its `responses.json` exists and parses. On a
+//! rerun, finished points are kept as they are; an unfinished point's
+//! directory (an interrupted run) is cleared and run again. `results.csv` is
+//! rebuilt atomically from the finished points after each one completes, so
+//! it is never half-written and always says which runs are still pending.
+
+pub mod runner;
+pub mod store;
+
+use crate::config::scene::Scene;
+use crate::config::{ConfigError, Study};
+use crate::doe::design_file::DesignDoc;
+use crate::engine::RunOutput;
+pub use runner::{LiggghtsRunner, PointRunner};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+pub use store::{PointState, Store};
+
+/// Why a sweep cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{}: {message}", path.display())]
+    Store { path: PathBuf, message: String },
+    #[error("design point {run}: {message}")]
+    Point { run: usize, message: String },
+}
+
+/// Options of a sweep beyond the study.
+#[derive(Debug, Clone)]
+pub struct SweepOptions {
+    /// Design points run at once.
+    pub jobs: usize,
+    /// Run points whose previous attempt failed again (default: keep them).
+    pub retry_failed: bool,
+    /// Show a progress bar on stderr.
+    pub progress: bool,
+}
+
+/// What a sweep did.
+#[derive(Debug, Clone, Default)]
+pub struct SweepSummary {
+    pub total: usize,
+    pub already_done: usize,
+    pub ran: usize,
+    pub failed: Vec<usize>,
+}
+
+/// The scene of every design point: the base scene with the factors set.
+pub fn point_scenes(study: &Study, base: &Scene) -> Result<Vec<(usize, Scene)>, SweepError> {
+    let d = &study.design;
+    let mut base = base.clone();
+    for (name, v) in &study.fixed {
+        base.set_parameter(name, *v).map_err(|e| match e {
+            ConfigError::Invalid { message, .. } => ConfigError::invalid(&study.path, format!("fixed.{name}"), message),
+            other => other,
+        })?;
+    }
+    if let Some(tests) = &study.tests {
+        let mut kinds = Vec::new();
+        for t in tests {
+            let k = crate::config::scene::TestKind::parse(t).ok_or_else(|| ConfigError::invalid(&study.path, "tests", format!("unknown test `{t}`; accepted: shear, compress, wallfric")))?;
+            kinds.push(k);
+        }
+        base.tests = kinds;
+    }
+    d.runs()
+        .iter()
+        .map(|r| {
+            let mut s = base.clone();
+            for (f, v) in d.factors.iter().zip(d.physical(r)) {
+                s.set_parameter(&f.name, v).map_err(|e| match e {
+                    ConfigError::Invalid { message, .. } => ConfigError::invalid(&study.path, format!("factors.{}", f.name), format!("{message} (at design point {}, value {v})", r.run)),
+                    other => other,
+                })?;
+            }
+            Ok((r.run, s))
+        })
+        .collect()
+}
+
+/// Run (or resume) the sweep of `study` into `out`.
+pub fn run_sweep(study: &Study, runner: &dyn PointRunner, out: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
+    let base = Scene::load(&study.scene)?;
+    let points = point_scenes(study, &base)?;
+    let store = Store::open(out, DesignDoc::new(&study.design))?;
+    let mut summary = SweepSummary { total: points.len(), ..Default::default() };
+    let mut todo = Vec::new();
+    for (run, scene) in points {
+        match store.state(run) {
+            PointState::Finished(o) if o.is_complete() || !opts.retry_failed => summary.already_done += 1,
+            _ => todo.push((run, scene)),
+        }
+    }
+    store.write_results()?;
+    if todo.is_empty() {
+        return Ok(summary);
+    }
+    let bar = opts.progress.then(|| {
+        let b = indicatif::ProgressBar::new(summary.total as u64);
+        b.set_style(indicatif::ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} points, {elapsed} elapsed, ~{eta} left  {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()).progress_chars("=> "));
+        b.set_prefix(format!("sweep ({})", runner.name()));
+        b.set_position(summary.already_done as u64);
+        b
+    });
+    let next = AtomicUsize::new(0);
+    let outcome: Mutex<(Vec<usize>, Option<SweepError>, usize)> = Mutex::new((Vec::new(), None, 0));
+    let jobs = opts.jobs.max(1).min(todo.len());
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some((run, scene)) = todo.get(i) else { break };
+                if let Some(b) = &bar {
+                    b.set_message(format!("running point {run}"));
+                }
+                let result = store.prepare(*run).and_then(|dir| {
+                    runner.run_point(scene, &dir).map_err(|e| SweepError::Point { run: *run, message: e.to_string() })
+                });
+                let mut o = outcome.lock().unwrap_or_else(|p| p.into_inner());
+                match result {
+                    Ok(r) => {
+                        o.2 += 1;
+                        if !r.is_complete() {
+                            o.0.push(*run);
+                        }
+                        if let Err(e) = store.write_results() {
+                            o.1.get_or_insert(e);
+                        }
+                    }
+                    Err(e) => {
+                        // Nothing could run (missing program, bad deck): stop
+                        // handing out points, keep what finished.
+                        next.store(usize::MAX / 2, Ordering::SeqCst);
+                        o.1.get_or_insert(e);
+                    }
+                }
+                if let Some(b) = &bar {
+                    b.inc(1);
+                }
+            });
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let (failed, err, ran) = outcome.into_inner().unwrap_or_else(|p| p.into_inner());
+    store.write_results()?;
+    if let Some(e) = err {
+        return Err(e);
+    }
+    summary.ran = ran;
+    summary.failed = failed;
+    summary.failed.sort();
+    Ok(summary)
+}
+
+/// Read a finished point's output (for reports and tests).
+pub fn read_point(out: &Path, run: usize) -> Option<RunOutput> {
+    match Store::peek(out, run) {
+        PointState::Finished(o) => Some(*o),
+        _ => None,
+    }
+}

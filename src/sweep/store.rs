@@ -1,0 +1,113 @@
+//! The on-disk run store of a sweep directory.
+
+use super::SweepError;
+use crate::doe::design_file::DesignDoc;
+use crate::engine::RunOutput;
+use crate::responses::ResponseKey;
+use crate::util::write_atomic;
+use std::path::{Path, PathBuf};
+
+/// State of one design point on disk.
+#[derive(Debug)]
+pub enum PointState {
+    /// No directory yet.
+    New,
+    /// A directory without a readable `responses.json`: an interrupted run.
+    Interrupted,
+    /// `responses.json` is present and parses.
+    Finished(Box<RunOutput>),
+}
+
+/// A sweep directory bound to one design.
+pub struct Store {
+    pub dir: PathBuf,
+    pub design: DesignDoc,
+}
+
+impl Store {
+    /// Open (or create) the store. An existing `design.json` must describe
+    /// the same design, else the study changed and mixing results would be
+    /// wrong.
+    pub fn open(dir: &Path, design: DesignDoc) -> Result<Store, SweepError> {
+        let path = dir.join("design.json");
+        if path.exists() {
+            let text = std::fs::read_to_string(&path).map_err(|e| SweepError::Io { path: path.clone(), source: e })?;
+            let old: DesignDoc = serde_json::from_str(&text).map_err(|e| SweepError::Store { path: path.clone(), message: format!("not a design document ({e})") })?;
+            if old.factors != design.factors || old.ranges != design.ranges || old.runs != design.runs {
+                return Err(SweepError::Store {
+                    path,
+                    message: "this directory holds a sweep of a different design (factors, ranges or runs changed); use a new --out directory or remove this one".into(),
+                });
+            }
+        } else {
+            let json = serde_json::to_string_pretty(&design).map_err(|e| SweepError::Store { path: path.clone(), message: e.to_string() })?;
+            write_atomic(&path, json.as_bytes()).map_err(|e| SweepError::Io { path: path.clone(), source: e })?;
+        }
+        Ok(Store { dir: dir.to_path_buf(), design })
+    }
+
+    pub fn run_dir(dir: &Path, run: usize) -> PathBuf {
+        dir.join("runs").join(format!("run-{run:03}"))
+    }
+
+    /// State of point `run` in the store at `dir`.
+    pub fn peek(dir: &Path, run: usize) -> PointState {
+        let d = Store::run_dir(dir, run);
+        if !d.exists() {
+            return PointState::New;
+        }
+        match std::fs::read_to_string(d.join("responses.json")).ok().and_then(|t| serde_json::from_str::<RunOutput>(&t).ok()) {
+            Some(o) => PointState::Finished(Box::new(o)),
+            None => PointState::Interrupted,
+        }
+    }
+
+    pub fn state(&self, run: usize) -> PointState {
+        Store::peek(&self.dir, run)
+    }
+
+    /// An empty working directory for point `run` (an interrupted attempt's
+    /// scratch files are removed: they are not results).
+    pub fn prepare(&self, run: usize) -> Result<PathBuf, SweepError> {
+        let d = Store::run_dir(&self.dir, run);
+        if d.exists() {
+            std::fs::remove_dir_all(&d).map_err(|e| SweepError::Io { path: d.clone(), source: e })?;
+        }
+        std::fs::create_dir_all(&d).map_err(|e| SweepError::Io { path: d.clone(), source: e })?;
+        Ok(d)
+    }
+
+    /// Rebuild `results.csv` from the finished points, atomically.
+    /// Columns: `run`, factors (physical), every response key, `status`
+    /// (`ok`, `failed`, `pending`), then `wall_time_s`, `particles`, `message`.
+    pub fn write_results(&self) -> Result<(), SweepError> {
+        let path = self.dir.join("results.csv");
+        let err = |m: String| SweepError::Store { path: path.clone(), message: m };
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let mut header: Vec<String> = vec!["run".into()];
+        header.extend(self.design.factors.iter().cloned());
+        header.extend(ResponseKey::ALL.iter().map(|k| k.as_str().to_string()));
+        header.extend(["status", "wall_time_s", "particles", "message"].map(String::from));
+        w.write_record(&header).map_err(|e| err(e.to_string()))?;
+        for r in &self.design.runs {
+            let mut row = vec![r.run.to_string()];
+            row.extend(self.design.factors.iter().map(|f| r.physical.get(f).map_or(String::new(), |v| v.to_string())));
+            match self.state(r.run) {
+                PointState::Finished(o) => {
+                    row.extend(ResponseKey::ALL.iter().map(|k| o.responses.get(k).map_or(String::new(), |v| v.to_string())));
+                    row.push(if o.is_complete() { "ok".into() } else { "failed".into() });
+                    row.push(format!("{:.1}", o.provenance.wall_time_s));
+                    row.push(o.provenance.particle_count.to_string());
+                    row.push(o.failures.iter().map(|f| format!("{}: {} {}", f.stage, f.kind, f.message)).collect::<Vec<_>>().join("; "));
+                }
+                _ => {
+                    row.extend(ResponseKey::ALL.iter().map(|_| String::new()));
+                    row.extend(["pending".to_string(), String::new(), String::new(), String::new()]);
+                }
+            }
+            w.write_record(&row).map_err(|e| err(e.to_string()))?;
+        }
+        let bytes = w.into_inner().map_err(|e| err(e.to_string()))?;
+        write_atomic(&path, &bytes).map_err(|e| SweepError::Io { path: path.clone(), source: e })
+    }
+}
