@@ -10,6 +10,22 @@ use ft4cal::util::sig;
 use serde_json::{json, Map, Value};
 
 pub fn run(a: &InvertArgs) -> anyhow::Result<()> {
+    let (doc, text) = compute(a)?;
+    match a.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&doc)?),
+        _ => print!("{text}"),
+    }
+    for f in doc["outside_fitted_range"].as_array().into_iter().flatten() {
+        eprintln!("warning: `{}` lies outside the fitted range: the prediction is an extrapolation", f.as_str().unwrap_or(""));
+    }
+    for r in doc["out_of_reach"].as_array().into_iter().flatten() {
+        eprintln!("warning: target `{}` is out of the model's reach within the bounds", r.as_str().unwrap_or(""));
+    }
+    Ok(())
+}
+
+/// The inversion's JSON document and its text rendering.
+pub fn compute(a: &InvertArgs) -> anyhow::Result<(Value, String)> {
     let model = Model::load(&a.model)?;
     let targets = Targets::load(&a.targets)?;
     let material = targets.material(&a.targets, &a.material)?;
@@ -19,17 +35,7 @@ pub fn run(a: &InvertArgs) -> anyhow::Result<()> {
     let inv = invert(&model, &chosen, &bounds, &InvertOptions { seed: a.seed, ..Default::default() })?;
     let seconds = t0.elapsed().as_secs_f64();
     let doc = document(&a.material, &model, &chosen, &bounds, &inv, seconds);
-    match a.format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&doc)?),
-        _ => print!("{}", text(&a.material, &model, &chosen, &inv)),
-    }
-    for f in &inv.outside_fitted_range {
-        eprintln!("warning: `{f}` lies outside the fitted range: the prediction is an extrapolation");
-    }
-    for r in &inv.out_of_reach {
-        eprintln!("warning: target `{r}` is out of the model's reach within the bounds");
-    }
-    Ok(())
+    Ok((doc, text(&a.material, &model, &chosen, &inv)))
 }
 
 fn choose_targets(a: &InvertArgs, model: &Model, material: &ft4cal::config::targets::Material) -> anyhow::Result<Vec<Target>> {

@@ -60,9 +60,9 @@ pub struct SweepSummary {
     pub failed: Vec<usize>,
 }
 
-/// The scene of every design point: the base scene with the factors set.
-pub fn point_scenes(study: &Study, base: &Scene) -> Result<Vec<(usize, Scene)>, SweepError> {
-    let d = &study.design;
+/// The study's scene before any factor is set: the base scene with the
+/// study's `[fixed]` parameters and `tests` applied.
+pub fn study_scene(study: &Study, base: &Scene) -> Result<Scene, SweepError> {
     let mut base = base.clone();
     for (name, v) in &study.fixed {
         base.set_parameter(name, *v).map_err(|e| match e {
@@ -78,6 +78,13 @@ pub fn point_scenes(study: &Study, base: &Scene) -> Result<Vec<(usize, Scene)>, 
         }
         base.tests = kinds;
     }
+    Ok(base)
+}
+
+/// The scene of every design point: the study scene with the factors set.
+pub fn point_scenes(study: &Study, base: &Scene) -> Result<Vec<(usize, Scene)>, SweepError> {
+    let d = &study.design;
+    let base = study_scene(study, base)?;
     d.runs()
         .iter()
         .map(|r| {
