@@ -185,6 +185,9 @@ fn bad_input_files_are_refused_with_their_messages() {
         if name.ends_with(".expected") {
             continue;
         }
+        if !(name.starts_with("study") || name.starts_with("targets") || name.starts_with("model")) {
+            continue; // another module's bad inputs
+        }
         let expected = std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap_or_else(|_| panic!("{name} has no .expected sidecar"));
         let p = path.to_str().unwrap();
         let model = repo("examples/data/published-model.json");
