@@ -51,7 +51,7 @@ pub fn main_effects(path: &Path, fit: &ResponseFit, unit: &str) -> Result<(), Fi
             let mut c = ChartBuilder::on(&area)
                 .margin(8)
                 .caption(&m.factor, ("sans-serif", 14))
-                .x_label_area_size(24)
+                .x_label_area_size(36)
                 .y_label_area_size(48)
                 .build_cartesian_2d(-1.3f64..1.3f64, yr.clone())
                 .map_err(|e| e.to_string())?;
@@ -90,8 +90,10 @@ pub fn half_normal(path: &Path, fit: &ResponseFit) -> Result<(), FigureError> {
             .map_err(|e| e.to_string())?;
         c.configure_mesh().x_desc("half-normal quantile").y_desc("|effect|").draw().map_err(|e| e.to_string())?;
         c.draw_series(pts.iter().map(|p| Circle::new((p.0, p.1), 4, BLUE.filled()))).map_err(|e| e.to_string())?;
-        let top = pts.len().saturating_sub(5);
-        c.draw_series(pts[top..].iter().map(|p| Text::new(p.2.clone(), (p.0, p.1), ("sans-serif", 12)))).map_err(|e| e.to_string())?;
+        // Name the three largest effects (the ones a reader looks for).
+        let top = pts.len().saturating_sub(3);
+        let dx = -0.02 * xmax;
+        c.draw_series(pts[top..].iter().map(|p| Text::new(p.2.clone(), (p.0 + dx, p.1 + 0.03 * ymax), ("sans-serif", 12).into_font().style(FontStyle::Normal)))).map_err(|e| e.to_string())?;
         if let Some(l) = &fit.lenth {
             c.draw_series(LineSeries::new(vec![(0.0, l.margin_of_error), (xmax, l.margin_of_error)], RED.stroke_width(1)))
                 .map_err(|e| e.to_string())?
