@@ -28,10 +28,10 @@ struct StudyFile {
     tests: Option<Vec<String>>,
     /// Scene parameters fixed for the whole study: name = value.
     #[serde(default)]
-    fixed: OrderedValues,
+    fixed: OrderedMap<f64>,
     #[serde(default)]
     design: DesignSection,
-    factors: OrderedFactors,
+    factors: OrderedMap<[f64; 2]>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -44,51 +44,34 @@ struct DesignSection {
     generators: Vec<String>,
 }
 
-/// `[factors]` in file order (the order names the letters A, B, …).
+/// A TOML table read in file order (`[factors]` order names the letters
+/// A, B, …), values of type `V`.
 #[derive(Debug)]
-struct OrderedFactors(Vec<(String, [f64; 2])>);
+struct OrderedMap<V>(Vec<(String, V)>);
 
-impl<'de> Deserialize<'de> for OrderedFactors {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = OrderedFactors;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a table of factor = [low, high]")
-            }
-            fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<OrderedFactors, A::Error> {
-                let mut v = Vec::new();
-                while let Some((k, r)) = m.next_entry::<String, [f64; 2]>()? {
-                    v.push((k, r));
-                }
-                Ok(OrderedFactors(v))
-            }
-        }
-        d.deserialize_map(V)
+impl<V> Default for OrderedMap<V> {
+    fn default() -> Self {
+        OrderedMap(Vec::new())
     }
 }
 
-/// `[fixed]` in file order.
-#[derive(Debug, Default)]
-struct OrderedValues(Vec<(String, f64)>);
-
-impl<'de> Deserialize<'de> for OrderedValues {
+impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = OrderedValues;
+        struct Entries<V>(std::marker::PhantomData<V>);
+        impl<'de, V: Deserialize<'de>> Visitor<'de> for Entries<V> {
+            type Value = OrderedMap<V>;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a table of parameter = number")
+                f.write_str("a table of name = value")
             }
-            fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<OrderedValues, A::Error> {
+            fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<OrderedMap<V>, A::Error> {
                 let mut v = Vec::new();
-                while let Some((k, x)) = m.next_entry::<String, f64>()? {
-                    v.push((k, x));
+                while let Some(entry) = m.next_entry::<String, V>()? {
+                    v.push(entry);
                 }
-                Ok(OrderedValues(v))
+                Ok(OrderedMap(v))
             }
         }
-        d.deserialize_map(V)
+        d.deserialize_map(Entries(std::marker::PhantomData))
     }
 }
 
