@@ -1,0 +1,140 @@
+//! Steady-state detection on a trailing window (pre-shear τ, wall-friction
+//! τ, the piston height at the end of a compression hold).
+
+use super::ResponseError;
+use super::stats::{check_series, fit_line, mean, std_dev};
+
+/// Which trailing part of the series is tested for steadiness.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum SteadyWindow {
+    /// The last `s` seconds of simulated time.
+    LastSeconds(f64),
+    /// The last fraction (0, 1] of the time span.
+    LastFraction(f64),
+}
+
+/// A trailing window and a drift criterion.
+///
+/// The drift is the least-squares slope b of value versus time inside the
+/// window; the relative drift is |b|·(t_end − t_start)/|mean|, i.e. the
+/// change the trend makes across the window relative to the mean. The
+/// window is steady when relative drift ≤ `max_relative_drift`. On noisy
+/// data the slope itself is uncertain: for n evenly spaced samples with
+/// coefficient of variation CV its standard error gives a relative-drift
+/// scatter of about CV·√(12/n), so choose the window long enough that this
+/// is well below the tolerance (e.g. CV 10 %, n = 200 → 2.4 %).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SteadyCriterion {
+    pub window: SteadyWindow,
+    pub max_relative_drift: f64,
+    /// Fewest samples a window may hold.
+    pub min_samples: usize,
+}
+
+impl Default for SteadyCriterion {
+    /// Last 40 % of the stage, drift ≤ 5 % of the mean, ≥ 20 samples
+    /// **[decision]**.
+    fn default() -> Self {
+        SteadyCriterion {
+            window: SteadyWindow::LastFraction(0.4),
+            max_relative_drift: 0.05,
+            min_samples: 20,
+        }
+    }
+}
+
+/// The steady window found and its statistics.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SteadyState {
+    /// First and last (inclusive) sample index of the window.
+    pub start_index: usize,
+    pub end_index: usize,
+    /// Window start and end time [s].
+    pub start_s: f64,
+    pub end_s: f64,
+    pub samples: usize,
+    /// Mean and sample standard deviation of the values in the window.
+    pub mean: f64,
+    pub std: f64,
+    /// Least-squares slope in the window [value units per s] and its
+    /// standard error (white-noise assumption; autocorrelated DEM noise makes
+    /// the true error larger).
+    pub drift_per_s: f64,
+    pub drift_se_per_s: Option<f64>,
+    /// |drift|·window length / |mean| (0 when the drift is exactly 0).
+    pub relative_drift: f64,
+    /// The criterion applied.
+    pub criterion: SteadyCriterion,
+}
+
+/// Test the trailing window of `values(time_s)` for steadiness; `what`
+/// names the series in errors. Times must be finite and non-decreasing.
+pub fn steady_state(
+    what: &str,
+    time_s: &[f64],
+    values: &[f64],
+    criterion: &SteadyCriterion,
+) -> Result<SteadyState, ResponseError> {
+    let min = criterion.min_samples.max(3);
+    check_series(what, time_s, values, min)?;
+    if !(criterion.max_relative_drift >= 0.0) {
+        return Err(ResponseError::InvalidParameter {
+            what: what.to_string(),
+            message: format!("max_relative_drift must be ≥ 0, got {}", criterion.max_relative_drift),
+        });
+    }
+    if time_s.windows(2).any(|w| w[1] < w[0]) {
+        return Err(ResponseError::InvalidParameter {
+            what: what.to_string(),
+            message: "time must be non-decreasing".to_string(),
+        });
+    }
+    let (t0, t1) = (time_s[0], time_s[time_s.len() - 1]);
+    let from = match criterion.window {
+        SteadyWindow::LastSeconds(s) if s > 0.0 && s.is_finite() => t1 - s,
+        SteadyWindow::LastFraction(f) if f > 0.0 && f <= 1.0 => t1 - f * (t1 - t0),
+        w => {
+            return Err(ResponseError::InvalidParameter {
+                what: what.to_string(),
+                message: format!("window {w:?}: accepted LastSeconds(s > 0) or LastFraction(0 < f ≤ 1)"),
+            });
+        }
+    };
+    let start = time_s.iter().position(|&t| t >= from).unwrap_or(time_s.len() - 1);
+    let end = time_s.len() - 1;
+    let (tw, vw) = (&time_s[start..], &values[start..]);
+    if tw.len() < min {
+        return Err(ResponseError::TooFewPoints {
+            what: format!("{what} (steady window from t = {from:.4e} s)"),
+            needed: min,
+            got: tw.len(),
+        });
+    }
+    let fit = fit_line(what, tw, vw)?;
+    let m = mean(vw);
+    let span = tw[tw.len() - 1] - tw[0];
+    let relative_drift = if fit.slope == 0.0 { 0.0 } else { (fit.slope * span / m).abs() };
+    let result = SteadyState {
+        start_index: start,
+        end_index: end,
+        start_s: tw[0],
+        end_s: tw[tw.len() - 1],
+        samples: tw.len(),
+        mean: m,
+        std: std_dev(vw),
+        drift_per_s: fit.slope,
+        drift_se_per_s: fit.slope_se,
+        relative_drift,
+        criterion: *criterion,
+    };
+    if relative_drift.is_nan() || relative_drift > criterion.max_relative_drift {
+        return Err(ResponseError::NoSteadyWindow {
+            what: what.to_string(),
+            window_s: span,
+            samples: tw.len(),
+            relative_drift,
+            max_relative_drift: criterion.max_relative_drift,
+        });
+    }
+    Ok(result)
+}
