@@ -89,7 +89,11 @@ fn expect_unsigned(c: &mut Cursor<'_>, what: &str) -> Result<Step<u64>, ParseErr
     let fs = fields(line.text);
     match fs.as_slice() {
         [f] => parse_unsigned(f.text).map(Step::Ok).ok_or_else(|| {
-            ParseError::syntax(line.number, f.column, format!("expected {what} (an unsigned integer), found `{}`", f.text))
+            ParseError::syntax(
+                line.number,
+                f.column,
+                format!("expected {what} (an unsigned integer), found `{}`", f.text),
+            )
         }),
         _ => Err(ParseError::syntax(
             line.number,

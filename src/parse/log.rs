@@ -271,7 +271,10 @@ impl LiggghtsLog {
             }
         }
         for (_, n) in self.non_finite() {
-            out.push(format!("line {}: non-finite thermo value {} in column `{}`", n.line, n.value, n.column));
+            out.push(format!(
+                "line {}: non-finite thermo value {} in column `{}`",
+                n.line, n.value, n.column
+            ));
         }
         out
     }
@@ -294,7 +297,8 @@ pub fn parse_log(text: &str) -> Result<LiggghtsLog, ParseError> {
         let is_last = idx + 1 == all.len();
         if let Ok((_, (proc, message))) = error_line(t) {
             close(&mut log, &mut open);
-            log.errors.push(make_error(line.number, proc, message, preceding.clone()));
+            log.errors
+                .push(make_error(line.number, proc, message, preceding.clone()));
             if let Some(l) = lost_atoms(message, line.number, true) {
                 log.lost_atoms.push(l);
             }
@@ -356,7 +360,10 @@ pub fn parse_log(text: &str) -> Result<LiggghtsLog, ParseError> {
             let columns = fs.iter().map(|f| f.text.to_string()).collect();
             open = Some(ThermoRun {
                 header_line: line.number,
-                table: Table::new(format!("thermo run {} (line {})", log.runs.len() + 1, line.number), columns),
+                table: Table::new(
+                    format!("thermo run {} (line {})", log.runs.len() + 1, line.number),
+                    columns,
+                ),
                 loop_time: None,
                 partial_last_line: false,
             });
@@ -529,7 +536,11 @@ fn lost_atoms(message: &str, line: usize, fatal: bool) -> Option<LostAtoms> {
     let rest = &message[i..];
     let number_after = |key: &str| -> Option<u64> {
         let j = rest.find(key)? + key.len();
-        let digits: String = rest[j..].trim_start().chars().take_while(|c| c.is_ascii_digit()).collect();
+        let digits: String = rest[j..]
+            .trim_start()
+            .chars()
+            .take_while(|c| c.is_ascii_digit())
+            .collect();
         digits.parse().ok()
     };
     Some(LostAtoms {

@@ -15,7 +15,10 @@ pub fn number(input: &str) -> IResult<&str, f64> {
     let negative = sign == Some('-');
     if rest.starts_with(['+', '-']) {
         // `recognize_float` takes its own sign; one sign only.
-        return Err(nom::Err::Error(nom::error::Error::new(input, nom::error::ErrorKind::Float)));
+        return Err(nom::Err::Error(nom::error::Error::new(
+            input,
+            nom::error::ErrorKind::Float,
+        )));
     }
     let (rest, body) = alt((
         tag_no_case("nan"),

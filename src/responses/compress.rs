@@ -39,7 +39,10 @@ impl CompressibilityCurve {
     /// The point at the highest stress (the calibration response when the
     /// steps end at the top stress).
     pub fn at_top_stress(&self) -> Option<CompressibilityPoint> {
-        self.points.iter().copied().reduce(|a, b| if b.normal_stress_pa > a.normal_stress_pa { b } else { a })
+        self.points
+            .iter()
+            .copied()
+            .reduce(|a, b| if b.normal_stress_pa > a.normal_stress_pa { b } else { a })
     }
 
     /// Compressibility [%] at `stress_pa`, linearly interpolated between the
@@ -84,11 +87,15 @@ impl CompressibilityCurve {
 /// travel counts from; ft4cal's definition: the bed surface after the fill
 /// and trim, i.e. the height the piston first meets the bed) and z_floor
 /// the vessel floor [m].
-pub fn compressibility_curve(floor_z_m: f64, bed_top_z_m: f64, steps: &[CompressionStep]) -> Result<CompressibilityCurve, ResponseError> {
+pub fn compressibility_curve(
+    floor_z_m: f64,
+    bed_top_z_m: f64,
+    steps: &[CompressionStep],
+) -> Result<CompressibilityCurve, ResponseError> {
     let what = "compressibility";
     check_finite(what, &[floor_z_m, bed_top_z_m])?;
     let h0 = bed_top_z_m - floor_z_m;
-    if !(h0 > 0.0) {
+    if h0.is_nan() || h0 <= 0.0 {
         return Err(ResponseError::InvalidParameter {
             what: what.into(),
             message: format!("bed top ({bed_top_z_m} m) must lie above the floor ({floor_z_m} m)"),
@@ -116,4 +123,38 @@ pub fn compressibility_curve(floor_z_m: f64, bed_top_z_m: f64, steps: &[Compress
         bed_top_z_m,
         points,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bed 20 mm high (floor 0, top 0.020 m); the piston ends at
+    /// 0.020·(1 − ε) with ε = 5 % at 15 kPa and 2 % at 2 kPa: hand values
+    /// 5 % and 2 %, travel 1.0 mm and 0.4 mm.
+    #[test]
+    fn curve_and_top_value_match_hand_values() {
+        let steps = [(2000.0, 0.02), (15_000.0, 0.05), (10_000.0, 0.04)].map(|(s, e)| CompressionStep {
+            normal_stress_pa: s,
+            piston_z_m: 0.02 * (1.0 - e),
+        });
+        let c = compressibility_curve(0.0, 0.02, &steps).unwrap();
+        let top = c.at_top_stress().unwrap();
+        assert_eq!(top.normal_stress_pa, DEFAULT_TOP_STRESS_PA);
+        assert!((top.percent - 5.0).abs() < 1e-12 && (top.travel_m - 1e-3).abs() < 1e-15);
+        assert!((c.points[0].percent - 2.0).abs() < 1e-12);
+        // Interpolated midway between 10 and 15 kPa: (4 + 5)/2 = 4.5 %.
+        assert!((c.percent_at(12_500.0).unwrap() - 4.5).abs() < 1e-12);
+        assert!(c.percent_at(20_000.0).is_err() && c.percent_at(1000.0).is_err());
+    }
+
+    #[test]
+    fn bad_geometry_is_an_error() {
+        let s = [CompressionStep {
+            normal_stress_pa: 1.0,
+            piston_z_m: 0.0,
+        }];
+        assert!(compressibility_curve(0.02, 0.01, &s).is_err());
+        assert!(compressibility_curve(0.0, 0.02, &[]).is_err());
+    }
 }

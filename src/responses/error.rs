@@ -5,18 +5,10 @@
 pub enum ResponseError {
     /// Two inputs that must be parallel have different lengths.
     #[error("{what}: lengths differ ({left} vs {right}); give one value per sample")]
-    LengthMismatch {
-        what: String,
-        left: usize,
-        right: usize,
-    },
+    LengthMismatch { what: String, left: usize, right: usize },
     /// Too few samples or points for the computation.
     #[error("{what}: needs at least {needed} points, got {got}")]
-    TooFewPoints {
-        what: String,
-        needed: usize,
-        got: usize,
-    },
+    TooFewPoints { what: String, needed: usize, got: usize },
     /// A NaN or infinite input value.
     #[error("{what}: non-finite value {value} at index {index}")]
     NonFinite { what: String, index: usize, value: f64 },

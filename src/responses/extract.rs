@@ -46,11 +46,21 @@ pub struct SteadyStage {
 
 /// Steady-state of column `column` of a held stage, with its σ set-point
 /// check over the same window.
-pub fn steady_stage(series: &StageSeries, column: &str, target_pa: f64, opts: &ExtractOptions) -> Result<SteadyStage, ResponseError> {
+pub fn steady_stage(
+    series: &StageSeries,
+    column: &str,
+    target_pa: f64,
+    opts: &ExtractOptions,
+) -> Result<SteadyStage, ResponseError> {
     let t = series.column(columns::TIME_S)?;
     let v = series.column(column)?;
     let sigma = series.column(columns::NORMAL_STRESS_PA)?;
-    let steady = steady_state(&format!("stage `{}` column `{column}`", series.stage), t, v, &opts.steady)?;
+    let steady = steady_state(
+        &format!("stage `{}` column `{column}`", series.stage),
+        t,
+        v,
+        &opts.steady,
+    )?;
     let window = &sigma[steady.start_index..=steady.end_index];
     Ok(SteadyStage {
         stage: series.stage.clone(),
@@ -139,7 +149,10 @@ pub fn shear_test(
     let (mohr, mohr_note) = match MohrAnalysis::from_locus(&locus, sigma_pre, tau_pre) {
         Ok(m) => (Some(m), None),
         Err(first) => match mohr_analysis_on_locus(locus.slope(), locus.intercept_pa(), sigma_pre) {
-            Ok(m) => (Some(m), Some(format!("{first}; used the tangent-at-σ_pre construction"))),
+            Ok(m) => (
+                Some(m),
+                Some(format!("{first}; used the tangent-at-σ_pre construction")),
+            ),
             Err(second) => (None, Some(format!("{first}; {second}"))),
         },
     };
@@ -174,7 +187,12 @@ impl CompressTest {
 /// of a step is the mean of the steady window of `head_z_m`, its stress the
 /// achieved mean σ over that window. See [`compressibility_curve`] for the
 /// definition of travel and initial height.
-pub fn compress_test(floor_z_m: f64, bed_top_z_m: f64, holds: &[(StageSeries, f64)], opts: &ExtractOptions) -> Result<CompressTest, ResponseError> {
+pub fn compress_test(
+    floor_z_m: f64,
+    bed_top_z_m: f64,
+    holds: &[(StageSeries, f64)],
+    opts: &ExtractOptions,
+) -> Result<CompressTest, ResponseError> {
     let holds = holds
         .iter()
         .map(|(s, target)| steady_stage(s, columns::HEAD_Z_M, *target, opts))
@@ -212,7 +230,10 @@ impl WallFrictionTest {
 /// Wall friction from one series per normal-stress stage (columns
 /// `time_s`, `shear_stress_pa`, `normal_stress_pa`) with its target σ [Pa]:
 /// steady τ and achieved σ per stage, then [`wall_friction`].
-pub fn wall_friction_test(stages: &[(StageSeries, f64)], opts: &ExtractOptions) -> Result<WallFrictionTest, ResponseError> {
+pub fn wall_friction_test(
+    stages: &[(StageSeries, f64)],
+    opts: &ExtractOptions,
+) -> Result<WallFrictionTest, ResponseError> {
     let stages = stages
         .iter()
         .map(|(s, target)| steady_stage(s, columns::SHEAR_STRESS_PA, *target, opts))
@@ -223,4 +244,138 @@ pub fn wall_friction_test(stages: &[(StageSeries, f64)], opts: &ExtractOptions) 
         wall: wall_friction(&sigma, &tau)?,
         stages,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::responses::testutil::{Noise, times};
+
+    fn stage(name: &str, cols: Vec<(&str, Vec<f64>)>) -> StageSeries {
+        StageSeries::new(name, cols.into_iter().map(|(n, v)| (n.to_string(), v)).collect()).unwrap()
+    }
+
+    /// A synthetic shear test on the locus τ = 0.6σ + 140 Pa: pre-shear at
+    /// σ_pre = 3 kPa levelling off at τ_pre = 1840 Pa (100 Pa below the
+    /// locus), five yield stages peaking at 0.6σ_k + 140. Noise 0.5 % on τ
+    /// and σ. Each peak is within 2.5·0.5/2 % ≈ 0.63 % of its τ (the peak
+    /// test's budget scaled to this noise), i.e. ≤ 13 Pa at τ = 1340 Pa;
+    /// propagated through the five-point fit in the worst case
+    /// (Σ|σ_k − σ̄|/Sxx = 0.0024 /Pa; Σ|c_k| = 3.8 for τ0) that bounds the
+    /// slope error by 0.031 and τ0 by 49 Pa.
+    #[test]
+    fn shear_test_recovers_the_locus_and_mohr_quantities() {
+        let mut n = Noise::new(42);
+        let t = times(1000, 1.0);
+        let pre = stage(
+            "preshear",
+            vec![
+                ("time_s", t.clone()),
+                ("normal_stress_pa", n.add(&vec![3000.0; 1000], 15.0)),
+                (
+                    "shear_stress_pa",
+                    n.add(
+                        &t.iter().map(|t| 1840.0 * (1.0 - (-t / 0.05).exp())).collect::<Vec<_>>(),
+                        9.2,
+                    ),
+                ),
+            ],
+        );
+        let yields: Vec<(StageSeries, f64)> = [2000.0, 1750.0, 1500.0, 1250.0, 1000.0]
+            .iter()
+            .map(|&s| {
+                let tau_y = 0.6 * s + 140.0;
+                let tt = times(600, 0.3);
+                let tau: Vec<f64> = tt.iter().map(|t| tau_y * (t / 0.1) * (1.0 - t / 0.1).exp()).collect();
+                let st = stage(
+                    &format!("yield_{s}"),
+                    vec![
+                        ("time_s", tt),
+                        ("normal_stress_pa", n.add(&[s; 600], 0.005 * s)),
+                        ("shear_stress_pa", n.add(&tau, 0.005 * tau_y)),
+                    ],
+                );
+                (st, s)
+            })
+            .collect();
+        let r = shear_test(&pre, 3000.0, &yields, &ExtractOptions::default()).unwrap();
+        assert!(
+            (r.pre_shear.steady.mean - 1840.0).abs() < 4.0 * 9.2 / 20.0,
+            "{:?}",
+            r.pre_shear.steady
+        );
+        assert!(!r.pre_shear.set_point.warning);
+        assert!((r.locus.slope() - 0.6).abs() < 0.031, "{:?}", r.locus.fit);
+        assert!((r.locus.intercept_pa() - 140.0).abs() < 49.0, "{:?}", r.locus.fit);
+        let m = r.mohr.expect("pre-shear point below the locus");
+        assert!(r.mohr_note.is_none());
+        assert!(m.mps_pa > 3000.0 && m.uys_pa > 0.0 && m.ffc.unwrap() > 1.0);
+        let keys: Vec<_> = r.responses().into_iter().map(|(k, _)| k).collect();
+        assert_eq!(
+            keys,
+            [
+                ResponseKey::PreShearStress,
+                ResponseKey::YieldSlope,
+                ResponseKey::YieldIntercept
+            ]
+        );
+        assert!((r.responses()[0].1 - 1.840).abs() < 0.002);
+    }
+
+    /// Holds at 1, 2, …, 15 kPa with the piston settling exponentially to
+    /// z_k = 0.02·(1 − 0.05·σ_k/15 kPa) (5 % at 15 kPa) plus 1 µm noise: the
+    /// steady window (400 samples) averages it to 4·1e-6/√400 = 0.2 µm, i.e.
+    /// 0.001 percentage points.
+    #[test]
+    fn compress_test_reads_the_settled_piston_height() {
+        let mut n = Noise::new(3);
+        let t = times(1000, 0.5);
+        let holds: Vec<(StageSeries, f64)> = [1e3, 2e3, 4e3, 8e3, 15e3]
+            .iter()
+            .map(|&s| {
+                let z_end = 0.02 * (1.0 - 0.05 * s / 15e3);
+                let z: Vec<f64> = t.iter().map(|t| z_end + 1e-4 * (-t / 0.02).exp()).collect();
+                let st = stage(
+                    "hold",
+                    vec![
+                        ("time_s", t.clone()),
+                        ("head_z_m", n.add(&z, 1e-6)),
+                        ("normal_stress_pa", vec![s; 1000]),
+                    ],
+                );
+                (st, s)
+            })
+            .collect();
+        let c = compress_test(0.0, 0.02, &holds, &ExtractOptions::default()).unwrap();
+        assert!((c.top_percent - 5.0).abs() < 0.001, "{}", c.top_percent);
+        assert!((c.curve.points[1].percent - 0.05 * 2.0 / 15.0 * 100.0).abs() < 0.001);
+        assert_eq!(c.responses()[0].0, ResponseKey::Compressibility);
+    }
+
+    #[test]
+    fn wall_friction_test_and_missing_columns() {
+        let t = times(200, 1.0);
+        let tan = 10f64.to_radians().tan();
+        let stages: Vec<(StageSeries, f64)> = [7e3, 5e3, 3e3, 1e3]
+            .iter()
+            .map(|&s| {
+                let st = stage(
+                    "wall",
+                    vec![
+                        ("time_s", t.clone()),
+                        ("normal_stress_pa", vec![s; 200]),
+                        ("shear_stress_pa", vec![tan * s; 200]),
+                    ],
+                );
+                (st, s)
+            })
+            .collect();
+        let w = wall_friction_test(&stages, &ExtractOptions::default()).unwrap();
+        assert!((w.wall.angle_deg - 10.0).abs() < 1e-9);
+        let bare = stage("bare", vec![("time_s", t.clone())]);
+        let e = wall_friction_test(&[(bare, 1e3)], &ExtractOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no column `shear_stress_pa`") && e.contains("time_s"), "{e}");
+    }
 }

@@ -59,7 +59,9 @@ pub mod steady;
 pub mod stress;
 pub mod wall;
 
-pub use compress::{CompressibilityCurve, CompressibilityPoint, CompressionStep, DEFAULT_TOP_STRESS_PA, compressibility_curve};
+pub use compress::{
+    CompressibilityCurve, CompressibilityPoint, CompressionStep, DEFAULT_TOP_STRESS_PA, compressibility_curve,
+};
 pub use error::ResponseError;
 pub use extract::{
     CompressTest, ExtractOptions, ShearTest, SteadyStage, WallFrictionTest, YieldStage, compress_test, shear_test,
@@ -79,3 +81,6 @@ pub use stress::{
     shear_stress_series_pa,
 };
 pub use wall::{WallFriction, wall_friction};
+
+#[cfg(test)]
+mod testutil;

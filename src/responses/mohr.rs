@@ -113,7 +113,10 @@ fn finish(slope: f64, c: f64, circle: MohrCircle, uys: MohrCircle, construction:
         uys_pa,
         ffc: (uys_pa > 0.0).then(|| mps_pa / uys_pa),
         internal_friction_angle_deg: slope.atan().to_degrees(),
-        effective_friction_angle_deg: (circle.radius_pa / circle.center_pa).clamp(-1.0, 1.0).asin().to_degrees(),
+        effective_friction_angle_deg: (circle.radius_pa / circle.center_pa)
+            .clamp(-1.0, 1.0)
+            .asin()
+            .to_degrees(),
         cohesion_pa: c,
         consolidation_circle: circle,
         uys_circle: uys,
@@ -124,7 +127,12 @@ fn finish(slope: f64, c: f64, circle: MohrCircle, uys: MohrCircle, construction:
 /// Mohr analysis with the consolidation circle through the pre-shear point
 /// (σ_pre, τ_pre) [Pa] tangent to the locus τ = slope·σ + τ0 [Pa]; see the
 /// module doc for the construction.
-pub fn mohr_analysis(slope: f64, intercept_pa: f64, sigma_pre_pa: f64, tau_pre_pa: f64) -> Result<MohrAnalysis, ResponseError> {
+pub fn mohr_analysis(
+    slope: f64,
+    intercept_pa: f64,
+    sigma_pre_pa: f64,
+    tau_pre_pa: f64,
+) -> Result<MohrAnalysis, ResponseError> {
     let (sin, cos) = check_locus(slope, intercept_pa)?;
     let c = intercept_pa;
     if !(sigma_pre_pa.is_finite() && sigma_pre_pa > 0.0 && tau_pre_pa.is_finite() && tau_pre_pa >= 0.0) {
@@ -165,7 +173,13 @@ pub fn mohr_analysis(slope: f64, intercept_pa: f64, sigma_pre_pa: f64, tau_pre_p
             reason: "no circle through the pre-shear point touches the locus at σ ≤ σ_pre".to_string(),
         });
     };
-    Ok(finish(slope, c, circle, uys_circle(sin, cos, c), MohrConstruction::ThroughPreShearPoint))
+    Ok(finish(
+        slope,
+        c,
+        circle,
+        uys_circle(sin, cos, c),
+        MohrConstruction::ThroughPreShearPoint,
+    ))
 }
 
 /// Fallback construction: the consolidation circle is tangent to the locus
@@ -191,4 +205,84 @@ pub fn mohr_analysis_on_locus(slope: f64, intercept_pa: f64, sigma_pre_pa: f64) 
         uys_circle(sin, cos, intercept_pa),
         MohrConstruction::TangentAtPreShearStress,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hand-worked example. φ = 30° (slope tan 30° = 0.577350), c = 1 kPa;
+    /// sin φ = 1/2, cos φ = √3/2 = 0.866025.
+    /// UYS: σ_c = 2c cos φ/(1 − sin φ) = 2·1000·0.866025/0.5 = 3464.10 Pa.
+    /// Consolidation: take the circle centred at p = 10 kPa tangent to the
+    /// locus, r = p sin φ + c cos φ = 5000 + 866.03 = 5866.03 Pa, touching at
+    /// σ_t = p − r sin φ = 7066.99 Pa, and put the pre-shear point at its
+    /// top, (10 000, 5866.03) Pa, right of the tangent point. Then
+    /// MPS = p + r = 15 866.03 Pa, ffc = 15 866.03/3464.10 = 4.5802,
+    /// φ_e = asin(0.586603) = 35.916°. (The other root of the
+    /// quadratic, p = 17.82 kPa, touches the locus at σ = 12.93 kPa, beyond
+    /// the pre-shear point, and must not be chosen.)
+    #[test]
+    fn hand_worked_example() {
+        let slope = 30f64.to_radians().tan();
+        let r = 5000.0 + 1000.0 * 3f64.sqrt() / 2.0;
+        let m = mohr_analysis(slope, 1000.0, 10_000.0, r).unwrap();
+        assert!((m.uys_pa - 3464.10).abs() < 0.01, "{m:?}");
+        assert!((m.mps_pa - 15_866.03).abs() < 0.01, "{m:?}");
+        assert!((m.ffc.unwrap() - 4.5802).abs() < 1e-4);
+        assert!((m.effective_friction_angle_deg - 35.916).abs() < 1e-3);
+        assert!((m.internal_friction_angle_deg - 30.0).abs() < 1e-9);
+        assert_eq!(m.cohesion_pa, 1000.0);
+        assert_eq!(m.construction, MohrConstruction::ThroughPreShearPoint);
+        assert!((m.consolidation_circle.center_pa - 10_000.0).abs() < 1e-6);
+    }
+
+    /// Geometric check independent of the construction formulas: both
+    /// circles are tangent to the locus (distance from centre to the line
+    /// = radius), the UYS circle passes through the origin and the
+    /// consolidation circle through the pre-shear point.
+    #[test]
+    fn circles_are_tangent_and_pass_through_their_points() {
+        for (slope, c, s_pre, below) in [
+            (0.608, 140.0, 3000.0, 60.0),
+            (0.796, 880.0, 3000.0, 1.0),
+            (0.3, 50.0, 9000.0, 400.0),
+        ] {
+            let t_pre = slope * s_pre + c - below;
+            let m = mohr_analysis(slope, c, s_pre, t_pre).unwrap();
+            for circle in [m.consolidation_circle, m.uys_circle] {
+                let dist = (slope * circle.center_pa + c) / (1.0 + slope * slope).sqrt();
+                assert!(
+                    (dist - circle.radius_pa).abs() < 1e-9 * circle.radius_pa,
+                    "{slope} {c}: {circle:?}"
+                );
+            }
+            assert!(m.uys_circle.minor_pa().abs() < 1e-9 * m.uys_pa);
+            let cc = m.consolidation_circle;
+            let on = ((s_pre - cc.center_pa).powi(2) + t_pre.powi(2)).sqrt();
+            assert!((on - cc.radius_pa).abs() < 1e-9 * cc.radius_pa);
+            let tangent_sigma = cc.center_pa - cc.radius_pa * slope.atan().sin();
+            assert!(tangent_sigma <= s_pre, "tangent point on the measured locus");
+        }
+    }
+
+    /// A pre-shear point on the locus: the circle through it tangent to the
+    /// locus is tangent there, so both constructions agree.
+    #[test]
+    fn constructions_agree_for_a_point_on_the_locus() {
+        let (slope, c, s) = (0.6, 140.0, 2500.0);
+        let a = mohr_analysis(slope, c, s, slope * s + c).unwrap();
+        let b = mohr_analysis_on_locus(slope, c, s).unwrap();
+        assert!((a.mps_pa - b.mps_pa).abs() < 1e-6 * a.mps_pa, "{a:?} {b:?}");
+        assert_eq!(b.construction, MohrConstruction::TangentAtPreShearStress);
+    }
+
+    #[test]
+    fn point_above_the_locus_negative_cohesion_and_no_cohesion() {
+        let e = mohr_analysis(0.6, 140.0, 2500.0, 1800.0).unwrap_err().to_string();
+        assert!(e.contains("above the yield locus"), "{e}");
+        assert!(mohr_analysis(0.6, -10.0, 2500.0, 1000.0).is_err());
+        let m = mohr_analysis(0.6, 0.0, 2500.0, 1400.0).unwrap();
+        assert_eq!((m.uys_pa, m.ffc), (0.0, None));
+    }
 }

@@ -10,16 +10,17 @@ use super::stats::{check_series, moving_average, std_dev};
 /// smoothed series is a peak once the smoothed series has fallen below it
 /// by the drop threshold and had risen to it by at least the same amount
 /// from its lowest earlier value. The threshold is
-/// max(`min_drop_fraction`·|peak|, `noise_factor`·σ_noise/√w), where
-/// σ_noise is the standard deviation of raw − smoothed, so noise alone does
-/// not make a peak. Only samples with a full smoothing window are used.
+/// max(`min_drop_fraction`·|peak|, `noise_factor`·√2·σ_noise/√w), where
+/// σ_noise is the standard deviation of raw − smoothed (√2·σ_noise/√w is
+/// the scatter of the difference of two smoothed values), so noise alone
+/// does not make a peak. Only samples with a full smoothing window are used.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PeakCriterion {
     /// Moving-average width w (odd; an even value is increased by one).
     pub smoothing_samples: usize,
     /// Smallest drop after the peak, relative to the peak.
     pub min_drop_fraction: f64,
-    /// Smallest drop in units of the smoothed noise σ_noise/√w.
+    /// Smallest drop (and rise) in units of √2·σ_noise/√w.
     pub noise_factor: f64,
 }
 
@@ -76,7 +77,9 @@ pub fn yield_peak(
     let s = moving_average(values, w);
     let resid: Vec<f64> = values.iter().zip(&s).map(|(v, m)| v - m).collect();
     let noise_std = std_dev(&resid);
-    let noise_floor = criterion.noise_factor * noise_std / (w as f64).sqrt();
+    // A rise or a drop is the difference of two smoothed values, each with
+    // noise σ_noise/√w: its scatter is √2·σ_noise/√w.
+    let noise_floor = criterion.noise_factor * std::f64::consts::SQRT_2 * noise_std / (w as f64).sqrt();
     let threshold = |peak: f64| (criterion.min_drop_fraction * peak.abs()).max(noise_floor);
     let half = w / 2;
     let (lo, hi) = (half, values.len() - 1 - half);
@@ -113,10 +116,10 @@ pub fn yield_peak(
         }
     }
     let th = threshold(s[best]);
-    let reason = if best == hi {
+    let reason = if s[best] - s[hi] <= noise_floor {
         format!(
-            "the smoothed series (w = {w}) is still rising at its end (t = {:.4e} s, value {:.4e}); shear longer",
-            time_s[hi], s[hi]
+            "the smoothed series (w = {w}) is still at its maximum or still rising at its end (t = {:.4e} s, value {:.4e}, maximum {:.4e}); shear longer",
+            time_s[hi], s[hi], s[best]
         )
     } else {
         format!(
@@ -131,4 +134,92 @@ pub fn yield_peak(
         what: what.to_string(),
         reason,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::responses::testutil::{Noise, times};
+
+    /// τ(t) = τp·(t/tp)·e^(1 − t/tp): rises, peaks exactly at t = tp with
+    /// τp, then falls to 0.41 τp at 3 tp.
+    fn curve(t: &[f64], tp: f64, tau_p: f64) -> Vec<f64> {
+        t.iter().map(|t| tau_p * (t / tp) * (1.0 - t / tp).exp()).collect()
+    }
+
+    /// 600 samples over 3 tp, noise σ = 2 % of τp, w = 11. Tolerance on the
+    /// value: the smoothed noise is 2 %/√11 = 0.60 %; taking the maximum of
+    /// the smoothed series over the flat top biases it up by a few of those,
+    /// so allow 4 × 0.60 % = 2.4 %, plus the smoothing bias of the curvature,
+    /// (w² − 1)/24·h²·|τ''| = 5·(tp/200)²·τp/tp² = 0.0125 %: 2.5 % in all.
+    /// Time: within the top the curve is flat to 2.4 % for |t − tp| < 0.22 tp.
+    #[test]
+    fn finds_the_peak_of_a_noisy_rise_and_fall() {
+        let (tp, tau_p) = (0.1, 1500.0);
+        let t = times(600, 3.0 * tp);
+        let clean = curve(&t, tp, tau_p);
+        let noise_free = yield_peak("tau", &t, &clean, &PeakCriterion::default()).unwrap();
+        assert!((noise_free.value - tau_p).abs() < 2e-4 * tau_p, "{noise_free:?}");
+        assert!((noise_free.time_s - tp).abs() <= 3.0 * tp / 599.0);
+        for seed in 0..20 {
+            let v = Noise::new(seed).add(&clean, 0.02 * tau_p);
+            let p = yield_peak("tau", &t, &v, &PeakCriterion::default()).unwrap();
+            assert!((p.value - tau_p).abs() < 0.025 * tau_p, "seed {seed}: {p:?}");
+            assert!((p.time_s - tp).abs() < 0.22 * tp, "seed {seed}: {p:?}");
+            assert!(p.confirmed_index > p.index && p.smoothing_samples == 11);
+            assert!(
+                (p.noise_std / (0.02 * tau_p) - 1.0).abs() < 0.2,
+                "noise estimate {}",
+                p.noise_std
+            );
+        }
+    }
+
+    #[test]
+    fn no_peak_when_still_rising_flat_or_only_falling() {
+        const SEEDS: u64 = 200;
+        let t = times(500, 1.0);
+        let rising: Vec<f64> = t.iter().map(|t| 1000.0 * t).collect();
+        let levelling: Vec<f64> = t.iter().map(|t| 1000.0 * (1.0 - (-t / 0.3).exp())).collect();
+        let falling: Vec<f64> = t.iter().map(|t| 1000.0 * (-t).exp()).collect();
+        for seed in 0..SEEDS {
+            let mut n = Noise::new(100 + seed);
+            // σ = 2 % noise, the smoothed noise is 0.6 %: a 5 % drop never comes from noise.
+            for (name, v) in [
+                ("rising", n.add(&rising, 20.0)),
+                ("levelling", n.add(&levelling, 20.0)),
+                ("flat", n.add(&vec![1000.0; 500], 20.0)),
+                ("falling", n.add(&falling, 20.0)),
+            ] {
+                match yield_peak(name, &t, &v, &PeakCriterion::default()) {
+                    Err(ResponseError::NoPeak { reason, .. }) => {
+                        if name == "rising" {
+                            assert!(reason.contains("still rising"), "{reason}");
+                        }
+                    }
+                    other => panic!("{name} seed {seed}: {other:?}"),
+                }
+            }
+        }
+    }
+
+    /// A peak followed by a plateau 15 % lower (residual flow) is found; a
+    /// later, higher bump does not replace the first peak.
+    #[test]
+    fn the_first_confirmed_peak_wins() {
+        let t = times(800, 4.0);
+        let v: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                let first = 1000.0 * (t / 0.5) * (1.0 - t / 0.5).exp();
+                if t < 0.9 {
+                    first
+                } else {
+                    first.max(850.0) + if t > 3.0 { 400.0 } else { 0.0 }
+                }
+            })
+            .collect();
+        let p = yield_peak("tau", &t, &v, &PeakCriterion::default()).unwrap();
+        assert!((p.time_s - 0.5).abs() < 0.01 && (p.value - 1000.0).abs() < 1.0, "{p:?}");
+    }
 }

@@ -119,13 +119,19 @@ mod tests {
     fn columns_are_checked_and_listed() {
         let s = StageSeries::new(
             "preshear",
-            vec![("time_s".into(), vec![0.0, 1.0, 2.0]), ("shear_stress_pa".into(), vec![1.0, 2.0, 3.0])],
+            vec![
+                ("time_s".into(), vec![0.0, 1.0, 2.0]),
+                ("shear_stress_pa".into(), vec![1.0, 2.0, 3.0]),
+            ],
         )
         .unwrap();
         assert_eq!(s.len(), 3);
         let e = s.column("normal_stress_pa").unwrap_err().to_string();
         assert!(e.contains("time_s, shear_stress_pa"), "{e}");
-        assert_eq!(s.time_window(0.5, 2.0).unwrap().column("shear_stress_pa").unwrap(), &[2.0, 3.0]);
+        assert_eq!(
+            s.time_window(0.5, 2.0).unwrap().column("shear_stress_pa").unwrap(),
+            &[2.0, 3.0]
+        );
         assert!(StageSeries::new("x", vec![("a".into(), vec![1.0]), ("b".into(), vec![])]).is_err());
     }
 }

@@ -27,7 +27,12 @@ pub struct SetPointCheck {
 
 /// Compare the mean of `normal_stress_pa` (the samples the response uses,
 /// e.g. the steady window) with `target_pa` > 0.
-pub fn set_point_check(stage: &str, target_pa: f64, normal_stress_pa: &[f64], tolerance: f64) -> Result<SetPointCheck, ResponseError> {
+pub fn set_point_check(
+    stage: &str,
+    target_pa: f64,
+    normal_stress_pa: &[f64],
+    tolerance: f64,
+) -> Result<SetPointCheck, ResponseError> {
     let what = format!("set point of stage `{stage}`");
     if !(target_pa.is_finite() && target_pa > 0.0 && tolerance >= 0.0) {
         return Err(ResponseError::InvalidParameter {
@@ -36,7 +41,11 @@ pub fn set_point_check(stage: &str, target_pa: f64, normal_stress_pa: &[f64], to
         });
     }
     if normal_stress_pa.is_empty() {
-        return Err(ResponseError::TooFewPoints { what, needed: 1, got: 0 });
+        return Err(ResponseError::TooFewPoints {
+            what,
+            needed: 1,
+            got: 0,
+        });
     }
     check_finite(&what, normal_stress_pa)?;
     let m = mean(normal_stress_pa);
@@ -51,4 +60,32 @@ pub fn set_point_check(stage: &str, target_pa: f64, normal_stress_pa: &[f64], to
         tolerance,
         warning: rel.abs() > tolerance,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::responses::testutil::Noise;
+
+    #[test]
+    fn warning_above_the_tolerance() {
+        let ok = set_point_check("yield_1", 3000.0, &[2900.0; 10], DEFAULT_SET_POINT_TOLERANCE).unwrap();
+        assert!((ok.relative_deviation + 1.0 / 30.0).abs() < 1e-12 && !ok.warning);
+        let bad = set_point_check("yield_1", 3000.0, &[2800.0; 10], DEFAULT_SET_POINT_TOLERANCE).unwrap();
+        assert!(bad.warning && (bad.relative_deviation + 1.0 / 15.0).abs() < 1e-12);
+        assert!(set_point_check("x", 0.0, &[1.0], 0.05).is_err());
+        assert!(set_point_check("x", 1.0, &[], 0.05).is_err());
+    }
+
+    /// 400 samples N(2900, 50²): mean within 4·50/√400 = 10 Pa of 2900.
+    #[test]
+    fn noisy_mean_and_std() {
+        let v = Noise::new(7).add(&[2900.0; 400], 50.0);
+        let c = set_point_check("preshear", 3000.0, &v, 0.05).unwrap();
+        assert!(
+            (c.mean_pa - 2900.0).abs() < 10.0 && (c.std_pa - 50.0).abs() < 7.1,
+            "{c:?}"
+        );
+        assert!(!c.warning && c.samples == 400);
+    }
 }

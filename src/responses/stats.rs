@@ -153,13 +153,20 @@ mod tests {
         assert_relative_eq!(f.r2, 1.0 - 2.3 / 4.75, epsilon = 1e-12);
         let s = (2.3f64 / 2.0).sqrt();
         assert_relative_eq!(f.slope_se.unwrap(), s / 5f64.sqrt(), epsilon = 1e-12);
-        assert_relative_eq!(f.intercept_se.unwrap(), s * (0.25f64 + 6.25 / 5.0).sqrt(), epsilon = 1e-12);
+        assert_relative_eq!(
+            f.intercept_se.unwrap(),
+            s * (0.25f64 + 6.25 / 5.0).sqrt(),
+            epsilon = 1e-12
+        );
         assert!(fit_line("t", &[1.0, 1.0], &[1.0, 2.0]).is_err());
     }
 
     #[test]
     fn moving_average_is_centred() {
-        assert_eq!(moving_average(&[1.0, 2.0, 3.0, 4.0, 5.0], 3), vec![1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(
+            moving_average(&[1.0, 2.0, 3.0, 4.0, 5.0], 3),
+            vec![1.0, 2.0, 3.0, 4.0, 5.0]
+        );
         assert_eq!(moving_average(&[0.0, 3.0, 0.0], 3), vec![0.0, 1.0, 0.0]);
     }
 }

@@ -77,7 +77,7 @@ pub fn steady_state(
 ) -> Result<SteadyState, ResponseError> {
     let min = criterion.min_samples.max(3);
     check_series(what, time_s, values, min)?;
-    if !(criterion.max_relative_drift >= 0.0) {
+    if criterion.max_relative_drift.is_nan() || criterion.max_relative_drift < 0.0 {
         return Err(ResponseError::InvalidParameter {
             what: what.to_string(),
             message: format!("max_relative_drift must be ≥ 0, got {}", criterion.max_relative_drift),
@@ -113,7 +113,11 @@ pub fn steady_state(
     let fit = fit_line(what, tw, vw)?;
     let m = mean(vw);
     let span = tw[tw.len() - 1] - tw[0];
-    let relative_drift = if fit.slope == 0.0 { 0.0 } else { (fit.slope * span / m).abs() };
+    let relative_drift = if fit.slope == 0.0 {
+        0.0
+    } else {
+        (fit.slope * span / m).abs()
+    };
     let result = SteadyState {
         start_index: start,
         end_index: end,
@@ -137,4 +141,94 @@ pub fn steady_state(
         });
     }
     Ok(result)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::responses::testutil::{Noise, times};
+
+    /// τ approaches 1000 Pa with time constant 0.05 s over 1 s, 1000
+    /// samples, white noise σ = 50 Pa (CV 5 %). The last 40 % (400 samples,
+    /// t ≥ 0.6 s, residual transient e^-12) must be steady; the mean is
+    /// within 4 standard errors (4·50/√400 = 10 Pa) of 1000 Pa; the std
+    /// within 4 of its standard errors (σ/√(2n) = 1.8 Pa) of 50 Pa; the
+    /// expected relative drift scatter is CV·√(12/n) = 0.87 %, well under 5 %.
+    #[test]
+    fn noisy_exponential_approach_is_steady_at_its_plateau() {
+        let t = times(1000, 1.0);
+        let clean: Vec<f64> = t.iter().map(|t| 1000.0 * (1.0 - (-t / 0.05).exp())).collect();
+        for seed in 0..10 {
+            let v = Noise::new(seed).add(&clean, 50.0);
+            let s = steady_state("tau", &t, &v, &SteadyCriterion::default()).unwrap();
+            assert!((s.mean - 1000.0).abs() < 10.0, "seed {seed}: {s:?}");
+            assert!((s.std - 50.0).abs() < 7.2, "seed {seed}: {s:?}");
+            assert!(s.start_s >= 0.6 && s.start_s < 0.601 && s.end_s == 1.0);
+            assert_eq!(s.samples, s.end_index - s.start_index + 1);
+        }
+    }
+
+    /// τ = 1000 + 500·t on [0, 1] s: in the window [0.6, 1] the mean is 1400
+    /// and the drift 500 Pa/s, relative drift 500·0.4/1400 = 0.142857.
+    #[test]
+    fn a_ramp_has_no_steady_window_and_says_how_far_off_it_is() {
+        let t = times(1001, 1.0);
+        let v: Vec<f64> = t.iter().map(|t| 1000.0 + 500.0 * t).collect();
+        match steady_state("tau", &t, &v, &SteadyCriterion::default()) {
+            Err(ResponseError::NoSteadyWindow {
+                relative_drift,
+                samples,
+                ..
+            }) => {
+                assert!((relative_drift - 200.0 / 1400.0).abs() < 1e-9, "{relative_drift}");
+                assert_eq!(samples, 401);
+            }
+            other => panic!("{other:?}"),
+        }
+        // A tolerance above 14.3 % accepts it and reports the drift.
+        let loose = SteadyCriterion {
+            max_relative_drift: 0.15,
+            ..Default::default()
+        };
+        let s = steady_state("tau", &t, &v, &loose).unwrap();
+        assert!((s.drift_per_s - 500.0).abs() < 1e-9 && (s.mean - 1400.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn window_by_seconds_and_bad_input() {
+        let t = times(101, 1.0);
+        let v = vec![2.0; 101];
+        let c = SteadyCriterion {
+            window: SteadyWindow::LastSeconds(0.25),
+            ..Default::default()
+        };
+        let s = steady_state("x", &t, &v, &c).unwrap();
+        assert_eq!((s.start_index, s.samples, s.mean, s.relative_drift), (75, 26, 2.0, 0.0));
+        let short = SteadyCriterion {
+            window: SteadyWindow::LastSeconds(0.05),
+            ..Default::default()
+        };
+        assert!(matches!(
+            steady_state("x", &t, &v, &short),
+            Err(ResponseError::TooFewPoints { .. })
+        ));
+        let mut bad = v.clone();
+        bad[3] = f64::NAN;
+        assert!(matches!(
+            steady_state("x", &t, &bad, &c),
+            Err(ResponseError::NonFinite { index: 3, .. })
+        ));
+        assert!(matches!(
+            steady_state("x", &t[..5], &v, &c),
+            Err(ResponseError::LengthMismatch { .. })
+        ));
+        let frac = SteadyCriterion {
+            window: SteadyWindow::LastFraction(1.5),
+            ..Default::default()
+        };
+        assert!(matches!(
+            steady_state("x", &t, &v, &frac),
+            Err(ResponseError::InvalidParameter { .. })
+        ));
+    }
 }

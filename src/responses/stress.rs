@@ -54,14 +54,21 @@ pub fn shear_band_width_m(diameter_m: f64, band_diameters: f64) -> Result<f64, R
 /// Shear rate from the blade tip speed over a shear band:
 /// γ̇ = |ω|·R / h [1/s; ω in rad/s, R and h in m].
 pub fn shear_rate_from_tip_speed(omega_rad_s: f64, radius_m: f64, band_width_m: f64) -> Result<f64, ResponseError> {
-    Ok(finite("angular velocity [rad/s]", omega_rad_s)?.abs() * positive("head radius [m]", radius_m)?
-        / positive("shear band width [m]", band_width_m)?)
+    Ok(
+        finite("angular velocity [rad/s]", omega_rad_s)?.abs() * positive("head radius [m]", radius_m)?
+            / positive("shear band width [m]", band_width_m)?,
+    )
 }
 
 /// Inertial number I = γ̇ d / √(σ/ρ) [-; γ̇ in 1/s, d in m, σ in Pa, ρ the
 /// particle density in kg/m³]. Quasi-static below
 /// [`QUASI_STATIC_INERTIAL_NUMBER`].
-pub fn inertial_number(shear_rate_per_s: f64, diameter_m: f64, normal_stress_pa: f64, density_kg_m3: f64) -> Result<f64, ResponseError> {
+pub fn inertial_number(
+    shear_rate_per_s: f64,
+    diameter_m: f64,
+    normal_stress_pa: f64,
+    density_kg_m3: f64,
+) -> Result<f64, ResponseError> {
     let g = finite("shear rate [1/s]", shear_rate_per_s)?.abs();
     let d = positive("particle diameter [m]", diameter_m)?;
     let s = positive("normal stress [Pa]", normal_stress_pa)?;
@@ -71,10 +78,58 @@ pub fn inertial_number(shear_rate_per_s: f64, diameter_m: f64, normal_stress_pa:
 
 /// Apply [`shear_stress_from_torque_pa`] to a torque series.
 pub fn shear_stress_series_pa(torque_nm: &[f64], radius_m: f64) -> Result<Vec<f64>, ResponseError> {
-    torque_nm.iter().map(|&t| shear_stress_from_torque_pa(t, radius_m)).collect()
+    torque_nm
+        .iter()
+        .map(|&t| shear_stress_from_torque_pa(t, radius_m))
+        .collect()
 }
 
 /// Apply [`normal_stress_from_force_pa`] to a force series.
 pub fn normal_stress_series_pa(force_n: &[f64], radius_m: f64) -> Result<Vec<f64>, ResponseError> {
-    force_n.iter().map(|&f| normal_stress_from_force_pa(f, radius_m)).collect()
+    force_n
+        .iter()
+        .map(|&f| normal_stress_from_force_pa(f, radius_m))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// τ from torque against an independent midpoint quadrature of the ring
+    /// torques dT = τ·2πr·r dr of a uniform τ = 1234 Pa on R = 12 mm
+    /// (10 000 rings: relative quadrature error ~1e-8).
+    #[test]
+    fn torque_formula_matches_ring_quadrature() {
+        let (tau, r) = (1234.0, 0.012);
+        let n = 10_000;
+        let dr = r / n as f64;
+        let torque: f64 = (0..n)
+            .map(|i| {
+                let ri = (i as f64 + 0.5) * dr;
+                tau * 2.0 * std::f64::consts::PI * ri * ri * dr
+            })
+            .sum();
+        let back = shear_stress_from_torque_pa(-torque, r).unwrap();
+        assert!((back - tau).abs() < 1e-6 * tau, "{back}");
+    }
+
+    /// Hand values: F = 3000 Pa·π·(0.012 m)² = 1.3571680 N.
+    /// ω = 0.1 rad/s, R = 12 mm → tip speed 1.2 mm/s; d = 200 µm, band 10 d =
+    /// 2 mm → γ̇ = 0.6 1/s; √(3000/1540) = 1.395726 m/s → I = 0.6·2e-4/1.395726
+    /// = 8.5977e-5.
+    #[test]
+    fn normal_stress_and_inertial_number_hand_values() {
+        assert!((normal_stress_from_force_pa(-1.3571680, 0.012).unwrap() - 3000.0).abs() < 1e-3);
+        let band = shear_band_width_m(200e-6, DEFAULT_SHEAR_BAND_DIAMETERS).unwrap();
+        assert!((band - 2e-3).abs() < 1e-15);
+        let rate = shear_rate_from_tip_speed(-0.1, 0.012, band).unwrap();
+        assert!((rate - 0.6).abs() < 1e-12);
+        let i = inertial_number(rate, 200e-6, 3000.0, 1540.0).unwrap();
+        assert!((i - 8.5977e-5).abs() < 1e-9, "{i}");
+        assert!(i < QUASI_STATIC_INERTIAL_NUMBER);
+        assert!(normal_stress_from_force_pa(1.0, 0.0).is_err());
+        assert!(inertial_number(1.0, 1e-4, -5.0, 1540.0).is_err());
+        assert!(shear_stress_series_pa(&[0.0, f64::NAN], 0.01).is_err());
+    }
 }

@@ -4,8 +4,8 @@
 
 use crate::helpers::repo;
 use ft4cal::parse::{
-    LiggghtsLog, locate_command, parse_dump, parse_dump_file, parse_log, parse_log_file, parse_print,
-    parse_print_file, read_text,
+    LiggghtsLog, locate_command, parse_dump, parse_dump_file, parse_log, parse_log_file, parse_print, parse_print_file,
+    read_text,
 };
 use proptest::prelude::*;
 
@@ -34,8 +34,14 @@ fn settle_screen_has_two_complete_thermo_blocks() {
         assert_eq!(run.steps_run(), Some(2000));
     }
     // thermo 500 over steps 0..2000 and 2000..4000: five rows per run.
-    assert_eq!(l.runs[0].table.column("Step").unwrap(), &[0.0, 500.0, 1000.0, 1500.0, 2000.0]);
-    assert_eq!(l.runs[1].table.column("Step").unwrap(), &[2000.0, 2500.0, 3000.0, 3500.0, 4000.0]);
+    assert_eq!(
+        l.runs[0].table.column("Step").unwrap(),
+        &[0.0, 500.0, 1000.0, 1500.0, 2000.0]
+    );
+    assert_eq!(
+        l.runs[1].table.column("Step").unwrap(),
+        &[2000.0, 2500.0, 3000.0, 3500.0, 4000.0]
+    );
     // The `insertion:` / `INFO:` lines inside block 1 are skipped, not data.
     let text = read_text(&data("settle.screen")).unwrap();
     let last = text.lines().find(|s| s.trim_start().starts_with("4000 ")).unwrap();
@@ -82,7 +88,12 @@ fn fix_print_file_matches_the_thermo_output() {
     let l = log("settle.screen");
     let thermo = l.runs[1].table.column("zmax").unwrap();
     let printed = p.column("zmax").unwrap();
-    assert!((thermo[4] - printed[7]).abs() <= 5e-8 * printed[7].abs(), "{} {}", thermo[4], printed[7]);
+    assert!(
+        (thermo[4] - printed[7]).abs() <= 5e-8 * printed[7].abs(),
+        "{} {}",
+        thermo[4],
+        printed[7]
+    );
     let e = p.column("tau").unwrap_err().to_string();
     assert!(e.contains("step, time, ke, zmax"), "{e}");
 }
@@ -95,10 +106,16 @@ fn dump_custom_snapshots() {
     let steps: Vec<u64> = d.snapshots.iter().map(|s| s.timestep).collect();
     assert_eq!(steps, [2000, 3000, 4000]);
     for s in &d.snapshots {
-        assert_eq!(s.atoms.columns(), ["id", "type", "x", "y", "z", "vx", "vy", "vz", "radius"]);
+        assert_eq!(
+            s.atoms.columns(),
+            ["id", "type", "x", "y", "z", "vx", "vy", "vz", "radius"]
+        );
         assert_eq!(s.atoms.len(), 200);
         assert_eq!(s.box_bounds.flags, ["ff", "ff", "ff"]);
-        assert_eq!((s.box_bounds.lo, s.box_bounds.hi), ([-0.005, -0.005, 0.0], [0.005, 0.005, 0.02]));
+        assert_eq!(
+            (s.box_bounds.lo, s.box_bounds.hi),
+            ([-0.005, -0.005, 0.0], [0.005, 0.005, 0.02])
+        );
         let mut ids: Vec<u64> = s.atoms.column("id").unwrap().iter().map(|&v| v as u64).collect();
         ids.sort();
         assert_eq!(ids, (1..=200).collect::<Vec<_>>());
@@ -158,7 +175,10 @@ fn lost_atoms_and_nan_are_detected() {
     let nan = l.non_finite();
     assert!(!nan.is_empty() && nan.iter().all(|(_, n)| n.column == "nanv" && n.value.is_nan()));
     let problems = l.problems().join("\n");
-    assert!(problems.contains("lost atoms") && problems.contains("non-finite"), "{problems}");
+    assert!(
+        problems.contains("lost atoms") && problems.contains("non-finite"),
+        "{problems}"
+    );
 
     let p = parse_print_file(&data("blowup_print.txt")).unwrap();
     let nf = p.non_finite();
@@ -172,7 +192,11 @@ fn sigterm_run_is_interrupted_and_steps_come_from_the_step_column() {
     let l = log("sigterm.screen");
     assert!(l.interrupted && !l.is_complete());
     let last = l.runs.last().unwrap();
-    assert_eq!(last.loop_time.unwrap().steps, 10_000_000, "LIGGGHTS prints the requested count");
+    assert_eq!(
+        last.loop_time.unwrap().steps,
+        10_000_000,
+        "LIGGGHTS prints the requested count"
+    );
     let step = last.table.column("Step").unwrap();
     assert_eq!(last.steps_run(), Some((step[step.len() - 1] - step[0]) as u64));
     assert!(last.steps_run().unwrap() < 10_000_000);
@@ -186,8 +210,14 @@ fn killed_run_leaves_a_truncated_block() {
     assert!(!l.runs[0].is_truncated());
     assert!(l.is_truncated() && l.runs[1].is_truncated() && !l.is_complete());
     let text = read_text(&data("killed.screen")).unwrap();
-    let data_lines = text.lines().skip_while(|s| !s.contains("Loop time")).skip_while(|s| !s.trim_start().starts_with("Step"));
-    let expected = data_lines.skip(1).filter(|s| s.trim_start().starts_with(|c: char| c.is_ascii_digit())).count();
+    let data_lines = text
+        .lines()
+        .skip_while(|s| !s.contains("Loop time"))
+        .skip_while(|s| !s.trim_start().starts_with("Step"));
+    let expected = data_lines
+        .skip(1)
+        .filter(|s| s.trim_start().starts_with(|c: char| c.is_ascii_digit()))
+        .count();
     assert_eq!(l.runs[1].table.len(), expected);
     assert!(l.problems().iter().any(|p| p.contains("no `Loop time`")));
     // The -log file is block-buffered: killed, it stops after the first run.
@@ -204,7 +234,10 @@ fn errors_carry_path_line_and_column() {
     let f = dir.path().join("p.txt");
     std::fs::write(&f, "# step tau\n1 2\n2 x\n3 4\n").unwrap();
     let e = parse_print_file(&f).unwrap_err().to_string();
-    assert!(e.starts_with(&format!("{}:3:3:", f.display())) && e.contains("`x`"), "{e}");
+    assert!(
+        e.starts_with(&format!("{}:3:3:", f.display())) && e.contains("`x`"),
+        "{e}"
+    );
     let missing = parse_log_file(&dir.path().join("none.log")).unwrap_err().to_string();
     assert!(missing.contains("cannot read"), "{missing}");
 }
@@ -212,7 +245,14 @@ fn errors_carry_path_line_and_column() {
 /// Cutting a real file anywhere must give a value or an error, never a panic.
 #[test]
 fn truncated_real_files_never_panic() {
-    for name in ["settle.screen", "sigterm.screen", "blowup.screen", "error_file.screen", "settle_print.txt", "blowup_print.txt"] {
+    for name in [
+        "settle.screen",
+        "sigterm.screen",
+        "blowup.screen",
+        "error_file.screen",
+        "settle_print.txt",
+        "blowup_print.txt",
+    ] {
         let text = read_text(&data(name)).unwrap();
         for cut in (0..text.len()).filter(|i| text.is_char_boundary(*i)) {
             let _ = parse_log(&text[..cut]);
