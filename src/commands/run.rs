@@ -1,7 +1,56 @@
 //! `ft4cal run`.
 
-use crate::cli::RunArgs;
+use crate::cli::{RunArgs, Runner};
+use anyhow::{Context, bail};
+use ft4cal::config::scene::{Scene, TestKind};
+use ft4cal::engine::{RunOptions, RunStatus, run_scene};
 
-pub fn run(_args: &RunArgs) -> anyhow::Result<()> {
-    anyhow::bail!("`run` is not implemented yet")
+pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+    let scene = Scene::load(&args.scene)?;
+    if args.runner == Runner::Native {
+        bail!("the native runner is not part of this command yet; use --runner liggghts");
+    }
+    let tests = match &args.tests {
+        None => None,
+        Some(list) => Some(
+            list.iter()
+                .map(|t| {
+                    TestKind::parse(t).with_context(|| {
+                        format!("unknown test `{t}`; accepted: {}", TestKind::ALL.map(|t| t.as_str()).join(", "))
+                    })
+                })
+                .collect::<anyhow::Result<Vec<_>>>()?,
+        ),
+    };
+    let opts = RunOptions {
+        tests,
+        ranks: Some(args.ranks),
+        jobs: args.jobs.unwrap_or(args.ranks),
+        stage_timeout_s: None,
+    };
+    let out = run_scene(&scene, &opts, &args.out)
+        .with_context(|| format!("running {} with LIGGGHTS", args.scene.display()))?;
+    for s in &out.stages {
+        eprintln!("{:<16} {:<7} {:>7.1} s {:>9} steps {:>6} atoms {:>6.2} M atom-steps/s", s.name, s.status, s.wall_time_s, s.steps, s.atoms, s.atom_steps_per_s / 1e6);
+    }
+    for (k, v) in &out.responses {
+        eprintln!("{k} = {v:.4} {}", k.unit());
+    }
+    for w in &out.warnings {
+        eprintln!("warning: {w}");
+    }
+    println!("{}", args.out.join("responses.json").display());
+    if out.status == RunStatus::Failed {
+        for f in &out.failures {
+            eprintln!(
+                "error: stage {} failed ({}): {}{}",
+                f.stage,
+                f.kind,
+                f.message,
+                f.deck_line.as_ref().map(|l| format!(" at {l}")).unwrap_or_default()
+            );
+        }
+        bail!("{} stage(s) failed; responses.json lists what was measured", out.failures.len());
+    }
+    Ok(())
 }

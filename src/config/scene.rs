@@ -378,7 +378,8 @@ pub struct Numerics {
     pub max_dt_fraction: f64,
     /// Insert this many times the particles the vessel holds (trim removes the rest).
     pub overfill: f64,
-    /// Random packing fraction assumed when scaling the vessel to `particles`.
+    /// Packing fraction assumed when scaling the vessel to `particles`
+    /// (0.5: a 1 200-particle smoke vessel held 1 044 particles at 0.58, wall effects).
     pub packing_fraction: f64,
     /// Neighbour skin as a fraction of the largest particle diameter.
     pub skin_fraction: f64,
@@ -400,6 +401,11 @@ pub struct Numerics {
     pub terminal_velocity_m_s: f64,
     /// Normal-stress controller gain: tool speed per unit relative stress error [m/s].
     pub controller_gain_m_s: f64,
+    /// Stress scale σ_s of the controller [Pa]: the gain acts on (σ_t-σ)/max(σ_t, σ_s),
+    /// which bounds the per-step loop gain at low set points.
+    pub controller_stress_scale_pa: f64,
+    /// Integral time of the controller, in windows (removes the offset a creeping bed leaves).
+    pub controller_integral_windows: f64,
     /// Largest tool speed (approach and control) [m/s].
     pub approach_speed_m_s: f64,
     /// Wall-clock limit of one LIGGGHTS stage [s].
@@ -420,14 +426,16 @@ impl Default for Numerics {
             overfill: 1.2,
             packing_fraction: 0.5,
             skin_fraction: 0.5,
-            settle_ke_fraction: 1e-4,
+            settle_ke_fraction: 1e-3,
             window_steps: 2000,
             steady_tolerance: 0.03,
             setpoint_tolerance: 0.02,
             max_windows: 30,
             max_settle_windows: 80,
             terminal_velocity_m_s: 0.1,
-            controller_gain_m_s: 0.1,
+            controller_gain_m_s: 0.05,
+            controller_stress_scale_pa: 3000.0,
+            controller_integral_windows: 0.5,
             approach_speed_m_s: 0.05,
             stage_timeout_s: 1800.0,
             ranks: 1,
@@ -787,6 +795,8 @@ impl Scene {
             ("numerics.terminal_velocity_m_s", self.numerics.terminal_velocity_m_s),
             ("numerics.controller_gain_m_s", self.numerics.controller_gain_m_s),
             ("numerics.approach_speed_m_s", self.numerics.approach_speed_m_s),
+            ("numerics.controller_stress_scale_pa", self.numerics.controller_stress_scale_pa),
+            ("numerics.controller_integral_windows", self.numerics.controller_integral_windows),
             ("compress.creep_tolerance", self.compress.creep_tolerance),
         ];
         for (k, v) in positive {

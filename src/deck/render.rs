@@ -193,11 +193,16 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
     base.insert("vmax", &n.approach_speed_m_s);
     base.insert("dumps", &n.dumps);
 
-    let head = json!({"id": "head", "file": "head.stl", "type": 3, "radius": g.head_radius_m,
-                      "gap": g.d_max_m, "controller": true, "servo": false});
-    let disc_tool = |id: &str, servo: bool| {
+    base.insert("stress_scale", &n.controller_stress_scale_pa);
+    base.insert("integral_time", &(n.controller_integral_windows * window as f64 * ts.dt_s));
+    // `track_z`: the mesh is created in this deck, so its height is known.
+    let head = |track_z: bool| {
+        json!({"id": "head", "file": "head.stl", "type": 3, "radius": g.head_radius_m,
+               "gap": 0.6 * g.d_max_m, "track_z": track_z})
+    };
+    let disc_tool = |id: &str| {
         json!({"id": id, "file": "disc.stl", "type": 2, "radius": g.tool_radius_m,
-               "gap": g.d_max_m, "controller": !servo, "servo": servo})
+               "gap": 0.6 * g.d_max_m, "track_z": true})
     };
 
     let t = tera()?;
@@ -251,7 +256,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
         let omega = s.tip_speed_m_s / g.head_radius_m;
         let mut c = base.clone();
         c.insert("stage", "shear_pre");
-        c.insert("tool", &head);
+        c.insert("tool", &head(true));
         c.insert("pre_shear_pa", &s.pre_shear_pa);
         c.insert("tip_speed", &s.tip_speed_m_s);
         c.insert("omega", &omega);
@@ -267,7 +272,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
         for (k, sigma) in s.yield_pa.iter().enumerate() {
             let mut c = base.clone();
             c.insert("stage", &format!("shear_yield_{}", k + 1));
-            c.insert("tool", &head);
+            c.insert("tool", &head(false));
             c.insert("yield_pa", sigma);
             c.insert("omega", &omega);
             c.insert("peak_window", &peak_window);
@@ -291,10 +296,9 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
         let cs = &scene.compress;
         let mut c = base.clone();
         c.insert("stage", "compress");
-        c.insert("tool", &disc_tool("piston", true));
+        c.insert("tool", &disc_tool("piston"));
         c.insert("steps", &cs.steps_pa);
         c.insert("creep_tolerance", &cs.creep_tolerance);
-        c.insert("servo_kp", &(n.controller_gain_m_s / n.approach_speed_m_s));
         let text = render("compress.tera", &c)?;
         push(
             "compress".into(),
@@ -308,7 +312,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
         let wf = &scene.wallfric;
         let mut c = base.clone();
         c.insert("stage", "wallfric");
-        c.insert("tool", &disc_tool("disc", false));
+        c.insert("tool", &disc_tool("disc"));
         c.insert("consolidation_pa", &wf.consolidation_pa);
         c.insert("steps", &wf.steps_pa);
         c.insert("tip_speed", &wf.tip_speed_m_s);

@@ -12,11 +12,13 @@
 //! [`RunStatus::Failed`]. `run_scene` returns `Err` only when nothing could
 //! be run (bad scene for decks, missing executable, I/O).
 
+pub mod extract;
 pub mod liggghts;
 pub mod output;
 pub mod process;
 
-pub use output::{Failure, Provenance, RunOutput, RunStatus, StageReport};
+pub use liggghts::run_scene;
+pub use output::{Details, Failure, Provenance, RunOutput, RunStatus, SetPointSummary, StageReport};
 
 use std::path::PathBuf;
 
@@ -62,7 +64,6 @@ pub enum EngineError {
 }
 
 impl EngineError {
-    #[allow(dead_code)]
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> EngineError {
         EngineError::Io { path: path.into(), source }
     }

@@ -38,86 +38,37 @@ impl RunOutput {
     }
 }
 
-/// Achieved normal stress of a controlled stage versus its set point.
+/// Achieved normal stress of a controlled stage versus its set point,
+/// over the samples its response uses.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SetPoint {
-    /// Set point [kPa].
+pub struct SetPointSummary {
+    /// Stage and hold, e.g. `compress@15000`.
+    pub stage: String,
     pub target_kpa: f64,
-    /// Mean achieved over the evaluation window [kPa].
     pub mean_kpa: f64,
-    /// Standard deviation over the window [kPa].
     pub std_kpa: f64,
     /// (mean − target)/target [-].
-    pub relative_error: f64,
+    pub relative_deviation: f64,
+    /// |relative_deviation| above the tolerance (5 %).
+    pub warning: bool,
 }
 
-/// One (σ, τ) point: a yield point or a wall-friction point.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct StressPoint {
-    /// Normal stress achieved [kPa] (with its set point).
-    pub sigma: SetPoint,
-    /// Shear stress [kPa] (peak for yield points, steady mean for wall friction).
-    pub tau_kpa: f64,
-}
-
-/// Shear-cell details.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ShearDetails {
-    /// Pre-shear normal stress held.
-    pub pre_shear_sigma: SetPoint,
-    /// Steady pre-shear τ [kPa].
-    pub pre_shear_tau_kpa: f64,
-    /// Whether the steadiness criterion was met (else the last window).
-    pub pre_shear_steady: bool,
-    pub yield_points: Vec<StressPoint>,
-    /// Yield locus τ = slope·σ + intercept.
-    pub yield_slope: Option<f64>,
-    pub yield_intercept_kpa: Option<f64>,
-    /// Mohr analysis (major principal stress, unconfined yield strength,
-    /// ffc, angle of internal friction), when the locus allows it.
-    pub mohr: Option<serde_json::Value>,
-    /// Inertial number of the pre-shear (spec §5).
-    pub inertial_number: f64,
-}
-
-/// One compressibility step.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CompressPoint {
-    pub sigma: SetPoint,
-    /// Piston travel / initial bed height [%].
-    pub compressibility_pct: f64,
-}
-
-/// Compressibility details.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CompressDetails {
-    /// Initial bed height [m] (vessel rim after the trim).
-    pub initial_height_m: f64,
-    pub curve: Vec<CompressPoint>,
-}
-
-/// Wall-friction details.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct WallfricDetails {
-    pub points: Vec<StressPoint>,
-    /// Slope of the τ–σ fit [-].
-    pub slope: f64,
-    pub intercept_kpa: f64,
-    /// atan(slope) [°].
-    pub angle_deg: f64,
-}
-
-/// Everything behind the responses.
+/// Everything behind the responses. The per-test values are the
+/// serialized results of [`crate::responses`] (steady windows, yield
+/// peaks, locus fit, Mohr analysis, compressibility curve, wall fit).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Details {
-    pub shear: Option<ShearDetails>,
-    pub compress: Option<CompressDetails>,
-    pub wallfric: Option<WallfricDetails>,
-    /// Geometry scale factor s and the scaled dimensions [m].
+    pub shear: Option<serde_json::Value>,
+    pub compress: Option<serde_json::Value>,
+    pub wallfric: Option<serde_json::Value>,
+    /// How well every controlled stage held its normal stress.
+    pub set_points: Vec<SetPointSummary>,
+    /// Inertial number per rotating stage (spec §5; quasi-static below 1e-3).
+    pub inertial_numbers: BTreeMap<String, f64>,
+    /// Geometry scale factor and scaled dimensions [m].
     pub geometry: Option<serde_json::Value>,
-    /// Time step [s] and its fraction of the Rayleigh time.
-    pub timestep_s: f64,
-    pub rayleigh_time_s: f64,
+    /// Time step [s], Rayleigh time [s] and their ratio.
+    pub timestep: Option<serde_json::Value>,
 }
 
 /// Where the numbers come from (spec §9).

@@ -1,1 +1,145 @@
-//! Spawning LIGGGHTS: unbuffered output, time-out, captured logs.
+//! Spawning LIGGGHTS: unbuffered output to files, own process group,
+//! time-out, wall time.
+
+use std::os::unix::process::CommandExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+/// How to start one LIGGGHTS stage.
+#[derive(Debug, Clone)]
+pub struct Launch {
+    /// `liggghts` or the plugin driver.
+    pub program: PathBuf,
+    /// MPI launcher, used when `ranks > 1`.
+    pub mpirun: PathBuf,
+    pub ranks: usize,
+    /// Working directory (the stage folder).
+    pub dir: PathBuf,
+    /// Deck file name inside `dir`.
+    pub deck: String,
+    pub timeout: Duration,
+}
+
+/// How a process ended.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// Exit status; `None` when killed for the time-out.
+    pub status: Option<ExitStatus>,
+    pub timed_out: bool,
+    pub wall_s: f64,
+    /// Screen capture (stdout and stderr) and the LIGGGHTS log.
+    pub screen: PathBuf,
+    pub log: PathBuf,
+}
+
+/// Screen capture file name in the stage folder.
+pub const SCREEN: &str = "screen.txt";
+/// LIGGGHTS log file name in the stage folder (`-log`, commands echoed).
+pub const LOG: &str = "log.lammps";
+
+/// Is `name` an executable path or found on PATH?
+pub fn find_program(name: &Path) -> Option<PathBuf> {
+    if name.components().count() > 1 {
+        return name.is_file().then(|| name.to_path_buf());
+    }
+    std::env::var_os("PATH").and_then(|p| {
+        std::env::split_paths(&p).map(|d| d.join(name)).find(|c| c.is_file())
+    })
+}
+
+/// A running stage.
+pub struct Running {
+    child: Child,
+    started: Instant,
+    launch: Launch,
+}
+
+/// Start a stage: `[mpirun -np N] [stdbuf -o0 -e0] program -in deck -log log.lammps -echo log`
+/// with stdout and stderr to `screen.txt`, in its own process group (so a
+/// time-out kills MPI ranks too).
+pub fn spawn(launch: &Launch) -> std::io::Result<Running> {
+    let screen = std::fs::File::create(launch.dir.join(SCREEN))?;
+    let screen_err = screen.try_clone()?;
+    let mut argv: Vec<String> = Vec::new();
+    if launch.ranks > 1 {
+        argv.push(launch.mpirun.to_string_lossy().into_owned());
+        argv.extend(["-np".to_string(), launch.ranks.to_string()]);
+        if nix_is_root() {
+            argv.push("--allow-run-as-root".into());
+        }
+        argv.push("--oversubscribe".into());
+    }
+    // Unbuffered output: MPI_Abort would otherwise lose the ERROR line.
+    if find_program(Path::new("stdbuf")).is_some() {
+        argv.extend(["stdbuf", "-o0", "-e0"].map(String::from));
+    }
+    argv.push(launch.program.to_string_lossy().into_owned());
+    argv.extend(["-in", &launch.deck, "-log", LOG, "-echo", "log"].map(String::from));
+    let mut cmd = Command::new(&argv[0]);
+    cmd.args(&argv[1..])
+        .current_dir(&launch.dir)
+        .stdin(Stdio::null())
+        .stdout(Stdio::from(screen))
+        .stderr(Stdio::from(screen_err))
+        .process_group(0);
+    let child = cmd.spawn()?;
+    Ok(Running { child, started: Instant::now(), launch: launch.clone() })
+}
+
+fn nix_is_root() -> bool {
+    // The effective uid is not in std; root's HOME/USER are a fair proxy and
+    // the flag is harmless for non-root users of OpenMPI.
+    std::env::var("USER").map(|u| u == "root").unwrap_or(false)
+}
+
+impl Running {
+    /// Non-blocking: `Some(outcome)` once the process has ended (or was
+    /// killed for exceeding its time-out).
+    pub fn poll(&mut self) -> std::io::Result<Option<Outcome>> {
+        let wall_s = self.started.elapsed().as_secs_f64();
+        if let Some(status) = self.child.try_wait()? {
+            return Ok(Some(self.outcome(Some(status), false, wall_s)));
+        }
+        if self.started.elapsed() > self.launch.timeout {
+            self.kill_group();
+            let _ = self.child.wait();
+            return Ok(Some(self.outcome(None, true, wall_s)));
+        }
+        Ok(None)
+    }
+
+    /// Terminate the whole process group (SIGTERM, then SIGKILL after 2 s).
+    pub fn kill_group(&mut self) {
+        let pgid = self.child.id();
+        let _ = Command::new("kill").args(["-TERM", &format!("-{pgid}")]).status();
+        let deadline = Instant::now() + Duration::from_secs(2);
+        while Instant::now() < deadline {
+            if let Ok(Some(_)) = self.child.try_wait() {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let _ = Command::new("kill").args(["-KILL", &format!("-{pgid}")]).status();
+        let _ = self.child.kill();
+    }
+
+    fn outcome(&self, status: Option<ExitStatus>, timed_out: bool, wall_s: f64) -> Outcome {
+        Outcome {
+            status,
+            timed_out,
+            wall_s,
+            screen: self.launch.dir.join(SCREEN),
+            log: self.launch.dir.join(LOG),
+        }
+    }
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            self.kill_group();
+            let _ = self.child.wait();
+        }
+    }
+}
