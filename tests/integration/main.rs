@@ -2,3 +2,4 @@
 
 mod doe;
 mod helpers;
+mod parse;
