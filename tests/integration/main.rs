@@ -3,3 +3,4 @@
 mod doe;
 mod helpers;
 mod parse;
+mod sweep;

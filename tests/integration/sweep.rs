@@ -1,0 +1,85 @@
+//! `ft4cal sweep` with real LIGGGHTS on the smoke study: killed mid-way,
+//! resumed, rerun when finished, then fitted.
+
+use crate::helpers::{ft4cal, have_program, repo};
+use std::os::unix::process::CommandExt;
+use std::path::Path;
+use std::time::{Duration, Instant, SystemTime};
+
+fn mtime(p: &Path) -> SystemTime {
+    std::fs::metadata(p).and_then(|m| m.modified()).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn sweep_args(out: &Path) -> Vec<String> {
+    ["sweep", "--study", repo("examples/studies/smoke.toml").to_str().unwrap(), "--runner", "liggghts", "--out", out.to_str().unwrap(), "--quiet"]
+        .map(String::from)
+        .to_vec()
+}
+
+#[test]
+fn smoke_study_sweep_survives_a_kill_resumes_and_fits() {
+    assert!(have_program("liggghts"), "LIGGGHTS is not installed: run liggghts/install.sh (CI does)");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    let first = out.join("runs/run-001/responses.json");
+
+    // 1. Start the sweep in its own process group; kill the whole group
+    //    (ft4cal and its LIGGGHTS children) once the first point is done.
+    let bin = assert_cmd::cargo::cargo_bin("ft4cal");
+    let mut child = std::process::Command::new(&bin).args(sweep_args(&out)).process_group(0).spawn().unwrap();
+    let t0 = Instant::now();
+    while !first.exists() {
+        assert!(t0.elapsed() < Duration::from_secs(900), "first point did not finish in 15 min");
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("sweep ended before the first point finished: {status}");
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    std::thread::sleep(Duration::from_secs(2)); // let point 2 start, so the kill interrupts it
+    let killed = std::process::Command::new("kill").args(["-KILL", &format!("-{}", child.id())]).status().unwrap();
+    assert!(killed.success());
+    let _ = child.wait();
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert!(csv.lines().filter(|l| l.contains(",pending,")).count() >= 3, "unfinished points must be pending:\n{csv}");
+    let first_written = mtime(&first);
+
+    // 2. Resume: only unfinished points run; the finished one is untouched.
+    let o = ft4cal().args(sweep_args(&out)).timeout(Duration::from_secs(2400)).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("5 points, 1 already finished, 4 run now"), "{err}");
+    assert_eq!(mtime(&first), first_written, "the finished point was redone");
+
+    // 3. Physical sense: all ok, the wall friction angle rises with the
+    //    particle-wall friction (runs 2, 4 at 0.45 vs 1, 3 at 0.15).
+    let mut rdr = csv::Reader::from_path(out.join("results.csv")).unwrap();
+    let h = rdr.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), 5);
+    for r in &rows {
+        assert_eq!(&r[col("status")], "ok", "run {} failed: {}", &r[col("run")], &r[col("message")]);
+    }
+    let angle = |i: usize| rows[i][col("wall_friction_angle")].parse::<f64>().unwrap();
+    for (lo, hi) in [(0, 1), (2, 3)] {
+        assert!(angle(hi) > angle(lo), "wall friction angle {} at μw=0.45 vs {} at μw=0.15", angle(hi), angle(lo));
+    }
+    for i in 0..5 {
+        assert!(angle(i) > 0.0 && angle(i) < 45.0, "angle {}", angle(i));
+    }
+
+    // 4. A finished sweep rerun changes nothing.
+    let before = std::fs::read(out.join("results.csv")).unwrap();
+    let o = ft4cal().args(sweep_args(&out)).output().unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains("5 already finished, 0 run now"));
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), before);
+
+    // 5. fit reads the sweep directory.
+    let model = out.join("model.json");
+    let o = ft4cal().args(["fit", "--results", out.to_str().unwrap(), "--out", model.to_str().unwrap()]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = ft4cal::doe::model::Model::load(&model).unwrap();
+    let e = m.equation("wall_friction_angle").expect("fitted wall friction angle");
+    let w = ft4cal::doe::model::parse_term("wall_friction", &m.names()).unwrap();
+    assert!(e.terms.iter().any(|(t, c)| *t == w && *c > 0.0), "wall friction effect must be positive: {e:?}");
+}
