@@ -391,17 +391,80 @@ pub fn parse_log_file(path: &Path) -> Result<LiggghtsLog, ParseError> {
 
 /// The 1-based line of the deck where `command` (e.g.
 /// [`LiggghtsError::preceding_line`]) was given: the last line whose
-/// whitespace-normalised text equals it. `None` when not found.
+/// whitespace-normalised text equals it; failing that (LIGGGHTS echoes
+/// commands after `${var}` substitution), the last line with the same first
+/// two words (command and fix/variable id, e.g. `fix head`). `None` when
+/// neither is found.
 pub fn locate_command(deck: &str, command: &str) -> Option<usize> {
     let want: Vec<&str> = command.split_whitespace().collect();
     if want.is_empty() {
         return None;
     }
-    lines(deck)
+    let deck_lines = lines(deck);
+    let exact = deck_lines
         .iter()
         .rev()
-        .find(|l| l.text.split_whitespace().eq(want.iter().copied()))
+        .find(|l| l.text.split_whitespace().eq(want.iter().copied()));
+    if let Some(l) = exact {
+        return Some(l.number);
+    }
+    if want.len() < 2 {
+        return None;
+    }
+    deck_lines
+        .iter()
+        .rev()
+        .find(|l| l.text.split_whitespace().take(2).eq(want.iter().take(2).copied()))
         .map(|l| l.number)
+}
+
+/// A line the deck printed on purpose (`print "FT4CAL …"`), found by its
+/// leading word.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// 1-based line.
+    pub line: usize,
+    /// The words after the prefix that are not `key=value` pairs, in order.
+    pub words: Vec<String>,
+    /// `key=value` pairs whose value parses as a number (nan/inf included).
+    pub values: Vec<(String, f64)>,
+    /// The whole line, trimmed.
+    pub text: String,
+}
+
+impl Marker {
+    /// The value of `key=…`, if present.
+    pub fn value(&self, key: &str) -> Option<f64> {
+        self.values.iter().find(|(k, _)| k == key).map(|(_, v)| *v)
+    }
+}
+
+/// Every line whose first whitespace-separated word is `prefix` (e.g.
+/// `FT4CAL`), split into words and `key=value` numbers. Echoed commands
+/// (`print "FT4CAL …"`) start with `print` and are not matched.
+pub fn markers(text: &str, prefix: &str) -> Vec<Marker> {
+    lines(text)
+        .iter()
+        .filter_map(|l| {
+            let mut it = l.text.split_whitespace();
+            if it.next() != Some(prefix) {
+                return None;
+            }
+            let mut m = Marker {
+                line: l.number,
+                words: Vec::new(),
+                values: Vec::new(),
+                text: l.text.trim().to_string(),
+            };
+            for w in it {
+                match w.split_once('=').and_then(|(k, v)| parse_field(v).map(|v| (k, v))) {
+                    Some((k, v)) if !k.is_empty() => m.values.push((k.to_string(), v)),
+                    _ => m.words.push(w.to_string()),
+                }
+            }
+            Some(m)
+        })
+        .collect()
 }
 
 fn close(log: &mut LiggghtsLog, open: &mut Option<ThermoRun>) {
@@ -584,8 +647,28 @@ mod tests {
 
     #[test]
     fn locate_command_finds_the_last_matching_deck_line() {
-        let deck = "run 10\nfix  bad all\trun 5\nfix bad all run 5\n";
+        let deck = "run 10\nfix  bad all\trun 5\nfix bad all run 5\nfix head all mesh/surface file ${f}\nrun 7\n";
         assert_eq!(locate_command(deck, "fix bad all run 5"), Some(3));
+        assert_eq!(locate_command(deck, "fix head all mesh/surface file h.stl"), Some(4));
         assert_eq!(locate_command(deck, "nope"), None);
+        assert_eq!(
+            locate_command(deck, "run 9"),
+            None,
+            "`run 9` is neither a deck line nor its first two words"
+        );
+    }
+
+    #[test]
+    fn markers_split_words_and_values() {
+        let text = "print \"FT4CAL window a ${n}\"\nFT4CAL window step1 3 sigma=2987.5 tau=nan\nFT4CAL capped step2\n";
+        let m = markers(text, "FT4CAL");
+        assert_eq!(m.len(), 2);
+        assert_eq!(
+            (m[0].line, m[0].words.clone()),
+            (2, vec!["window".to_string(), "step1".into(), "3".into()])
+        );
+        assert_eq!(m[0].value("sigma"), Some(2987.5));
+        assert!(m[0].value("tau").unwrap().is_nan());
+        assert_eq!(m[1].words, ["capped", "step2"]);
     }
 }

@@ -28,8 +28,8 @@ mod lines;
 pub use dump::{BoxBounds, DumpFile, DumpSnapshot, parse_dump, parse_dump_file};
 pub use error::ParseError;
 pub use log::{
-    LiggghtsError, LiggghtsLog, LiggghtsVersion, LogMessage, LoopTime, LostAtoms, ThermoRun, Throughput,
-    locate_command, parse_log, parse_log_file,
+    LiggghtsError, LiggghtsLog, LiggghtsVersion, LogMessage, LoopTime, LostAtoms, Marker, ThermoRun, Throughput,
+    locate_command, markers, parse_log, parse_log_file,
 };
 pub use print::{PrintFile, parse_print, parse_print_file};
 pub use table::{NonFinite, Table};

@@ -126,6 +126,49 @@ impl Table {
         out
     }
 
+    /// The rows `keep` selects, as a new table (same columns and source lines).
+    fn select(&self, keep: &[bool], name: String) -> Table {
+        let mut t = Table::new(name, self.columns.clone());
+        for (row, k) in keep.iter().enumerate() {
+            if *k {
+                t.data
+                    .iter_mut()
+                    .zip(&self.data)
+                    .for_each(|(dst, src)| dst.push(src[row]));
+                t.source_lines.push(self.source_lines[row]);
+            }
+        }
+        t
+    }
+
+    /// The rows where `pred(value of column name)` holds, as a new table.
+    pub fn rows_where(&self, name: &str, pred: impl Fn(f64) -> bool) -> Result<Table, ParseError> {
+        let keep: Vec<bool> = self.column(name)?.iter().map(|v| pred(*v)).collect();
+        Ok(self.select(&keep, format!("{} ({name} selected)", self.name)))
+    }
+
+    /// Maximal runs of consecutive rows where `pred(value of column name)`
+    /// holds, each as its own table, in order (e.g. the measurement windows
+    /// flagged `phase = 1` in a `fix print` file).
+    pub fn segments_where(&self, name: &str, pred: impl Fn(f64) -> bool) -> Result<Vec<Table>, ParseError> {
+        let flags: Vec<bool> = self.column(name)?.iter().map(|v| pred(*v)).collect();
+        let mut out = Vec::new();
+        let mut start = None;
+        for i in 0..=flags.len() {
+            let on = flags.get(i).copied().unwrap_or(false);
+            match (on, start) {
+                (true, None) => start = Some(i),
+                (false, Some(a)) => {
+                    let keep: Vec<bool> = (0..flags.len()).map(|j| j >= a && j < i).collect();
+                    out.push(self.select(&keep, format!("{} segment {}", self.name, out.len() + 1)));
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        Ok(out)
+    }
+
     /// The columns as `(name, values)` pairs, e.g. to build an engine-
     /// independent stage series.
     pub fn into_columns(self) -> Vec<(String, Vec<f64>)> {
@@ -144,5 +187,20 @@ mod tests {
         assert_eq!(t.column("time").unwrap(), &[0.5]);
         let e = t.column("tau").unwrap_err().to_string();
         assert!(e.contains("`tau`") && e.contains("step, time"), "{e}");
+    }
+
+    #[test]
+    fn segments_follow_a_flag_column() {
+        let mut t = Table::new("p", vec!["step".into(), "phase".into()]);
+        for (i, ph) in [0.0, 1.0, 1.0, 0.0, 0.0, 1.0].iter().enumerate() {
+            t.push_row(&[i as f64, *ph], i + 2);
+        }
+        let segs = t.segments_where("phase", |p| p == 1.0).unwrap();
+        assert_eq!(segs.len(), 2);
+        assert_eq!(segs[0].column("step").unwrap(), &[1.0, 2.0]);
+        assert_eq!(segs[1].column("step").unwrap(), &[5.0]);
+        assert_eq!(segs[1].source_line(0), Some(7));
+        assert_eq!(t.rows_where("phase", |p| p == 0.0).unwrap().len(), 3);
+        assert!(t.segments_where("nope", |_| true).is_err());
     }
 }

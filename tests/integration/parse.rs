@@ -286,3 +286,19 @@ proptest! {
         let _ = parse_dump(&text);
     }
 }
+
+#[test]
+fn two_rank_run_reports_its_ranks_for_per_core_throughput() {
+    let (two, one) = (log("ranks2.screen"), log("settle.screen"));
+    assert!(two.is_complete());
+    assert_eq!(two.runs.len(), 2);
+    for (a, b) in two.runs.iter().zip(&one.runs) {
+        assert_eq!(a.loop_time.unwrap().procs, 2);
+        assert_eq!(a.table.columns(), b.table.columns());
+        assert_eq!(a.table.column("Step").unwrap(), b.table.column("Step").unwrap());
+        assert_eq!(a.table.column("Atoms").unwrap(), b.table.column("Atoms").unwrap());
+    }
+    let t = two.throughput().unwrap();
+    assert_eq!(t.procs, 2);
+    assert_eq!(t.atom_steps_per_s_per_core(), t.atom_steps_per_s() / 2.0);
+}
