@@ -8,7 +8,7 @@ use super::peak::{PeakCriterion, YieldPeak, yield_peak};
 use super::series::{StageSeries, columns};
 use super::setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 use super::stats::mean;
-use super::steady::{SteadyCriterion, SteadyState, steady_state};
+use super::steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state};
 use super::wall::{WallFriction, wall_friction};
 use super::{ResponseError, ResponseKey};
 use serde::Serialize;
@@ -16,7 +16,12 @@ use serde::Serialize;
 /// Criteria used by the stage extractions.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ExtractOptions {
+    /// Steadiness of τ (pre-shear, wall friction).
     pub steady: SteadyCriterion,
+    /// Steadiness of the piston height in a compression hold; its drift is
+    /// always taken relative to the initial bed height (the `reference`
+    /// given here is replaced).
+    pub compress_steady: SteadyCriterion,
     pub peak: PeakCriterion,
     /// Relative set-point tolerance (warning above it).
     pub set_point_tolerance: f64,
@@ -26,6 +31,14 @@ impl Default for ExtractOptions {
     fn default() -> Self {
         ExtractOptions {
             steady: SteadyCriterion::default(),
+            // Piston creep ≤ 0.2 % of the bed height over the last 40 % of a
+            // hold: 0.1 percentage point of compressibility [decision].
+            compress_steady: SteadyCriterion {
+                window: SteadyWindow::LastFraction(0.4),
+                max_relative_drift: 0.002,
+                min_samples: 20,
+                reference: DriftReference::Mean,
+            },
             peak: PeakCriterion::default(),
             set_point_tolerance: DEFAULT_SET_POINT_TOLERANCE,
         }
@@ -52,21 +65,26 @@ pub fn steady_stage(
     target_pa: f64,
     opts: &ExtractOptions,
 ) -> Result<SteadyStage, ResponseError> {
+    steady_stage_with(series, column, target_pa, &opts.steady, opts.set_point_tolerance)
+}
+
+fn steady_stage_with(
+    series: &StageSeries,
+    column: &str,
+    target_pa: f64,
+    criterion: &SteadyCriterion,
+    set_point_tolerance: f64,
+) -> Result<SteadyStage, ResponseError> {
     let t = series.column(columns::TIME_S)?;
     let v = series.column(column)?;
     let sigma = series.column(columns::NORMAL_STRESS_PA)?;
-    let steady = steady_state(
-        &format!("stage `{}` column `{column}`", series.stage),
-        t,
-        v,
-        &opts.steady,
-    )?;
+    let steady = steady_state(&format!("stage `{}` column `{column}`", series.stage), t, v, criterion)?;
     let window = &sigma[steady.start_index..=steady.end_index];
     Ok(SteadyStage {
         stage: series.stage.clone(),
         steady,
         normal_stress_pa: mean(window),
-        set_point: set_point_check(&series.stage, target_pa, window, opts.set_point_tolerance)?,
+        set_point: set_point_check(&series.stage, target_pa, window, set_point_tolerance)?,
     })
 }
 
@@ -185,7 +203,9 @@ impl CompressTest {
 /// Compressibility test from one series per held step (columns `time_s`,
 /// `head_z_m`, `normal_stress_pa`) with its target σ [Pa]; the piston height
 /// of a step is the mean of the steady window of `head_z_m`, its stress the
-/// achieved mean σ over that window. See [`compressibility_curve`] for the
+/// achieved mean σ over that window; steadiness is
+/// [`ExtractOptions::compress_steady`] with the drift relative to the bed
+/// height. See [`compressibility_curve`] for the
 /// definition of travel and initial height.
 pub fn compress_test(
     floor_z_m: f64,
@@ -193,9 +213,13 @@ pub fn compress_test(
     holds: &[(StageSeries, f64)],
     opts: &ExtractOptions,
 ) -> Result<CompressTest, ResponseError> {
+    let criterion = SteadyCriterion {
+        reference: DriftReference::Scale(bed_top_z_m - floor_z_m),
+        ..opts.compress_steady
+    };
     let holds = holds
         .iter()
-        .map(|(s, target)| steady_stage(s, columns::HEAD_Z_M, *target, opts))
+        .map(|(s, target)| steady_stage_with(s, columns::HEAD_Z_M, *target, &criterion, opts.set_point_tolerance))
         .collect::<Result<Vec<_>, _>>()?;
     let steps: Vec<CompressionStep> = holds
         .iter()
@@ -350,6 +374,22 @@ mod tests {
         assert!((c.top_percent - 5.0).abs() < 0.001, "{}", c.top_percent);
         assert!((c.curve.points[1].percent - 0.05 * 2.0 / 15.0 * 100.0).abs() < 0.001);
         assert_eq!(c.responses()[0].0, ResponseKey::Compressibility);
+        // A piston still creeping 1 mm per 0.5 s moves 0.4 mm in the window:
+        // 2 % of the 20 mm bed, above the 0.2 % criterion.
+        let creeping = stage(
+            "creep",
+            vec![
+                ("time_s", t.clone()),
+                ("head_z_m", t.iter().map(|t| 0.019 - 2e-3 * t).collect()),
+                ("normal_stress_pa", vec![15e3; 1000]),
+            ],
+        );
+        let e = compress_test(0.0, 0.02, &[(creeping, 15e3)], &ExtractOptions::default()).unwrap_err();
+        assert!(
+            matches!(e, ResponseError::NoSteadyWindow { relative_drift, window_s, .. }
+                if (relative_drift - 2e-3 * window_s / 0.02).abs() < 1e-9),
+            "{e}"
+        );
     }
 
     #[test]

@@ -13,11 +13,22 @@ pub enum SteadyWindow {
     LastFraction(f64),
 }
 
+/// What the drift across the window is compared with.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum DriftReference {
+    /// |mean of the window| (stresses).
+    Mean,
+    /// A fixed scale in the value's units, e.g. the initial bed height for
+    /// a piston height, whose mean is not a meaningful scale for its creep.
+    Scale(f64),
+}
+
 /// A trailing window and a drift criterion.
 ///
 /// The drift is the least-squares slope b of value versus time inside the
-/// window; the relative drift is |b|·(t_end − t_start)/|mean|, i.e. the
-/// change the trend makes across the window relative to the mean. The
+/// window; the relative drift is |b|·(t_end − t_start)/reference, i.e. the
+/// change the trend makes across the window relative to |mean| (default)
+/// or to a given scale ([`DriftReference`]). The
 /// window is steady when relative drift ≤ `max_relative_drift`. On noisy
 /// data the slope itself is uncertain: for n evenly spaced samples with
 /// coefficient of variation CV its standard error gives a relative-drift
@@ -29,6 +40,8 @@ pub struct SteadyCriterion {
     pub max_relative_drift: f64,
     /// Fewest samples a window may hold.
     pub min_samples: usize,
+    /// What the drift is relative to.
+    pub reference: DriftReference,
 }
 
 impl Default for SteadyCriterion {
@@ -39,6 +52,7 @@ impl Default for SteadyCriterion {
             window: SteadyWindow::LastFraction(0.4),
             max_relative_drift: 0.05,
             min_samples: 20,
+            reference: DriftReference::Mean,
         }
     }
 }
@@ -61,7 +75,7 @@ pub struct SteadyState {
     /// the true error larger).
     pub drift_per_s: f64,
     pub drift_se_per_s: Option<f64>,
-    /// |drift|·window length / |mean| (0 when the drift is exactly 0).
+    /// |drift|·window length / reference (0 when the drift is exactly 0).
     pub relative_drift: f64,
     /// The criterion applied.
     pub criterion: SteadyCriterion,
@@ -113,10 +127,20 @@ pub fn steady_state(
     let fit = fit_line(what, tw, vw)?;
     let m = mean(vw);
     let span = tw[tw.len() - 1] - tw[0];
+    let reference = match criterion.reference {
+        DriftReference::Mean => m.abs(),
+        DriftReference::Scale(scale) if scale.is_finite() && scale > 0.0 => scale,
+        DriftReference::Scale(scale) => {
+            return Err(ResponseError::InvalidParameter {
+                what: what.to_string(),
+                message: format!("drift reference scale must be finite and > 0, got {scale}"),
+            });
+        }
+    };
     let relative_drift = if fit.slope == 0.0 {
         0.0
     } else {
-        (fit.slope * span / m).abs()
+        (fit.slope * span / reference).abs()
     };
     let result = SteadyState {
         start_index: start,
@@ -192,6 +216,33 @@ mod tests {
         };
         let s = steady_state("tau", &t, &v, &loose).unwrap();
         assert!((s.drift_per_s - 500.0).abs() < 1e-9 && (s.mean - 1400.0).abs() < 1e-9);
+    }
+
+    /// A piston creeping 0.1 mm/s at z ≈ 15 mm over a 0.4 s window moves
+    /// 0.04 mm: 0.27 % of its mean height, but 0.2 % of a 20 mm bed.
+    #[test]
+    fn drift_relative_to_a_fixed_scale() {
+        let t = times(401, 1.0);
+        let z: Vec<f64> = t.iter().map(|t| 0.015 - 1e-4 * t).collect();
+        let c = SteadyCriterion {
+            max_relative_drift: 0.001,
+            reference: DriftReference::Scale(0.02),
+            ..Default::default()
+        };
+        match steady_state("head_z", &t, &z, &c) {
+            Err(ResponseError::NoSteadyWindow { relative_drift, .. }) => {
+                assert!((relative_drift - 4e-5 / 0.02).abs() < 1e-9, "{relative_drift}")
+            }
+            other => panic!("{other:?}"),
+        }
+        let bad = SteadyCriterion {
+            reference: DriftReference::Scale(0.0),
+            ..c
+        };
+        assert!(matches!(
+            steady_state("z", &t, &z, &bad),
+            Err(ResponseError::InvalidParameter { .. })
+        ));
     }
 
     #[test]
