@@ -302,3 +302,33 @@ fn two_rank_run_reports_its_ranks_for_per_core_throughput() {
     assert_eq!(t.procs, 2);
     assert_eq!(t.atom_steps_per_s_per_core(), t.atom_steps_per_s() / 2.0);
 }
+
+/// Every `print-*`, `dump-*` and `log-*` file under tests/data/bad/ is
+/// refused with the location and message in its `.expected` sidecar.
+#[test]
+fn bad_output_files_are_refused_with_their_messages() {
+    let dir = repo("tests/data/bad");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let result = if name.ends_with(".expected") {
+            continue;
+        } else if name.starts_with("print-") {
+            parse_print_file(&path).map(|_| ())
+        } else if name.starts_with("dump-") {
+            parse_dump_file(&path).map(|_| ())
+        } else if name.starts_with("log-") {
+            parse_log_file(&path).map(|_| ())
+        } else {
+            continue;
+        };
+        let expected = std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap();
+        let err = result.expect_err(&name).to_string();
+        for line in expected.lines().filter(|l| !l.trim().is_empty()) {
+            assert!(err.contains(line.trim()), "{name}: expected `{}` in: {err}", line.trim());
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 8);
+}
