@@ -76,9 +76,9 @@ pub use setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 pub use stats::{LineFit, fit_line, mean, moving_average, std_dev};
 pub use steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state};
 pub use stress::{
-    DEFAULT_SHEAR_BAND_DIAMETERS, QUASI_STATIC_INERTIAL_NUMBER, inertial_number, normal_stress_from_force_pa,
-    normal_stress_series_pa, shear_band_width_m, shear_rate_from_tip_speed, shear_stress_from_torque_pa,
-    shear_stress_series_pa,
+    DEFAULT_SHEAR_BAND_DIAMETERS, QUASI_STATIC_INERTIAL_NUMBER, inertial_number, inertial_number_of_rotation,
+    normal_stress_from_force_pa, normal_stress_series_pa, shear_band_width_m, shear_rate_from_tip_speed,
+    shear_stress_from_torque_pa, shear_stress_series_pa,
 };
 pub use wall::{WallFriction, wall_friction};
 

@@ -76,6 +76,21 @@ pub fn inertial_number(
     Ok(g * d / (s / rho).sqrt())
 }
 
+/// Inertial number of a rotating head: γ̇ = |ω|·R/(k·d) over a shear band
+/// of k diameters, then I = γ̇ d/√(σ/ρ) = |ω|·R/(k·√(σ/ρ)) [-].
+pub fn inertial_number_of_rotation(
+    omega_rad_s: f64,
+    radius_m: f64,
+    diameter_m: f64,
+    band_diameters: f64,
+    normal_stress_pa: f64,
+    density_kg_m3: f64,
+) -> Result<f64, ResponseError> {
+    let band = shear_band_width_m(diameter_m, band_diameters)?;
+    let rate = shear_rate_from_tip_speed(omega_rad_s, radius_m, band)?;
+    inertial_number(rate, diameter_m, normal_stress_pa, density_kg_m3)
+}
+
 /// Apply [`shear_stress_from_torque_pa`] to a torque series.
 pub fn shear_stress_series_pa(torque_nm: &[f64], radius_m: f64) -> Result<Vec<f64>, ResponseError> {
     torque_nm
@@ -128,6 +143,9 @@ mod tests {
         let i = inertial_number(rate, 200e-6, 3000.0, 1540.0).unwrap();
         assert!((i - 8.5977e-5).abs() < 1e-9, "{i}");
         assert!(i < QUASI_STATIC_INERTIAL_NUMBER);
+        // Same case in one call; d cancels: I = ωR/(k√(σ/ρ)) = 1.2e-3/(10·1.395726).
+        let j = inertial_number_of_rotation(0.1, 0.012, 200e-6, 10.0, 3000.0, 1540.0).unwrap();
+        assert!((j - 8.5977e-5).abs() < 1e-9 && (j - 1.2e-3 / (10.0 * 1.395726)).abs() < 1e-9);
         assert!(normal_stress_from_force_pa(1.0, 0.0).is_err());
         assert!(inertial_number(1.0, 1e-4, -5.0, 1540.0).is_err());
         assert!(shear_stress_series_pa(&[0.0, f64::NAN], 0.01).is_err());

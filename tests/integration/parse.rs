@@ -326,9 +326,53 @@ fn bad_output_files_are_refused_with_their_messages() {
         let expected = std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap();
         let err = result.expect_err(&name).to_string();
         for line in expected.lines().filter(|l| !l.trim().is_empty()) {
-            assert!(err.contains(line.trim()), "{name}: expected `{}` in: {err}", line.trim());
+            assert!(
+                err.contains(line.trim()),
+                "{name}: expected `{}` in: {err}",
+                line.trim()
+            );
         }
         checked += 1;
     }
     assert_eq!(checked, 8);
+}
+
+/// Run the settle deck with the installed LIGGGHTS now and parse what it
+/// writes: the parsers must read the output of the LIGGGHTS that CI
+/// installs, and it must agree with the committed capture (same deck and
+/// seeds on one rank; floats to 1e-6 relative, counts exactly).
+#[test]
+fn live_liggghts_output_parses_like_the_capture() {
+    assert!(
+        crate::helpers::have_program("liggghts"),
+        "liggghts not on PATH: run liggghts/install.sh"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(data("settle.in"), dir.path().join("settle.in")).unwrap();
+    let out = std::process::Command::new("liggghts")
+        .args(["-in", "settle.in", "-log", "settle.log"])
+        .current_dir(dir.path())
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let live = parse_log(&String::from_utf8_lossy(&out.stdout)).unwrap();
+    let captured = log("settle.screen");
+    assert!(live.is_complete());
+    assert_eq!(live.runs.len(), captured.runs.len());
+    for (a, b) in live.runs.iter().zip(&captured.runs) {
+        assert_eq!(a.table.columns(), b.table.columns());
+        assert_eq!(a.table.column("Step").unwrap(), b.table.column("Step").unwrap());
+        assert_eq!(a.table.column("Atoms").unwrap(), b.table.column("Atoms").unwrap());
+        for name in ["KinEng", "zmax"] {
+            for (x, y) in a.table.column(name).unwrap().iter().zip(b.table.column(name).unwrap()) {
+                assert!((x - y).abs() <= 1e-6 * y.abs(), "{name}: {x} vs {y}");
+            }
+        }
+    }
+    let print = parse_print_file(&dir.path().join("settle_print.txt")).unwrap();
+    assert_eq!(print.table.len(), 8);
+    let dump = parse_dump_file(&dir.path().join("settle_dump.txt")).unwrap();
+    assert_eq!(dump.snapshots.len(), 3);
 }
