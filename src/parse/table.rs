@@ -141,6 +141,16 @@ impl Table {
         t
     }
 
+    /// Rows `range` as a new table.
+    fn slice(&self, range: std::ops::Range<usize>, name: String) -> Table {
+        Table {
+            name,
+            columns: self.columns.clone(),
+            data: self.data.iter().map(|c| c[range.clone()].to_vec()).collect(),
+            source_lines: self.source_lines[range].to_vec(),
+        }
+    }
+
     /// The rows where `pred(value of column name)` holds, as a new table.
     pub fn rows_where(&self, name: &str, pred: impl Fn(f64) -> bool) -> Result<Table, ParseError> {
         let keep: Vec<bool> = self.column(name)?.iter().map(|v| pred(*v)).collect();
@@ -159,8 +169,7 @@ impl Table {
             match (on, start) {
                 (true, None) => start = Some(i),
                 (false, Some(a)) => {
-                    let keep: Vec<bool> = (0..flags.len()).map(|j| j >= a && j < i).collect();
-                    out.push(self.select(&keep, format!("{} segment {}", self.name, out.len() + 1)));
+                    out.push(self.slice(a..i, format!("{} segment {}", self.name, out.len() + 1)));
                     start = None;
                 }
                 _ => {}

@@ -50,6 +50,22 @@ pub fn std_dev(v: &[f64]) -> f64 {
     (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
 }
 
+/// Standard error of the mean by batch means: split `v` into `batches`
+/// consecutive equal batches (the remainder at the start is dropped), then
+/// SE = std(batch means)/√batches. Unlike σ/√n it stays honest for
+/// autocorrelated noise (DEM stresses) as long as a batch is much longer
+/// than the correlation time. `None` with fewer than 2 batches or fewer
+/// than 2 samples per batch.
+pub fn batch_means_se(v: &[f64], batches: usize) -> Option<f64> {
+    if batches < 2 || v.len() < 2 * batches {
+        return None;
+    }
+    let size = v.len() / batches;
+    let skip = v.len() - size * batches;
+    let means: Vec<f64> = v[skip..].chunks(size).map(mean).collect();
+    Some(std_dev(&means) / (batches as f64).sqrt())
+}
+
 /// Ordinary least-squares line y = slope·x + intercept.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct LineFit {

@@ -2,7 +2,7 @@
 //! τ, the piston height at the end of a compression hold).
 
 use super::ResponseError;
-use super::stats::{check_series, fit_line, mean, std_dev};
+use super::stats::{batch_means_se, check_series, fit_line, mean, std_dev};
 
 /// Which trailing part of the series is tested for steadiness.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -33,7 +33,11 @@ pub enum DriftReference {
 /// data the slope itself is uncertain: for n evenly spaced samples with
 /// coefficient of variation CV its standard error gives a relative-drift
 /// scatter of about CV·√(12/n), so choose the window long enough that this
-/// is well below the tolerance (e.g. CV 10 %, n = 200 → 2.4 %).
+/// is well below the tolerance (e.g. CV 10 %, n = 200 → 2.4 %). DEM
+/// stresses are autocorrelated, which multiplies that scatter by
+/// √((1 + ρ)/(1 − ρ)) for lag-one correlation ρ (4.4 at ρ = 0.9); the result
+/// carries batch-means errors of the mean and of the relative drift that
+/// include it ([`SteadyState::mean_se`], [`SteadyState::relative_drift_se`]).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SteadyCriterion {
     pub window: SteadyWindow,
@@ -70,6 +74,9 @@ pub struct SteadyState {
     /// Mean and sample standard deviation of the values in the window.
     pub mean: f64,
     pub std: f64,
+    /// Standard error of the mean by 10 batch means ([`batch_means_se`]),
+    /// honest for autocorrelated noise; `None` below 20 samples.
+    pub mean_se: Option<f64>,
     /// Least-squares slope in the window [value units per s] and its
     /// standard error (white-noise assumption; autocorrelated DEM noise makes
     /// the true error larger).
@@ -77,6 +84,11 @@ pub struct SteadyState {
     pub drift_se_per_s: Option<f64>,
     /// |drift|·window length / reference (0 when the drift is exactly 0).
     pub relative_drift: f64,
+    /// Standard error of `relative_drift` from a line through 10 batch
+    /// means (honest for autocorrelated noise); `None` below 20 samples.
+    /// A window that fails the criterion with a relative drift of the order
+    /// of this error is noisy rather than drifting: lengthen the window.
+    pub relative_drift_se: Option<f64>,
     /// The criterion applied.
     pub criterion: SteadyCriterion,
 }
@@ -142,6 +154,7 @@ pub fn steady_state(
     } else {
         (fit.slope * span / reference).abs()
     };
+    let relative_drift_se = batched_slope_se(tw, vw, 10).map(|se| se * span / reference);
     let result = SteadyState {
         start_index: start,
         end_index: end,
@@ -150,9 +163,11 @@ pub fn steady_state(
         samples: tw.len(),
         mean: m,
         std: std_dev(vw),
+        mean_se: batch_means_se(vw, 10),
         drift_per_s: fit.slope,
         drift_se_per_s: fit.slope_se,
         relative_drift,
+        relative_drift_se,
         criterion: *criterion,
     };
     if relative_drift.is_nan() || relative_drift > criterion.max_relative_drift {
@@ -165,6 +180,19 @@ pub fn steady_state(
         });
     }
     Ok(result)
+}
+
+/// Standard error of the slope of a line through `batches` batch means of
+/// (t, v); `None` when there are too few samples.
+fn batched_slope_se(t: &[f64], v: &[f64], batches: usize) -> Option<f64> {
+    if v.len() < 2 * batches || batches < 3 {
+        return None;
+    }
+    let size = v.len() / batches;
+    let skip = v.len() - size * batches;
+    let tm: Vec<f64> = t[skip..].chunks(size).map(mean).collect();
+    let vm: Vec<f64> = v[skip..].chunks(size).map(mean).collect();
+    fit_line("batch means", &tm, &vm).ok().and_then(|f| f.slope_se)
 }
 
 #[cfg(test)]
@@ -182,14 +210,57 @@ mod tests {
     fn noisy_exponential_approach_is_steady_at_its_plateau() {
         let t = times(1000, 1.0);
         let clean: Vec<f64> = t.iter().map(|t| 1000.0 * (1.0 - (-t / 0.05).exp())).collect();
+        let mut se_ratio = 0.0;
         for seed in 0..10 {
             let v = Noise::new(seed).add(&clean, 50.0);
             let s = steady_state("tau", &t, &v, &SteadyCriterion::default()).unwrap();
+            se_ratio += s.mean_se.unwrap() / (50.0 / 20.0) / 10.0;
             assert!((s.mean - 1000.0).abs() < 10.0, "seed {seed}: {s:?}");
             assert!((s.std - 50.0).abs() < 7.2, "seed {seed}: {s:?}");
             assert!(s.start_s >= 0.6 && s.start_s < 0.601 && s.end_s == 1.0);
             assert_eq!(s.samples, s.end_index - s.start_index + 1);
         }
+        // White noise: batch means reproduce σ/√n = 2.5 Pa (each estimate
+        // ±24 %, the mean of 10 seeds ±8 %; allow 25 %).
+        assert!((se_ratio - 1.0).abs() < 0.25, "{se_ratio}");
+    }
+
+    /// AR(1) noise x_i = ρ x_{i-1} + √(1 − ρ²)·σ·ε_i, ρ = 0.9, σ = 50 Pa,
+    /// on a 1000 Pa plateau, 400 samples in the window. The true SE of the
+    /// mean is σ/√n·√((1 + ρ)/(1 − ρ)) = 2.5·4.36 = 10.9 Pa; the naive σ/√n
+    /// is 4.4× too small. Batch means (10 batches of 40 ≫ the correlation
+    /// length 1/(1 − ρ) = 10) must estimate it: each estimate has ~24 %
+    /// scatter (9 degrees of freedom), so the mean over 40 seeds is within
+    /// 20 % of the truth (short batches bias it low by ~ 2/(1 − ρ)/40 = 5 %).
+    #[test]
+    fn batch_means_see_autocorrelated_noise() {
+        let t = times(1000, 1.0);
+        let rho: f64 = 0.9;
+        let true_se = 50.0 / 20.0 * ((1.0 + rho) / (1.0 - rho)).sqrt();
+        let mut ratios = Vec::new();
+        for seed in 0..40 {
+            let mut n = Noise::new(500 + seed);
+            let mut x = 50.0 * n.normal();
+            let v: Vec<f64> = (0..1000)
+                .map(|_| {
+                    x = rho * x + (1.0 - rho * rho).sqrt() * 50.0 * n.normal();
+                    1000.0 + x
+                })
+                .collect();
+            // The drift test is not the point here (and correlated noise
+            // makes the slope scatter 4.4× larger too): accept any drift.
+            let loose = SteadyCriterion {
+                max_relative_drift: f64::INFINITY,
+                ..Default::default()
+            };
+            let s = steady_state("tau", &t, &v, &loose).unwrap();
+            ratios.push(s.mean_se.unwrap() / true_se);
+            // The batched drift error sees the correlation as well: naive
+            // relative-drift SE would be CV·√(12/n) = 0.05·0.173 = 0.87 %.
+            assert!(s.relative_drift_se.unwrap() > 0.0087, "seed {seed}: {s:?}");
+        }
+        let mean_ratio = ratios.iter().sum::<f64>() / ratios.len() as f64;
+        assert!((mean_ratio - 1.0).abs() < 0.2, "{mean_ratio}");
     }
 
     /// τ = 1000 + 500·t on [0, 1] s: in the window [0.6, 1] the mean is 1400
