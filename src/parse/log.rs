@@ -9,7 +9,9 @@
 //! ends the block. A run killed hard has no `Loop time` line (its block is
 //! reported truncated); a run stopped by SIGTERM prints `SIGINT/SIGTERM
 //! caught` and a `Loop time` line whose step count is the *requested* one,
-//! so steps are counted from the `Step` column when it exists.
+//! so steps are counted from the `Step` column when it exists. A header is
+//! the line after `Memory usage …`, or (`run N pre no` prints no such line)
+//! a line of words followed by a row of as many numbers.
 //! `thermo_modify line multi` output is not supported.
 
 use super::lines::{Line, fields, last_line_complete, lines};
@@ -354,7 +356,8 @@ pub fn parse_log(text: &str) -> Result<LiggghtsLog, ParseError> {
         let fs = fields(line.text);
         let first_is_number = parse_field(fs[0].text).is_some();
         let all_words = fs.iter().all(|f| parse_field(f.text).is_none());
-        if all_words && (expect_header || (fs[0].text == "Step" && open.is_none())) {
+        let header_by_shape = all_words && open.is_none() && next_is_data_row(&all[idx + 1..], fs.len());
+        if all_words && (expect_header || header_by_shape) {
             expect_header = false;
             close(&mut log, &mut open);
             let columns = fs.iter().map(|f| f.text.to_string()).collect();
@@ -465,6 +468,16 @@ pub fn markers(text: &str, prefix: &str) -> Vec<Marker> {
             Some(m)
         })
         .collect()
+}
+
+/// Is the next non-blank line a row of `n` numbers? (Identifies a thermo
+/// header that has no `Memory usage` line before it, as after
+/// `run N pre no`.)
+fn next_is_data_row(rest: &[Line<'_>], n: usize) -> bool {
+    rest.iter().find(|l| !l.text.trim().is_empty()).is_some_and(|l| {
+        let fs = fields(l.text);
+        fs.len() == n && fs.iter().all(|f| parse_field(f.text).is_some())
+    })
 }
 
 fn close(log: &mut LiggghtsLog, open: &mut Option<ThermoRun>) {

@@ -376,3 +376,23 @@ fn live_liggghts_output_parses_like_the_capture() {
     let dump = parse_dump_file(&dir.path().join("settle_dump.txt")).unwrap();
     assert_eq!(dump.snapshots.len(), 3);
 }
+
+/// `run N pre no post no` prints no `Memory usage` line before its header,
+/// and this thermo has no `Step` column: the header is found by its shape.
+#[test]
+fn run_without_setup_and_without_a_step_column() {
+    let l = log("prenone.screen");
+    assert_eq!(l.runs.len(), 2);
+    for run in &l.runs {
+        assert_eq!(run.table.columns(), ["Atoms", "KinEng", "zmax"]);
+        assert_eq!(run.loop_time.unwrap().steps, 1000);
+        assert_eq!(run.steps_run(), Some(1000), "no Step column: steps from `Loop time`");
+    }
+    assert_eq!((l.runs[0].table.len(), l.runs[1].table.len()), (3, 3));
+    // The second run starts where the first ended.
+    let (a, b) = (
+        l.runs[0].table.column("KinEng").unwrap(),
+        l.runs[1].table.column("KinEng").unwrap(),
+    );
+    assert_eq!(a[2], b[0]);
+}
