@@ -14,7 +14,7 @@ use nom::{IResult, Parser};
 use std::path::Path;
 
 /// A parsed dump file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DumpFile {
     /// Complete snapshots, in file order.
     pub snapshots: Vec<DumpSnapshot>,
@@ -24,7 +24,7 @@ pub struct DumpFile {
 }
 
 /// One snapshot.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DumpSnapshot {
     /// 1-based line of its `ITEM: TIMESTEP`.
     pub line: usize,
@@ -36,7 +36,7 @@ pub struct DumpSnapshot {
 
 /// `ITEM: BOX BOUNDS` with its boundary flags (e.g. `ff ff ff`), bounds
 /// and, for triclinic boxes (`xy xz yz` flags), the tilt factors.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct BoxBounds {
     pub flags: Vec<String>,
     pub lo: [f64; 3],

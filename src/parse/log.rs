@@ -24,7 +24,7 @@ use nom::{IResult, Parser};
 use std::path::Path;
 
 /// Everything ft4cal reads from one LIGGGHTS log or screen capture.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct LiggghtsLog {
     /// The version banner, if present.
     pub version: Option<LiggghtsVersion>,
@@ -41,7 +41,7 @@ pub struct LiggghtsLog {
 }
 
 /// The version banner, e.g. `LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, …)`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LiggghtsVersion {
     /// e.g. `LIGGGHTS-PUBLIC 3.8.0`.
     pub version: String,
@@ -50,7 +50,7 @@ pub struct LiggghtsVersion {
 }
 
 /// One thermo block: the table of one `run`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ThermoRun {
     /// 1-based line of the header.
     pub header_line: usize,
@@ -63,7 +63,7 @@ pub struct ThermoRun {
 }
 
 /// `Loop time of W on P procs for S steps with A atoms`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct LoopTime {
     /// 1-based line.
     pub line: usize,
@@ -78,7 +78,7 @@ pub struct LoopTime {
 }
 
 /// An `ERROR` line.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LiggghtsError {
     /// 1-based line in the log.
     pub line: usize,
@@ -98,7 +98,7 @@ pub struct LiggghtsError {
 }
 
 /// A free-text message (warning) with its line.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LogMessage {
     /// 1-based line.
     pub line: usize,
@@ -109,7 +109,7 @@ pub struct LogMessage {
 /// A `Lost atoms` message. (LIGGGHTS 3.8 prints the current count for both
 /// numbers in its warning; the thermo `Atoms` column shows the real drop,
 /// see [`ThermoRun::atom_drops`].)
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LostAtoms {
     /// 1-based line.
     pub line: usize,
@@ -120,7 +120,7 @@ pub struct LostAtoms {
 }
 
 /// Measured cost of the completed runs of a log.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Throughput {
     /// Σ over runs of steps × mean atom count.
     pub atom_steps: f64,
@@ -423,7 +423,7 @@ pub fn locate_command(deck: &str, command: &str) -> Option<usize> {
 
 /// A line the deck printed on purpose (`print "FT4CAL …"`), found by its
 /// leading word.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Marker {
     /// 1-based line.
     pub line: usize,

@@ -10,7 +10,7 @@ use super::{ParseError, read_text};
 use std::path::Path;
 
 /// A parsed `fix print` file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PrintFile {
     /// The values, columns named by the title line.
     pub table: Table,

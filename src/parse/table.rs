@@ -4,7 +4,7 @@ use super::ParseError;
 
 /// A table of numbers parsed from LIGGGHTS output: named columns, one row
 /// per data line, each row remembering the source line it came from.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct Table {
     /// What the table is (e.g. `thermo run 2`, `fix print file`), used in
     /// error messages.
@@ -15,7 +15,7 @@ pub struct Table {
 }
 
 /// One non-finite value (`nan`, `inf`) found in a table.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct NonFinite {
     /// 1-based source line.
     pub line: usize,

@@ -174,6 +174,9 @@ fn lost_atoms_and_nan_are_detected() {
     assert!(drops.iter().any(|&(_, a, b)| a == 600.0 && b < 600.0), "{drops:?}");
     let nan = l.non_finite();
     assert!(!nan.is_empty() && nan.iter().all(|(_, n)| n.column == "nanv" && n.value.is_nan()));
+    // Serialisable for run reports; non-finite values become JSON null.
+    let json = serde_json::to_string(&l).unwrap();
+    assert!(json.contains("null") && json.contains("\"lost_atoms\""));
     let problems = l.problems().join("\n");
     assert!(
         problems.contains("lost atoms") && problems.contains("non-finite"),
