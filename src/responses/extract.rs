@@ -4,7 +4,7 @@
 use super::compress::{CompressibilityCurve, CompressionStep, compressibility_curve};
 use super::locus::{YieldLocus, YieldPoint, yield_locus};
 use super::mohr::{MohrAnalysis, mohr_analysis_on_locus};
-use super::peak::{PeakCriterion, YieldPeak, yield_peak};
+use super::peak::{PeakCriterion, YieldPeak, smoothed_relative_noise, yield_peak};
 use super::series::{StageSeries, columns};
 use super::setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 use super::stats::mean;
@@ -133,6 +133,9 @@ pub struct ShearTest {
     /// construction applies.
     pub mohr: Option<MohrAnalysis>,
     pub mohr_note: Option<String>,
+    /// The `relative_noise` the yield-peak criterion used: the caller's, or
+    /// that of the smoothed pre-shear τ in its steady window.
+    pub yield_relative_noise: Option<f64>,
 }
 
 impl ShearTest {
@@ -147,7 +150,9 @@ impl ShearTest {
 }
 
 /// Shear test: pre-shear stage (target σ_pre) and yield stages with their
-/// targets σ_k [Pa]. The Mohr analysis uses the through-pre-shear-point
+/// targets σ_k [Pa]. Unless `opts.peak.relative_noise` is set, the yield
+/// peaks are judged against the noise of the smoothed pre-shear τ in its
+/// steady window ([`smoothed_relative_noise`]). The Mohr analysis uses the through-pre-shear-point
 /// construction and falls back to tangent-at-σ_pre (noted in `mohr_note`)
 /// when the pre-shear point lies above the locus.
 pub fn shear_test(
@@ -157,9 +162,23 @@ pub fn shear_test(
     opts: &ExtractOptions,
 ) -> Result<ShearTest, ResponseError> {
     let pre = steady_stage(pre_shear, columns::SHEAR_STRESS_PA, pre_shear_target_pa, opts)?;
+    // DEM τ noise is autocorrelated: take the peak criterion's noise level
+    // from the steady pre-shear window unless the caller gave one.
+    let tau_pre_window = &pre_shear.column(columns::SHEAR_STRESS_PA)?[pre.steady.start_index..=pre.steady.end_index];
+    let relative_noise = opts
+        .peak
+        .relative_noise
+        .or_else(|| smoothed_relative_noise(tau_pre_window, opts.peak.smoothing_samples));
+    let yield_opts = ExtractOptions {
+        peak: PeakCriterion {
+            relative_noise,
+            ..opts.peak
+        },
+        ..*opts
+    };
     let stages = yields
         .iter()
-        .map(|(s, target)| yield_stage(s, *target, opts))
+        .map(|(s, target)| yield_stage(s, *target, &yield_opts))
         .collect::<Result<Vec<_>, _>>()?;
     let points: Vec<YieldPoint> = stages.iter().map(|s| s.point).collect();
     let locus = yield_locus(&points)?;
@@ -180,6 +199,7 @@ pub fn shear_test(
         locus,
         mohr,
         mohr_note,
+        yield_relative_noise: relative_noise,
     })
 }
 
@@ -333,6 +353,9 @@ mod tests {
         assert!((r.locus.intercept_pa() - 140.0).abs() < 49.0, "{:?}", r.locus.fit);
         let m = r.mohr.expect("pre-shear point below the locus");
         assert!(r.mohr_note.is_none());
+        // White 0.5 % noise smoothed over 11 samples: CV ≈ 0.5 %/√11 = 0.15 %.
+        let cv = r.yield_relative_noise.unwrap();
+        assert!(cv > 0.001 && cv < 0.0022, "{cv}");
         assert!(m.mps_pa > 3000.0 && m.uys_pa > 0.0 && m.ffc.unwrap() > 1.0);
         let keys: Vec<_> = r.responses().into_iter().map(|(k, _)| k).collect();
         assert_eq!(

@@ -70,7 +70,7 @@ pub use extract::{
 pub use keys::ResponseKey;
 pub use locus::{YieldLocus, YieldPoint, yield_locus};
 pub use mohr::{MohrAnalysis, MohrCircle, MohrConstruction, mohr_analysis, mohr_analysis_on_locus};
-pub use peak::{PeakCriterion, YieldPeak, yield_peak};
+pub use peak::{PeakCriterion, YieldPeak, smoothed_relative_noise, yield_peak};
 pub use series::StageSeries;
 pub use setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 pub use stats::{LineFit, batch_means_se, fit_line, mean, moving_average, std_dev};

@@ -10,18 +10,34 @@ use super::stats::{check_series, moving_average, std_dev};
 /// smoothed series is a peak once the smoothed series has fallen below it
 /// by the drop threshold and had risen to it by at least the same amount
 /// from its lowest earlier value. The threshold is
-/// max(`min_drop_fraction`·|peak|, `noise_factor`·√2·σ_noise/√w), where
-/// σ_noise is the standard deviation of raw − smoothed (√2·σ_noise/√w is
-/// the scatter of the difference of two smoothed values), so noise alone
-/// does not make a peak. Only samples with a full smoothing window are used.
+/// max(`min_drop_fraction`·|peak|, `noise_factor`·√2·σ_s), where σ_s is
+/// the noise left in the smoothed series (√2·σ_s is the scatter of the
+/// difference of two smoothed values), so noise alone does not make a peak.
+/// σ_s is the larger of two estimates: σ_noise/√w with σ_noise the standard
+/// deviation of raw − smoothed (right for white noise), and a robust
+/// estimate from the smoothed series itself, 1.4826·MAD(Δ²)/√6 with
+/// Δ²_i = s_{i+w} − 2s_i + s_{i−w} (second differences at lag w cancel a
+/// smooth trend; for white noise of the smoothed series their std is
+/// √6·σ_s). The second estimate matters for DEM stresses, whose noise is
+/// strongly autocorrelated (lag-one correlation ≈ 0.98 measured on a
+/// LIGGGHTS torque series) and hardly reduced by smoothing. Neither
+/// estimate sees fluctuations slower than the smoothing window, so with
+/// correlated noise give `relative_noise`: the coefficient of variation of
+/// the smoothed series measured on an independent steady stage (the
+/// pre-shear, see [`smoothed_relative_noise`]); σ_s is then at least
+/// `relative_noise`·|peak|. Only samples with a full smoothing window are
+/// used.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PeakCriterion {
     /// Moving-average width w (odd; an even value is increased by one).
     pub smoothing_samples: usize,
     /// Smallest drop after the peak, relative to the peak.
     pub min_drop_fraction: f64,
-    /// Smallest drop (and rise) in units of √2·σ_noise/√w.
+    /// Smallest drop (and rise) in units of √2·σ_s.
     pub noise_factor: f64,
+    /// Coefficient of variation of the smoothed series from an independent
+    /// steady stage; `None` = estimate the noise from the series only.
+    pub relative_noise: Option<f64>,
 }
 
 impl Default for PeakCriterion {
@@ -32,6 +48,7 @@ impl Default for PeakCriterion {
             smoothing_samples: 11,
             min_drop_fraction: 0.05,
             noise_factor: 4.0,
+            relative_noise: None,
         }
     }
 }
@@ -50,9 +67,13 @@ pub struct YieldPeak {
     /// Index and time where the drop confirmed the peak.
     pub confirmed_index: usize,
     pub confirmed_s: f64,
-    /// The drop threshold used and the noise estimate σ_noise behind it.
+    /// The drop threshold used.
     pub drop_threshold: f64,
+    /// σ_noise, the standard deviation of raw − smoothed.
     pub noise_std: f64,
+    /// σ_s estimated from the series itself (the threshold may use the
+    /// larger `relative_noise`·|peak|).
+    pub smoothed_noise_std: f64,
     /// The smoothing width actually used.
     pub smoothing_samples: usize,
 }
@@ -75,13 +96,30 @@ pub fn yield_peak(
         });
     }
     let s = moving_average(values, w);
+    let half = w / 2;
     let resid: Vec<f64> = values.iter().zip(&s).map(|(v, m)| v - m).collect();
     let noise_std = std_dev(&resid);
     // A rise or a drop is the difference of two smoothed values, each with
     // noise σ_noise/√w: its scatter is √2·σ_noise/√w.
-    let noise_floor = criterion.noise_factor * std::f64::consts::SQRT_2 * noise_std / (w as f64).sqrt();
-    let threshold = |peak: f64| (criterion.min_drop_fraction * peak.abs()).max(noise_floor);
-    let half = w / 2;
+    let smoothed_noise_std =
+        (noise_std / (w as f64).sqrt()).max(robust_smoothed_noise(&s[half..values.len() - half], w));
+    if criterion.relative_noise.is_some_and(|r| !(r.is_finite() && r >= 0.0)) {
+        return Err(ResponseError::InvalidParameter {
+            what: what.to_string(),
+            message: format!(
+                "relative_noise must be finite and ≥ 0, got {:?}",
+                criterion.relative_noise
+            ),
+        });
+    }
+    let k = criterion.noise_factor * std::f64::consts::SQRT_2;
+    let noise_floor = k * smoothed_noise_std;
+    let relative = criterion.relative_noise.unwrap_or(0.0);
+    let threshold = |peak: f64| {
+        (criterion.min_drop_fraction * peak.abs())
+            .max(noise_floor)
+            .max(k * relative * peak.abs())
+    };
     let (lo, hi) = (half, values.len() - 1 - half);
     let mut low = s[lo];
     let mut best = lo;
@@ -106,6 +144,7 @@ pub fn yield_peak(
                     confirmed_s: time_s[i],
                     drop_threshold: th,
                     noise_std,
+                    smoothed_noise_std,
                     smoothing_samples: w,
                 });
             }
@@ -116,10 +155,10 @@ pub fn yield_peak(
         }
     }
     let th = threshold(s[best]);
-    let reason = if s[best] - s[hi] <= noise_floor {
+    let reason = if s[best] - s[hi] <= th {
         format!(
-            "the smoothed series (w = {w}) is still at its maximum or still rising at its end (t = {:.4e} s, value {:.4e}, maximum {:.4e}); shear longer",
-            time_s[hi], s[hi], s[best]
+            "no drop beyond the threshold {th:.4e} after the maximum {:.4e} at t = {:.4e} s: the smoothed series (w = {w}) is still rising, or flat within noise, at its end (t = {:.4e} s, value {:.4e}); shear longer",
+            s[best], time_s[best], time_s[hi], s[hi]
         )
     } else {
         format!(
@@ -134,6 +173,38 @@ pub fn yield_peak(
         what: what.to_string(),
         reason,
     })
+}
+
+/// Coefficient of variation of `values` smoothed by the centred moving
+/// average of width `w` (odd): std(smoothed)/|mean|, using only samples with
+/// a full window. Measured on a steady stage (pre-shear τ), it is the
+/// `relative_noise` of a [`PeakCriterion`]. `None` when fewer than
+/// 2·w samples or the mean is 0.
+pub fn smoothed_relative_noise(values: &[f64], w: usize) -> Option<f64> {
+    let w = w.max(1) | 1;
+    if values.len() < 2 * w || values.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let half = w / 2;
+    let s = moving_average(values, w);
+    let inner = &s[half..s.len() - half];
+    let m = super::stats::mean(inner);
+    (m != 0.0).then(|| std_dev(inner) / m.abs())
+}
+
+/// 1.4826·MAD of the lag-`w` second differences of `s`, divided by √6: a
+/// trend-insensitive estimate of the noise in the smoothed series `s`
+/// (0 when `s` is too short).
+fn robust_smoothed_noise(s: &[f64], w: usize) -> f64 {
+    if s.len() <= 2 * w {
+        return 0.0;
+    }
+    let mut d: Vec<f64> = (w..s.len() - w)
+        .map(|i| (s[i + w] - 2.0 * s[i] + s[i - w]).abs())
+        .collect();
+    let mid = d.len() / 2;
+    let (_, median, _) = d.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+    1.4826 * *median / 6f64.sqrt()
 }
 
 #[cfg(test)]
@@ -221,5 +292,64 @@ mod tests {
             .collect();
         let p = yield_peak("tau", &t, &v, &PeakCriterion::default()).unwrap();
         assert!((p.time_s - 0.5).abs() < 0.01 && (p.value - 1000.0).abs() < 1.0, "{p:?}");
+    }
+
+    /// Stationary AR(1) noise, lag-one correlation rho, std sigma.
+    fn ar1(n: &mut Noise, len: usize, rho: f64, sigma: f64) -> Vec<f64> {
+        let mut x = sigma * n.normal();
+        (0..len)
+            .map(|_| {
+                x = rho * x + (1.0 - rho * rho).sqrt() * sigma * n.normal();
+                x
+            })
+            .collect()
+    }
+
+    /// Correlated noise (ρ = 0.98, σ = 5 % on a 1000 Pa plateau, 600
+    /// samples) wanders on scales far longer than w = 11, so the estimates
+    /// from the series itself let false peaks through in nearly every
+    /// seed. With `relative_noise` measured on an independent steady
+    /// stretch of the same noise, a false peak needs a rise and a drop of
+    /// 4·√2·5 % ≈ 28 %, i.e. 4 standard deviations of a difference, each:
+    /// allow at most 2 of 200 seeds. The steady stretch is 3000 samples (60
+    /// correlation lengths 1/(1 − ρ)) so that the measured noise itself is
+    /// good to ~10 %; with 600 samples (±20 %) 3 of these 200 seeds failed.
+    /// The true peak of the rise-and-fall curve (a 59 % drop) is still found.
+    #[test]
+    fn correlated_noise_needs_the_relative_noise_of_a_steady_stage() {
+        let t = times(600, 1.0);
+        let (mut blind, mut informed) = (0, 0);
+        for seed in 0..200 {
+            let mut n = Noise::new(9000 + seed);
+            let v: Vec<f64> = ar1(&mut n, 600, 0.98, 50.0).iter().map(|x| 1000.0 + x).collect();
+            let steady: Vec<f64> = ar1(&mut n, 3000, 0.98, 50.0).iter().map(|x| 1000.0 + x).collect();
+            let c = PeakCriterion {
+                relative_noise: smoothed_relative_noise(&steady, 11),
+                ..Default::default()
+            };
+            blind += yield_peak("x", &t, &v, &PeakCriterion::default()).is_ok() as usize;
+            informed += yield_peak("x", &t, &v, &c).is_ok() as usize;
+        }
+        assert!(blind > 100, "the blind criterion should be fooled here: {blind}");
+        assert!(informed <= 2, "false peaks with relative_noise: {informed}/200");
+
+        let tt = times(600, 0.3);
+        let curve = curve(&tt, 0.1, 1000.0);
+        for seed in 0..20 {
+            let mut n = Noise::new(seed);
+            let v: Vec<f64> = curve
+                .iter()
+                .zip(ar1(&mut n, 600, 0.98, 30.0))
+                .map(|(c, x)| c + x)
+                .collect();
+            let steady: Vec<f64> = ar1(&mut n, 600, 0.98, 30.0).iter().map(|x| 1000.0 + x).collect();
+            let c = PeakCriterion {
+                relative_noise: smoothed_relative_noise(&steady, 11),
+                ..Default::default()
+            };
+            let p = yield_peak("tau", &tt, &v, &c).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+            // Correlated 3 % noise barely averages out: allow 4 σ = 12 %.
+            assert!((p.value - 1000.0).abs() < 120.0, "seed {seed}: {p:?}");
+        }
     }
 }

@@ -399,3 +399,71 @@ fn run_without_setup_and_without_a_step_column() {
     );
     assert_eq!(a[2], b[0]);
 }
+
+/// A real LIGGGHTS series through the parsers and the responses (the
+/// `plate` capture: force-controlled plate rotating on a bed).
+#[test]
+fn real_plate_series_through_the_responses() {
+    use ft4cal::responses::{PeakCriterion, SteadyCriterion, set_point_check, steady_state, yield_peak};
+    let l = log("plate.screen");
+    assert!(l.is_complete() && l.runs.len() == 3);
+    assert!(l.runs.iter().all(|r| r.atom_drops().is_empty()));
+    // The facts note: mesh forces of the set-up step of a continued run are
+    // doubled. The first fz row of run 3 repeats the last step of run 2.
+    let (f2, f3) = (
+        l.runs[1].table.column("fz").unwrap(),
+        l.runs[2].table.column("fz").unwrap(),
+    );
+    let ratio = f3[0] / f2[f2.len() - 1];
+    assert!((ratio - 2.0).abs() < 1e-3, "set-up step ratio {ratio}");
+
+    let p = parse_print_file(&data("plate_print.txt")).unwrap();
+    let t = p.column("time").unwrap();
+    let torque: Vec<f64> = p.column("tz").unwrap().iter().map(|v| v.abs()).collect();
+    let sigma: Vec<f64> = p.column("fz").unwrap().iter().map(|f| f.abs() / 36e-6).collect();
+
+    // The proportional controller holds σ below its 500 Pa target by more
+    // than 5 % (the facts note saw 1–2.4 % with a piston servo): flagged.
+    let any = SteadyCriterion {
+        max_relative_drift: f64::INFINITY,
+        ..Default::default()
+    };
+    let s_sigma = steady_state("sigma", t, &sigma, &any).unwrap();
+    let check = set_point_check("plate", 500.0, &sigma[s_sigma.start_index..], 0.05).unwrap();
+    assert!(check.warning && check.relative_deviation < -0.05, "{check:?}");
+
+    // Torque noise is strongly autocorrelated: the batch-means error of the
+    // mean is several times σ/√n, and the trailing-window drift is within
+    // about one batched error of zero — noise, not drift — yet above the
+    // default 5 % criterion, which therefore (rightly) asks for more data.
+    let s = steady_state("torque", t, &torque, &any).unwrap();
+    let naive = s.std / (s.samples as f64).sqrt();
+    assert!(s.mean_se.unwrap() > 2.0 * naive, "{s:?}");
+    assert!(s.relative_drift < 2.0 * s.relative_drift_se.unwrap(), "{s:?}");
+    assert!(steady_state("torque", t, &torque, &SteadyCriterion::default()).is_err());
+
+    // Smoothing hardly reduces that noise: the robust estimate of the
+    // smoothed-series noise is well above the white-noise σ_noise/√w.
+    let c = PeakCriterion::default();
+    let smoothed_noise = match yield_peak("torque", t, &torque, &c) {
+        Ok(pk) => {
+            assert!(pk.drop_threshold > 0.05 * pk.value);
+            (pk.smoothed_noise_std, pk.noise_std)
+        }
+        Err(e) => panic!("threshold figures are only reported with a peak here: {e}"),
+    };
+    assert!(
+        smoothed_noise.0 > 2.0 * smoothed_noise.1 / (c.smoothing_samples as f64).sqrt(),
+        "{smoothed_noise:?}"
+    );
+    // Judged against the noise of its own steady window (what shear_test
+    // does with the pre-shear), the start-up bump of this small, noisy
+    // system is not a yield peak.
+    let cv = ft4cal::responses::smoothed_relative_noise(&torque[s.start_index..], c.smoothing_samples).unwrap();
+    assert!(cv > 0.1, "smoothed torque CV {cv}");
+    let informed = PeakCriterion {
+        relative_noise: Some(cv),
+        ..c
+    };
+    assert!(yield_peak("torque", t, &torque, &informed).is_err());
+}

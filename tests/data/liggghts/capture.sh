@@ -9,6 +9,7 @@ run error                                    # unknown fix style after one run
 run error_file                               # ERROR on proc 0: missing mesh file
 run blowup                                   # lost atoms, nan/inf in thermo and print
 run prenone                                  # run … pre no post no, thermo without Step
+run plate                                    # force-controlled rotating plate (~20 s)
 mpirun --oversubscribe -np 2 stdbuf -o0 -e0 liggghts -in ranks2.in -log ranks2.log > ranks2.screen 2>&1
 timeout 3 stdbuf -o0 -e0 liggghts -in sigterm.in -log sigterm.log > sigterm.screen 2>&1
 timeout -s KILL 3 stdbuf -o0 -e0 liggghts -in killed.in -log killed.log > killed.screen 2>&1
