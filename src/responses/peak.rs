@@ -41,13 +41,16 @@ pub struct PeakCriterion {
 }
 
 impl Default for PeakCriterion {
-    /// w = 11, drop ≥ 5 % of the peak and ≥ 4 smoothed-noise σ
-    /// **[decision]**.
+    /// w = 11, drop ≥ 5 % of the peak and ≥ 6·√2 σ_s **[decision]**. The
+    /// factor 6 is measured, not guessed: on 600 samples of white noise
+    /// with 5 % or 10 % CV, a factor 4 gave false peaks in 37 of 400 seeds,
+    /// 5 in 1 of 400, 6 in none (the walk tests many windows, so the factor
+    /// must cover that multiplicity).
     fn default() -> Self {
         PeakCriterion {
             smoothing_samples: 11,
             min_drop_fraction: 0.05,
-            noise_factor: 4.0,
+            noise_factor: 6.0,
             relative_noise: None,
         }
     }
@@ -255,11 +258,14 @@ mod tests {
         let falling: Vec<f64> = t.iter().map(|t| 1000.0 * (-t).exp()).collect();
         for seed in 0..SEEDS {
             let mut n = Noise::new(100 + seed);
-            // σ = 2 % noise, the smoothed noise is 0.6 %: a 5 % drop never comes from noise.
+            // σ = 2 % noise, the smoothed noise is 0.6 %: a 5 % drop never
+            // comes from noise; at 5 % noise the noise term of the threshold
+            // (6·√2·1.5 % = 12.8 %) must hold.
             for (name, v) in [
                 ("rising", n.add(&rising, 20.0)),
                 ("levelling", n.add(&levelling, 20.0)),
                 ("flat", n.add(&vec![1000.0; 500], 20.0)),
+                ("flat, 5 % noise", n.add(&vec![1000.0; 500], 50.0)),
                 ("falling", n.add(&falling, 20.0)),
             ] {
                 match yield_peak(name, &t, &v, &PeakCriterion::default()) {
@@ -310,11 +316,13 @@ mod tests {
     /// from the series itself let false peaks through in nearly every
     /// seed. With `relative_noise` measured on an independent steady
     /// stretch of the same noise, a false peak needs a rise and a drop of
-    /// 4·√2·5 % ≈ 28 %, i.e. 4 standard deviations of a difference, each:
+    /// 6·√2·5 % ≈ 42 %, i.e. 6 standard deviations of a difference, each:
     /// allow at most 2 of 200 seeds. The steady stretch is 3000 samples (60
     /// correlation lengths 1/(1 − ρ)) so that the measured noise itself is
-    /// good to ~10 %; with 600 samples (±20 %) 3 of these 200 seeds failed.
-    /// The true peak of the rise-and-fall curve (a 59 % drop) is still found.
+    /// good to ~10 % (with a factor 4 and 600 samples, ±20 %, 3 of these 200
+    /// seeds gave false peaks).
+    /// The true peak of the rise-and-fall curve (a 59 % drop; threshold
+    /// 6·√2·3 % ≈ 25 % at 3 % noise) is still found.
     #[test]
     fn correlated_noise_needs_the_relative_noise_of_a_steady_stage() {
         let t = times(600, 1.0);
