@@ -67,7 +67,7 @@ pub struct ThermoRun {
 pub struct LoopTime {
     /// 1-based line.
     pub line: usize,
-    /// Wall-clock time of the run [s].
+    /// Wall-clock time of the run \[s\].
     pub wall_s: f64,
     /// MPI ranks.
     pub procs: u32,
@@ -89,6 +89,9 @@ pub struct LiggghtsError {
     pub proc: Option<u32>,
     /// The LIGGGHTS source location, e.g. `./src/modify.cpp:850`.
     pub source_location: Option<String>,
+    /// A file the message names (e.g. `does_not_exist.stl` of `Cannot open
+    /// mesh file does_not_exist.stl`): the last word with a file extension.
+    pub named_file: Option<String>,
     /// A line number the message names (e.g. an STL element's `(line 12)`).
     pub named_line: Option<usize>,
     /// The last non-empty, non-data line before the error. In a `-log`
@@ -124,7 +127,7 @@ pub struct LostAtoms {
 pub struct Throughput {
     /// Σ over runs of steps × mean atom count.
     pub atom_steps: f64,
-    /// Σ of the `Loop time` wall times [s].
+    /// Σ of the `Loop time` wall times \[s\].
     pub wall_s: f64,
     /// MPI ranks (of the last run).
     pub procs: u32,
@@ -525,6 +528,7 @@ fn make_error(line: usize, proc: Option<u32>, message: &str, preceding: Option<S
         message: message.to_string(),
         proc,
         source_location,
+        named_file: named_file(message),
         named_line: named_line(message),
         preceding_line: preceding,
     }
@@ -544,6 +548,25 @@ fn split_source_location(message: &str) -> (&str, Option<String>) {
         }
     }
     (message, None)
+}
+
+/// The last word of a message that looks like a file name: `stem.ext` with
+/// a short alphanumeric extension that starts with a letter (so numbers
+/// like `1.5e-3` are not taken).
+fn named_file(message: &str) -> Option<String> {
+    message
+        .split_whitespace()
+        .map(|w| w.trim_matches(|c: char| matches!(c, '"' | '\'' | ',' | ';' | ':' | '(' | ')')))
+        .rev()
+        .find(|w| {
+            w.rsplit_once('.').is_some_and(|(stem, ext)| {
+                !stem.is_empty()
+                    && (1..=8).contains(&ext.len())
+                    && ext.chars().all(|c| c.is_ascii_alphanumeric())
+                    && ext.starts_with(|c: char| c.is_ascii_alphabetic())
+            })
+        })
+        .map(str::to_string)
 }
 
 /// A `line N` mention inside a message.
@@ -647,6 +670,20 @@ mod tests {
         assert_eq!(e.message, "Cannot open mesh file x.stl");
         assert_eq!(e.proc, Some(0));
         assert_eq!(e.source_location.as_deref(), Some("./src/input_mesh_tri.cpp:105"));
+        assert_eq!(e.named_file.as_deref(), Some("x.stl"));
+        assert_eq!(named_file("Invalid fix style: \"wall/granx\""), None);
+        assert_eq!(
+            named_file("Cannot open restart file ../fill/fill.restart"),
+            Some("../fill/fill.restart".into())
+        );
+        assert_eq!(named_file("value 1.5e-3 too small"), None);
+        assert_eq!(
+            (
+                named_file("Mesh h.stl: element 3 (line 12) has 7 neighs"),
+                named_line("element 3 (line 12) has")
+            ),
+            (Some("h.stl".into()), Some(12))
+        );
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! Parsers for LIGGGHTS output (nom 8): the log/screen text with its thermo
-//! blocks ([`log`]), `fix print` files ([`print`]) and `dump custom` files
+//! blocks ([`log`](mod@log)), `fix print` files ([`print`](mod@print)) and `dump custom` files
 //! ([`dump`]).
 //!
 //! Every parser takes the whole text (`&str`; use [`read_text`] for a file,

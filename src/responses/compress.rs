@@ -19,18 +19,18 @@ pub struct CompressionStep {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CompressibilityPoint {
     pub normal_stress_pa: f64,
-    /// bed_top_z − piston_z [m].
+    /// bed_top_z − piston_z \[m\].
     pub travel_m: f64,
-    /// 100·travel/initial height [%].
+    /// 100·travel/initial height \[%\].
     pub percent: f64,
 }
 
 /// The compressibility curve.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CompressibilityCurve {
-    /// Initial bed height h0 = bed_top_z − floor_z [m].
+    /// Initial bed height h0 = bed_top_z − floor_z \[m\].
     pub initial_bed_height_m: f64,
-    /// Height where travel is zero: the initial bed top [m].
+    /// Height where travel is zero: the initial bed top \[m\].
     pub bed_top_z_m: f64,
     pub points: Vec<CompressibilityPoint>,
 }
@@ -45,7 +45,7 @@ impl CompressibilityCurve {
             .reduce(|a, b| if b.normal_stress_pa > a.normal_stress_pa { b } else { a })
     }
 
-    /// Compressibility [%] at `stress_pa`, linearly interpolated between the
+    /// Compressibility \[%\] at `stress_pa`, linearly interpolated between the
     /// two bracketing steps (sorted by stress); an error outside the range
     /// of the steps.
     pub fn percent_at(&self, stress_pa: f64) -> Result<f64, ResponseError> {
@@ -86,7 +86,7 @@ impl CompressibilityCurve {
 /// (z_top − z_floor), where z_top is the initial bed top (where the piston
 /// travel counts from; ft4cal's definition: the bed surface after the fill
 /// and trim, i.e. the height the piston first meets the bed) and z_floor
-/// the vessel floor [m].
+/// the vessel floor \[m\].
 pub fn compressibility_curve(
     floor_z_m: f64,
     bed_top_z_m: f64,

@@ -52,7 +52,7 @@ pub struct SteadyStage {
     pub stage: String,
     /// Steady window of the tested column.
     pub steady: SteadyState,
-    /// Mean σ over the steady window [Pa].
+    /// Mean σ over the steady window \[Pa\].
     pub normal_stress_pa: f64,
     pub set_point: SetPointCheck,
 }
@@ -94,7 +94,7 @@ pub struct YieldStage {
     pub stage: String,
     pub peak: YieldPeak,
     /// (σ, τ) at the peak: σ is the mean over the smoothing window around
-    /// the peak, τ the smoothed peak value [Pa].
+    /// the peak, τ the smoothed peak value \[Pa\].
     pub point: YieldPoint,
     /// Set-point check over the same smoothing window.
     pub set_point: SetPointCheck,
@@ -139,7 +139,7 @@ pub struct ShearTest {
 }
 
 impl ShearTest {
-    /// `pre_shear_stress` [kPa], `yield_slope` [-], `yield_intercept` [kPa].
+    /// `pre_shear_stress` \[kPa\], `yield_slope` \[-\], `yield_intercept` \[kPa\].
     pub fn responses(&self) -> Vec<(ResponseKey, f64)> {
         vec![
             (ResponseKey::PreShearStress, self.pre_shear.steady.mean / 1e3),
@@ -150,7 +150,7 @@ impl ShearTest {
 }
 
 /// Shear test: pre-shear stage (target σ_pre) and yield stages with their
-/// targets σ_k [Pa]. Unless `opts.peak.relative_noise` is set, the yield
+/// targets σ_k \[Pa\]. Unless `opts.peak.relative_noise` is set, the yield
 /// peaks are judged against the noise of the smoothed pre-shear τ in its
 /// steady window ([`smoothed_relative_noise`]). The Mohr analysis uses the through-pre-shear-point
 /// construction and falls back to tangent-at-σ_pre (noted in `mohr_note`)
@@ -209,19 +209,19 @@ pub struct CompressTest {
     /// One per held step: steady piston height and set-point check.
     pub holds: Vec<SteadyStage>,
     pub curve: CompressibilityCurve,
-    /// Compressibility at the top stress [%].
+    /// Compressibility at the top stress \[%\].
     pub top_percent: f64,
 }
 
 impl CompressTest {
-    /// `compressibility` [%].
+    /// `compressibility` \[%\].
     pub fn responses(&self) -> Vec<(ResponseKey, f64)> {
         vec![(ResponseKey::Compressibility, self.top_percent)]
     }
 }
 
 /// Compressibility test from one series per held step (columns `time_s`,
-/// `head_z_m`, `normal_stress_pa`) with its target σ [Pa]; the piston height
+/// `head_z_m`, `normal_stress_pa`) with its target σ \[Pa\]; the piston height
 /// of a step is the mean of the steady window of `head_z_m`, its stress the
 /// achieved mean σ over that window; steadiness is
 /// [`ExtractOptions::compress_steady`] with the drift relative to the bed
@@ -265,14 +265,14 @@ pub struct WallFrictionTest {
 }
 
 impl WallFrictionTest {
-    /// `wall_friction_angle` [deg].
+    /// `wall_friction_angle` \[deg\].
     pub fn responses(&self) -> Vec<(ResponseKey, f64)> {
         vec![(ResponseKey::WallFrictionAngle, self.wall.angle_deg)]
     }
 }
 
 /// Wall friction from one series per normal-stress stage (columns
-/// `time_s`, `shear_stress_pa`, `normal_stress_pa`) with its target σ [Pa]:
+/// `time_s`, `shear_stress_pa`, `normal_stress_pa`) with its target σ \[Pa\]:
 /// steady τ and achieved σ per stage, then [`wall_friction`].
 pub fn wall_friction_test(
     stages: &[(StageSeries, f64)],

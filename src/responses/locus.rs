@@ -13,29 +13,29 @@ pub struct YieldPoint {
 /// The least-squares yield locus (SI inside; `_kpa` accessors for reports).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct YieldLocus {
-    /// τ [Pa] against σ [Pa]: slope [-], intercept τ0 [Pa].
+    /// τ \[Pa\] against σ \[Pa\]: slope \[-\], intercept τ0 \[Pa\].
     pub fit: LineFit,
     pub points: Vec<YieldPoint>,
 }
 
 impl YieldLocus {
-    /// Slope [-] (tan of the angle of linearised internal friction).
+    /// Slope \[-\] (tan of the angle of linearised internal friction).
     pub fn slope(&self) -> f64 {
         self.fit.slope
     }
-    /// τ0 [Pa].
+    /// τ0 \[Pa\].
     pub fn intercept_pa(&self) -> f64 {
         self.fit.intercept
     }
-    /// τ0 [kPa], the `yield_intercept` response.
+    /// τ0 \[kPa\], the `yield_intercept` response.
     pub fn intercept_kpa(&self) -> f64 {
         self.fit.intercept / 1e3
     }
-    /// Standard error of the slope [-] (`None` with two points).
+    /// Standard error of the slope \[-\] (`None` with two points).
     pub fn slope_se(&self) -> Option<f64> {
         self.fit.slope_se
     }
-    /// Standard error of τ0 [kPa] (`None` with two points).
+    /// Standard error of τ0 \[kPa\] (`None` with two points).
     pub fn intercept_se_kpa(&self) -> Option<f64> {
         self.fit.intercept_se.map(|v| v / 1e3)
     }
@@ -43,7 +43,7 @@ impl YieldLocus {
     pub fn r2(&self) -> f64 {
         self.fit.r2
     }
-    /// τ on the locus at σ [Pa].
+    /// τ on the locus at σ \[Pa\].
     pub fn shear_stress_pa_at(&self, normal_stress_pa: f64) -> f64 {
         self.fit.at(normal_stress_pa)
     }

@@ -8,10 +8,10 @@
 //!
 //! | column | meaning |
 //! |---|---|
-//! | `time_s` | simulated time [s] (required by every extraction) |
-//! | `normal_stress_pa` | σ = \|F_z\|/(πR²) on the head/piston/disc [Pa] ([`normal_stress_from_force_pa`]) |
-//! | `shear_stress_pa` | τ = 3\|T_z\|/(2πR³) from the head torque [Pa] ([`shear_stress_from_torque_pa`]) |
-//! | `head_z_m` | height of the head/piston underside [m] |
+//! | `time_s` | simulated time \[s\] (required by every extraction) |
+//! | `normal_stress_pa` | σ = \|F_z\|/(πR²) on the head/piston/disc \[Pa\] ([`normal_stress_from_force_pa`]) |
+//! | `shear_stress_pa` | τ = 3\|T_z\|/(2πR³) from the head torque \[Pa\] ([`shear_stress_from_torque_pa`]) |
+//! | `head_z_m` | height of the head/piston underside \[m\] |
 //! | `kinetic_energy_j`, `head_omega_rad_s`, `atoms`, `step` | diagnostics |
 //!
 //! Stages: `preshear` (held at σ_pre, rotating), `yield_k` (one per σ_k,
@@ -22,20 +22,24 @@
 //!
 //! # How each response is derived
 //!
-//! * `pre_shear_stress` [kPa]: mean τ of the steady trailing window of the
+//! * `pre_shear_stress` \[kPa\]: mean τ of the steady trailing window of the
 //!   `preshear` stage ([`steady_state`], window and drift criterion in the
-//!   result; error when the stage never became steady).
+//!   result; error when the stage never became steady), with batch-means
+//!   errors of the mean and of the drift that hold for correlated noise.
 //! * yield points: per `yield_k` stage, the smoothed τ peak ([`yield_peak`],
-//!   smoothing width in the result; "no peak" is an error, never invented)
-//!   and mean σ around it.
-//! * `yield_slope` [-], `yield_intercept` [kPa]: least-squares line through
+//!   smoothing width and drop threshold in the result; "no peak" is an
+//!   error, never invented) and mean σ around it. DEM τ noise is strongly
+//!   autocorrelated, so [`shear_test`] judges the peaks against the noise of
+//!   the smoothed pre-shear τ in its steady window
+//!   ([`smoothed_relative_noise`]).
+//! * `yield_slope` \[-\], `yield_intercept` \[kPa\]: least-squares line through
 //!   the yield points ([`yield_locus`], R² and standard errors).
 //! * Mohr analysis from the locus and (σ_pre, τ_pre): MPS, UYS, ffc, angles,
 //!   cohesion ([`mohr_analysis`], construction in its doc).
-//! * `compressibility` [%]: piston travel from the initial bed top over the
+//! * `compressibility` \[%\]: piston travel from the initial bed top over the
 //!   initial bed height at each hold's steady piston height
 //!   ([`compressibility_curve`]); the response is the top-stress value.
-//! * `wall_friction_angle` [°]: atan(slope) of the τ–σ line through the
+//! * `wall_friction_angle` \[°\]: atan(slope) of the τ–σ line through the
 //!   steady wall stages ([`wall_friction`]).
 //! * Every held stage gets a set-point check ([`set_point_check`]: achieved
 //!   mean σ versus target, warning above 5 %), and every run should state

@@ -28,7 +28,7 @@
 use super::ResponseError;
 use super::locus::YieldLocus;
 
-/// A Mohr circle [Pa].
+/// A Mohr circle \[Pa\].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct MohrCircle {
     pub center_pa: f64,
@@ -36,11 +36,11 @@ pub struct MohrCircle {
 }
 
 impl MohrCircle {
-    /// Major principal stress p + r [Pa].
+    /// Major principal stress p + r \[Pa\].
     pub fn major_pa(&self) -> f64 {
         self.center_pa + self.radius_pa
     }
-    /// Minor principal stress p − r [Pa].
+    /// Minor principal stress p − r \[Pa\].
     pub fn minor_pa(&self) -> f64 {
         self.center_pa - self.radius_pa
     }
@@ -58,17 +58,17 @@ pub enum MohrConstruction {
 /// The standard shear-cell quantities.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct MohrAnalysis {
-    /// Major principal stress σ_1 [Pa].
+    /// Major principal stress σ_1 \[Pa\].
     pub mps_pa: f64,
-    /// Unconfined yield strength σ_c [Pa].
+    /// Unconfined yield strength σ_c \[Pa\].
     pub uys_pa: f64,
     /// σ_1/σ_c; `None` when σ_c = 0 (cohesionless).
     pub ffc: Option<f64>,
-    /// φ = atan(slope) [deg].
+    /// φ = atan(slope) \[deg\].
     pub internal_friction_angle_deg: f64,
-    /// φ_e = asin(r/p) of the consolidation circle [deg].
+    /// φ_e = asin(r/p) of the consolidation circle \[deg\].
     pub effective_friction_angle_deg: f64,
-    /// c = τ0 [Pa].
+    /// c = τ0 \[Pa\].
     pub cohesion_pa: f64,
     pub consolidation_circle: MohrCircle,
     pub uys_circle: MohrCircle,
@@ -125,7 +125,7 @@ fn finish(slope: f64, c: f64, circle: MohrCircle, uys: MohrCircle, construction:
 }
 
 /// Mohr analysis with the consolidation circle through the pre-shear point
-/// (σ_pre, τ_pre) [Pa] tangent to the locus τ = slope·σ + τ0 [Pa]; see the
+/// (σ_pre, τ_pre) \[Pa\] tangent to the locus τ = slope·σ + τ0 \[Pa\]; see the
 /// module doc for the construction.
 pub fn mohr_analysis(
     slope: f64,

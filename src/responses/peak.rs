@@ -41,7 +41,7 @@ pub struct PeakCriterion {
 }
 
 impl Default for PeakCriterion {
-    /// w = 11, drop ≥ 5 % of the peak and ≥ 6·√2 σ_s **[decision]**. The
+    /// w = 11, drop ≥ 5 % of the peak and ≥ 6·√2 σ_s **\[decision\]**. The
     /// factor 6 is measured, not guessed: on 600 samples of white noise
     /// with 5 % or 10 % CV, a factor 4 gave false peaks in 37 of 400 seeds,
     /// 5 in 1 of 400, 6 in none (the walk tests many windows, so the factor

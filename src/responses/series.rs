@@ -4,17 +4,17 @@ use super::ResponseError;
 
 /// Canonical column names of a [`StageSeries`] (SI units, in the name).
 pub mod columns {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub const TIME_S: &str = "time_s";
-    /// Normal stress on the head/piston/disc, σ = |F_z|/(πR²) [Pa].
+    /// Normal stress on the head/piston/disc, σ = |F_z|/(πR²) \[Pa\].
     pub const NORMAL_STRESS_PA: &str = "normal_stress_pa";
-    /// Shear stress from the head torque, τ = 3|T_z|/(2πR³) [Pa].
+    /// Shear stress from the head torque, τ = 3|T_z|/(2πR³) \[Pa\].
     pub const SHEAR_STRESS_PA: &str = "shear_stress_pa";
-    /// Height of the head/piston/disc underside above the vessel floor [m].
+    /// Height of the head/piston/disc underside above the vessel floor \[m\].
     pub const HEAD_Z_M: &str = "head_z_m";
-    /// Translational kinetic energy of all particles [J].
+    /// Translational kinetic energy of all particles \[J\].
     pub const KINETIC_ENERGY_J: &str = "kinetic_energy_j";
-    /// Head angular velocity about z [rad/s].
+    /// Head angular velocity about z \[rad/s\].
     pub const HEAD_OMEGA_RAD_S: &str = "head_omega_rad_s";
     /// Number of particles.
     pub const ATOMS: &str = "atoms";

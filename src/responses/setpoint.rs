@@ -5,7 +5,7 @@ use super::stats::{check_finite, mean, std_dev};
 use serde::Serialize;
 
 /// Relative deviation of the achieved mean above which a stage is flagged
-/// (5 %, the brief's figure) **[decision]**.
+/// (5 %, the brief's figure) **\[decision\]**.
 pub const DEFAULT_SET_POINT_TOLERANCE: f64 = 0.05;
 
 /// Achieved versus target normal stress of one stage.

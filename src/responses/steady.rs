@@ -50,7 +50,7 @@ pub struct SteadyCriterion {
 
 impl Default for SteadyCriterion {
     /// Last 40 % of the stage, drift ≤ 5 % of the mean, ≥ 20 samples
-    /// **[decision]**.
+    /// **\[decision\]**.
     fn default() -> Self {
         SteadyCriterion {
             window: SteadyWindow::LastFraction(0.4),
@@ -67,7 +67,7 @@ pub struct SteadyState {
     /// First and last (inclusive) sample index of the window.
     pub start_index: usize,
     pub end_index: usize,
-    /// Window start and end time [s].
+    /// Window start and end time \[s\].
     pub start_s: f64,
     pub end_s: f64,
     pub samples: usize,
@@ -77,7 +77,7 @@ pub struct SteadyState {
     /// Standard error of the mean by 10 batch means ([`batch_means_se`]),
     /// honest for autocorrelated noise; `None` below 20 samples.
     pub mean_se: Option<f64>,
-    /// Least-squares slope in the window [value units per s] and its
+    /// Least-squares slope in the window \[value units per s\] and its
     /// standard error (white-noise assumption; autocorrelated DEM noise makes
     /// the true error larger).
     pub drift_per_s: f64,
@@ -263,7 +263,7 @@ mod tests {
         assert!((mean_ratio - 1.0).abs() < 0.2, "{mean_ratio}");
     }
 
-    /// τ = 1000 + 500·t on [0, 1] s: in the window [0.6, 1] the mean is 1400
+    /// τ = 1000 + 500·t on \[0, 1\] s: in the window \[0.6, 1\] the mean is 1400
     /// and the drift 500 Pa/s, relative drift 500·0.4/1400 = 0.142857.
     #[test]
     fn a_ramp_has_no_steady_window_and_says_how_far_off_it_is() {

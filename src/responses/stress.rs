@@ -33,26 +33,26 @@ fn finite(what: &str, v: f64) -> Result<f64, ResponseError> {
 
 /// Mean shear stress on a disc/head of radius R carrying torque T, for a
 /// uniform τ: T = ∫₀ᴿ τ·r·2πr dr = 2πτR³/3, so τ = 3|T|/(2πR³)
-/// [Pa; T in N·m, R in m].
+/// \[Pa; T in N·m, R in m\].
 pub fn shear_stress_from_torque_pa(torque_nm: f64, radius_m: f64) -> Result<f64, ResponseError> {
     let r = positive("head radius [m]", radius_m)?;
     Ok(3.0 * finite("torque [N·m]", torque_nm)?.abs() / (2.0 * std::f64::consts::PI * r.powi(3)))
 }
 
 /// Normal stress under a head/piston of radius R carrying axial force F:
-/// σ = |F|/(πR²) [Pa; F in N, R in m].
+/// σ = |F|/(πR²) \[Pa; F in N, R in m\].
 pub fn normal_stress_from_force_pa(force_n: f64, radius_m: f64) -> Result<f64, ResponseError> {
     let r = positive("head radius [m]", radius_m)?;
     Ok(finite("force [N]", force_n)?.abs() / (std::f64::consts::PI * r * r))
 }
 
-/// Shear band width h = k·d [m] (k = [`DEFAULT_SHEAR_BAND_DIAMETERS`] by default).
+/// Shear band width h = k·d \[m\] (k = [`DEFAULT_SHEAR_BAND_DIAMETERS`] by default).
 pub fn shear_band_width_m(diameter_m: f64, band_diameters: f64) -> Result<f64, ResponseError> {
     Ok(positive("particle diameter [m]", diameter_m)? * positive("shear band width [diameters]", band_diameters)?)
 }
 
 /// Shear rate from the blade tip speed over a shear band:
-/// γ̇ = |ω|·R / h [1/s; ω in rad/s, R and h in m].
+/// γ̇ = |ω|·R / h \[1/s; ω in rad/s, R and h in m\].
 pub fn shear_rate_from_tip_speed(omega_rad_s: f64, radius_m: f64, band_width_m: f64) -> Result<f64, ResponseError> {
     Ok(
         finite("angular velocity [rad/s]", omega_rad_s)?.abs() * positive("head radius [m]", radius_m)?
@@ -77,7 +77,7 @@ pub fn inertial_number(
 }
 
 /// Inertial number of a rotating head: γ̇ = |ω|·R/(k·d) over a shear band
-/// of k diameters, then I = γ̇ d/√(σ/ρ) = |ω|·R/(k·√(σ/ρ)) [-].
+/// of k diameters, then I = γ̇ d/√(σ/ρ) = |ω|·R/(k·√(σ/ρ)) \[-\].
 pub fn inertial_number_of_rotation(
     omega_rad_s: f64,
     radius_m: f64,

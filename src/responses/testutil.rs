@@ -24,7 +24,7 @@ impl Noise {
     }
 }
 
-/// `n` evenly spaced times on [0, t_end].
+/// `n` evenly spaced times on \[0, t_end\].
 pub(crate) fn times(n: usize, t_end: f64) -> Vec<f64> {
     (0..n).map(|i| t_end * i as f64 / (n - 1) as f64).collect()
 }

@@ -150,6 +150,7 @@ fn error_on_proc_with_garbage_bytes_after_it() {
     assert_eq!(l.errors.len(), 1);
     assert_eq!(l.errors[0].proc, Some(0));
     assert_eq!(l.errors[0].message, "Cannot open mesh file does_not_exist.stl");
+    assert_eq!(l.errors[0].named_file.as_deref(), Some("does_not_exist.stl"));
     assert!(l.runs.is_empty());
     // The -log file of that run is empty: parses to nothing, not an error.
     let empty = log("error_file.log");
