@@ -360,4 +360,31 @@ mod tests {
             assert!((p.value - 1000.0).abs() < 120.0, "seed {seed}: {p:?}");
         }
     }
+
+    /// Measurement, not a check: false-peak counts on flat white noise for
+    /// noise factors 4, 5, 6 (the figures behind the default). Run with
+    /// `cargo test --lib false_peak_rates -- --ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn false_peak_rates() {
+        let t = times(600, 1.0);
+        for k in [4.0, 5.0, 6.0] {
+            for sigma in [20.0, 50.0, 100.0] {
+                let c = PeakCriterion {
+                    noise_factor: k,
+                    ..Default::default()
+                };
+                let hits = (0..400u64)
+                    .filter(|seed| {
+                        let v = Noise::new(7000 + seed).add(&vec![1000.0; 600], sigma);
+                        yield_peak("x", &t, &v, &c).is_ok()
+                    })
+                    .count();
+                println!(
+                    "noise factor {k}, CV {:.0} %: false peaks in {hits}/400 seeds",
+                    sigma / 10.0
+                );
+            }
+        }
+    }
 }

@@ -468,3 +468,45 @@ fn real_plate_series_through_the_responses() {
     };
     assert!(yield_peak("torque", t, &torque, &informed).is_err());
 }
+
+/// Measurement, not a check: the figures of the `plate` capture quoted in
+/// reports. Run with
+/// `cargo test --test integration plate_figures -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn plate_figures() {
+    use ft4cal::responses::{SteadyCriterion, mean, set_point_check, smoothed_relative_noise, steady_state};
+    let p = parse_print_file(&data("plate_print.txt")).unwrap();
+    let t = p.column("time").unwrap();
+    let torque: Vec<f64> = p.column("tz").unwrap().iter().map(|v| v.abs()).collect();
+    let sigma: Vec<f64> = p.column("fz").unwrap().iter().map(|f| f.abs() / 36e-6).collect();
+    let any = SteadyCriterion {
+        max_relative_drift: f64::INFINITY,
+        ..Default::default()
+    };
+    for (name, v) in [("torque", &torque), ("sigma", &sigma)] {
+        let s = steady_state(name, t, v, &any).unwrap();
+        let w = &v[s.start_index..];
+        let m = mean(w);
+        let c0: f64 = w.iter().map(|x| (x - m).powi(2)).sum();
+        let c1: f64 = w.windows(2).map(|p| (p[0] - m) * (p[1] - m)).sum();
+        println!(
+            "{name}: window {} samples, CV {:.3}, lag-1 correlation {:.3}, batch SE / naive SE {:.2}, relative drift {:.3} ± {:.3}, smoothed (w = 11) CV {:.3}",
+            s.samples,
+            s.std / s.mean,
+            c1 / c0,
+            s.mean_se.unwrap() / (s.std / (s.samples as f64).sqrt()),
+            s.relative_drift,
+            s.relative_drift_se.unwrap(),
+            smoothed_relative_noise(w, 11).unwrap()
+        );
+        if name == "sigma" {
+            let c = set_point_check("plate", 500.0, w, 0.05).unwrap();
+            println!(
+                "sigma: mean {:.1} Pa vs target 500 Pa, deviation {:+.1} %",
+                c.mean_pa,
+                100.0 * c.relative_deviation
+            );
+        }
+    }
+}
