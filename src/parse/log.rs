@@ -9,7 +9,9 @@
 //! ends the block. A run killed hard has no `Loop time` line (its block is
 //! reported truncated); a run stopped by SIGTERM prints `SIGINT/SIGTERM
 //! caught` and a `Loop time` line whose step count is the *requested* one,
-//! so steps are counted from the `Step` column when it exists.
+//! so steps are counted from the `Step` column when it exists. A header is
+//! the line after `Memory usage …`, or (`run N pre no` prints no such line)
+//! a line of words followed by a row of as many numbers.
 //! `thermo_modify line multi` output is not supported.
 
 use super::lines::{Line, fields, last_line_complete, lines};
@@ -22,7 +24,7 @@ use nom::{IResult, Parser};
 use std::path::Path;
 
 /// Everything ft4cal reads from one LIGGGHTS log or screen capture.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct LiggghtsLog {
     /// The version banner, if present.
     pub version: Option<LiggghtsVersion>,
@@ -39,7 +41,7 @@ pub struct LiggghtsLog {
 }
 
 /// The version banner, e.g. `LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, …)`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LiggghtsVersion {
     /// e.g. `LIGGGHTS-PUBLIC 3.8.0`.
     pub version: String,
@@ -48,7 +50,7 @@ pub struct LiggghtsVersion {
 }
 
 /// One thermo block: the table of one `run`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ThermoRun {
     /// 1-based line of the header.
     pub header_line: usize,
@@ -61,11 +63,11 @@ pub struct ThermoRun {
 }
 
 /// `Loop time of W on P procs for S steps with A atoms`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct LoopTime {
     /// 1-based line.
     pub line: usize,
-    /// Wall-clock time of the run [s].
+    /// Wall-clock time of the run \[s\].
     pub wall_s: f64,
     /// MPI ranks.
     pub procs: u32,
@@ -76,7 +78,7 @@ pub struct LoopTime {
 }
 
 /// An `ERROR` line.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LiggghtsError {
     /// 1-based line in the log.
     pub line: usize,
@@ -87,6 +89,9 @@ pub struct LiggghtsError {
     pub proc: Option<u32>,
     /// The LIGGGHTS source location, e.g. `./src/modify.cpp:850`.
     pub source_location: Option<String>,
+    /// A file the message names (e.g. `does_not_exist.stl` of `Cannot open
+    /// mesh file does_not_exist.stl`): the last word with a file extension.
+    pub named_file: Option<String>,
     /// A line number the message names (e.g. an STL element's `(line 12)`).
     pub named_line: Option<usize>,
     /// The last non-empty, non-data line before the error. In a `-log`
@@ -96,7 +101,7 @@ pub struct LiggghtsError {
 }
 
 /// A free-text message (warning) with its line.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LogMessage {
     /// 1-based line.
     pub line: usize,
@@ -107,7 +112,7 @@ pub struct LogMessage {
 /// A `Lost atoms` message. (LIGGGHTS 3.8 prints the current count for both
 /// numbers in its warning; the thermo `Atoms` column shows the real drop,
 /// see [`ThermoRun::atom_drops`].)
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LostAtoms {
     /// 1-based line.
     pub line: usize,
@@ -118,11 +123,11 @@ pub struct LostAtoms {
 }
 
 /// Measured cost of the completed runs of a log.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Throughput {
     /// Σ over runs of steps × mean atom count.
     pub atom_steps: f64,
-    /// Σ of the `Loop time` wall times [s].
+    /// Σ of the `Loop time` wall times \[s\].
     pub wall_s: f64,
     /// MPI ranks (of the last run).
     pub procs: u32,
@@ -354,7 +359,8 @@ pub fn parse_log(text: &str) -> Result<LiggghtsLog, ParseError> {
         let fs = fields(line.text);
         let first_is_number = parse_field(fs[0].text).is_some();
         let all_words = fs.iter().all(|f| parse_field(f.text).is_none());
-        if all_words && (expect_header || (fs[0].text == "Step" && open.is_none())) {
+        let header_by_shape = all_words && open.is_none() && next_is_data_row(&all[idx + 1..], fs.len());
+        if all_words && (expect_header || header_by_shape) {
             expect_header = false;
             close(&mut log, &mut open);
             let columns = fs.iter().map(|f| f.text.to_string()).collect();
@@ -391,17 +397,90 @@ pub fn parse_log_file(path: &Path) -> Result<LiggghtsLog, ParseError> {
 
 /// The 1-based line of the deck where `command` (e.g.
 /// [`LiggghtsError::preceding_line`]) was given: the last line whose
-/// whitespace-normalised text equals it. `None` when not found.
+/// whitespace-normalised text equals it; failing that (LIGGGHTS echoes
+/// commands after `${var}` substitution), the last line with the same first
+/// two words (command and fix/variable id, e.g. `fix head`). `None` when
+/// neither is found.
 pub fn locate_command(deck: &str, command: &str) -> Option<usize> {
     let want: Vec<&str> = command.split_whitespace().collect();
     if want.is_empty() {
         return None;
     }
-    lines(deck)
+    let deck_lines = lines(deck);
+    let exact = deck_lines
         .iter()
         .rev()
-        .find(|l| l.text.split_whitespace().eq(want.iter().copied()))
+        .find(|l| l.text.split_whitespace().eq(want.iter().copied()));
+    if let Some(l) = exact {
+        return Some(l.number);
+    }
+    if want.len() < 2 {
+        return None;
+    }
+    deck_lines
+        .iter()
+        .rev()
+        .find(|l| l.text.split_whitespace().take(2).eq(want.iter().take(2).copied()))
         .map(|l| l.number)
+}
+
+/// A line the deck printed on purpose (`print "FT4CAL …"`), found by its
+/// leading word.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Marker {
+    /// 1-based line.
+    pub line: usize,
+    /// The words after the prefix that are not `key=value` pairs, in order.
+    pub words: Vec<String>,
+    /// `key=value` pairs whose value parses as a number (nan/inf included).
+    pub values: Vec<(String, f64)>,
+    /// The whole line, trimmed.
+    pub text: String,
+}
+
+impl Marker {
+    /// The value of `key=…`, if present.
+    pub fn value(&self, key: &str) -> Option<f64> {
+        self.values.iter().find(|(k, _)| k == key).map(|(_, v)| *v)
+    }
+}
+
+/// Every line whose first whitespace-separated word is `prefix` (e.g.
+/// `FT4CAL`), split into words and `key=value` numbers. Echoed commands
+/// (`print "FT4CAL …"`) start with `print` and are not matched.
+pub fn markers(text: &str, prefix: &str) -> Vec<Marker> {
+    lines(text)
+        .iter()
+        .filter_map(|l| {
+            let mut it = l.text.split_whitespace();
+            if it.next() != Some(prefix) {
+                return None;
+            }
+            let mut m = Marker {
+                line: l.number,
+                words: Vec::new(),
+                values: Vec::new(),
+                text: l.text.trim().to_string(),
+            };
+            for w in it {
+                match w.split_once('=').and_then(|(k, v)| parse_field(v).map(|v| (k, v))) {
+                    Some((k, v)) if !k.is_empty() => m.values.push((k.to_string(), v)),
+                    _ => m.words.push(w.to_string()),
+                }
+            }
+            Some(m)
+        })
+        .collect()
+}
+
+/// Is the next non-blank line a row of `n` numbers? (Identifies a thermo
+/// header that has no `Memory usage` line before it, as after
+/// `run N pre no`.)
+fn next_is_data_row(rest: &[Line<'_>], n: usize) -> bool {
+    rest.iter().find(|l| !l.text.trim().is_empty()).is_some_and(|l| {
+        let fs = fields(l.text);
+        fs.len() == n && fs.iter().all(|f| parse_field(f.text).is_some())
+    })
 }
 
 fn close(log: &mut LiggghtsLog, open: &mut Option<ThermoRun>) {
@@ -449,6 +528,7 @@ fn make_error(line: usize, proc: Option<u32>, message: &str, preceding: Option<S
         message: message.to_string(),
         proc,
         source_location,
+        named_file: named_file(message),
         named_line: named_line(message),
         preceding_line: preceding,
     }
@@ -468,6 +548,25 @@ fn split_source_location(message: &str) -> (&str, Option<String>) {
         }
     }
     (message, None)
+}
+
+/// The last word of a message that looks like a file name: `stem.ext` with
+/// a short alphanumeric extension that starts with a letter (so numbers
+/// like `1.5e-3` are not taken).
+fn named_file(message: &str) -> Option<String> {
+    message
+        .split_whitespace()
+        .map(|w| w.trim_matches(|c: char| matches!(c, '"' | '\'' | ',' | ';' | ':' | '(' | ')')))
+        .rev()
+        .find(|w| {
+            w.rsplit_once('.').is_some_and(|(stem, ext)| {
+                !stem.is_empty()
+                    && (1..=8).contains(&ext.len())
+                    && ext.chars().all(|c| c.is_ascii_alphanumeric())
+                    && ext.starts_with(|c: char| c.is_ascii_alphabetic())
+            })
+        })
+        .map(str::to_string)
 }
 
 /// A `line N` mention inside a message.
@@ -571,6 +670,20 @@ mod tests {
         assert_eq!(e.message, "Cannot open mesh file x.stl");
         assert_eq!(e.proc, Some(0));
         assert_eq!(e.source_location.as_deref(), Some("./src/input_mesh_tri.cpp:105"));
+        assert_eq!(e.named_file.as_deref(), Some("x.stl"));
+        assert_eq!(named_file("Invalid fix style: \"wall/granx\""), None);
+        assert_eq!(
+            named_file("Cannot open restart file ../fill/fill.restart"),
+            Some("../fill/fill.restart".into())
+        );
+        assert_eq!(named_file("value 1.5e-3 too small"), None);
+        assert_eq!(
+            (
+                named_file("Mesh h.stl: element 3 (line 12) has 7 neighs"),
+                named_line("element 3 (line 12) has")
+            ),
+            (Some("h.stl".into()), Some(12))
+        );
     }
 
     #[test]
@@ -584,8 +697,28 @@ mod tests {
 
     #[test]
     fn locate_command_finds_the_last_matching_deck_line() {
-        let deck = "run 10\nfix  bad all\trun 5\nfix bad all run 5\n";
+        let deck = "run 10\nfix  bad all\trun 5\nfix bad all run 5\nfix head all mesh/surface file ${f}\nrun 7\n";
         assert_eq!(locate_command(deck, "fix bad all run 5"), Some(3));
+        assert_eq!(locate_command(deck, "fix head all mesh/surface file h.stl"), Some(4));
         assert_eq!(locate_command(deck, "nope"), None);
+        assert_eq!(
+            locate_command(deck, "run 9"),
+            None,
+            "`run 9` is neither a deck line nor its first two words"
+        );
+    }
+
+    #[test]
+    fn markers_split_words_and_values() {
+        let text = "print \"FT4CAL window a ${n}\"\nFT4CAL window step1 3 sigma=2987.5 tau=nan\nFT4CAL capped step2\n";
+        let m = markers(text, "FT4CAL");
+        assert_eq!(m.len(), 2);
+        assert_eq!(
+            (m[0].line, m[0].words.clone()),
+            (2, vec!["window".to_string(), "step1".into(), "3".into()])
+        );
+        assert_eq!(m[0].value("sigma"), Some(2987.5));
+        assert!(m[0].value("tau").unwrap().is_nan());
+        assert_eq!(m[1].words, ["capped", "step2"]);
     }
 }

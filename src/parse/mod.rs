@@ -1,5 +1,5 @@
 //! Parsers for LIGGGHTS output (nom 8): the log/screen text with its thermo
-//! blocks ([`log`]), `fix print` files ([`print`]) and `dump custom` files
+//! blocks ([`log`](mod@log)), `fix print` files ([`print`](mod@print)) and `dump custom` files
 //! ([`dump`]).
 //!
 //! Every parser takes the whole text (`&str`; use [`read_text`] for a file,
@@ -28,8 +28,8 @@ mod lines;
 pub use dump::{BoxBounds, DumpFile, DumpSnapshot, parse_dump, parse_dump_file};
 pub use error::ParseError;
 pub use log::{
-    LiggghtsError, LiggghtsLog, LiggghtsVersion, LogMessage, LoopTime, LostAtoms, ThermoRun, Throughput,
-    locate_command, parse_log, parse_log_file,
+    LiggghtsError, LiggghtsLog, LiggghtsVersion, LogMessage, LoopTime, LostAtoms, Marker, ThermoRun, Throughput,
+    locate_command, markers, parse_log, parse_log_file,
 };
 pub use print::{PrintFile, parse_print, parse_print_file};
 pub use table::{NonFinite, Table};

@@ -4,11 +4,11 @@
 use super::compress::{CompressibilityCurve, CompressionStep, compressibility_curve};
 use super::locus::{YieldLocus, YieldPoint, yield_locus};
 use super::mohr::{MohrAnalysis, mohr_analysis_on_locus};
-use super::peak::{PeakCriterion, YieldPeak, yield_peak};
+use super::peak::{PeakCriterion, YieldPeak, smoothed_relative_noise, yield_peak};
 use super::series::{StageSeries, columns};
 use super::setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 use super::stats::mean;
-use super::steady::{SteadyCriterion, SteadyState, steady_state};
+use super::steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state};
 use super::wall::{WallFriction, wall_friction};
 use super::{ResponseError, ResponseKey};
 use serde::Serialize;
@@ -16,7 +16,12 @@ use serde::Serialize;
 /// Criteria used by the stage extractions.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ExtractOptions {
+    /// Steadiness of τ (pre-shear, wall friction).
     pub steady: SteadyCriterion,
+    /// Steadiness of the piston height in a compression hold; its drift is
+    /// always taken relative to the initial bed height (the `reference`
+    /// given here is replaced).
+    pub compress_steady: SteadyCriterion,
     pub peak: PeakCriterion,
     /// Relative set-point tolerance (warning above it).
     pub set_point_tolerance: f64,
@@ -26,6 +31,14 @@ impl Default for ExtractOptions {
     fn default() -> Self {
         ExtractOptions {
             steady: SteadyCriterion::default(),
+            // Piston creep ≤ 0.2 % of the bed height over the last 40 % of a
+            // hold: 0.1 percentage point of compressibility [decision].
+            compress_steady: SteadyCriterion {
+                window: SteadyWindow::LastFraction(0.4),
+                max_relative_drift: 0.002,
+                min_samples: 20,
+                reference: DriftReference::Mean,
+            },
             peak: PeakCriterion::default(),
             set_point_tolerance: DEFAULT_SET_POINT_TOLERANCE,
         }
@@ -39,7 +52,7 @@ pub struct SteadyStage {
     pub stage: String,
     /// Steady window of the tested column.
     pub steady: SteadyState,
-    /// Mean σ over the steady window [Pa].
+    /// Mean σ over the steady window \[Pa\].
     pub normal_stress_pa: f64,
     pub set_point: SetPointCheck,
 }
@@ -52,21 +65,26 @@ pub fn steady_stage(
     target_pa: f64,
     opts: &ExtractOptions,
 ) -> Result<SteadyStage, ResponseError> {
+    steady_stage_with(series, column, target_pa, &opts.steady, opts.set_point_tolerance)
+}
+
+fn steady_stage_with(
+    series: &StageSeries,
+    column: &str,
+    target_pa: f64,
+    criterion: &SteadyCriterion,
+    set_point_tolerance: f64,
+) -> Result<SteadyStage, ResponseError> {
     let t = series.column(columns::TIME_S)?;
     let v = series.column(column)?;
     let sigma = series.column(columns::NORMAL_STRESS_PA)?;
-    let steady = steady_state(
-        &format!("stage `{}` column `{column}`", series.stage),
-        t,
-        v,
-        &opts.steady,
-    )?;
+    let steady = steady_state(&format!("stage `{}` column `{column}`", series.stage), t, v, criterion)?;
     let window = &sigma[steady.start_index..=steady.end_index];
     Ok(SteadyStage {
         stage: series.stage.clone(),
         steady,
         normal_stress_pa: mean(window),
-        set_point: set_point_check(&series.stage, target_pa, window, opts.set_point_tolerance)?,
+        set_point: set_point_check(&series.stage, target_pa, window, set_point_tolerance)?,
     })
 }
 
@@ -76,7 +94,7 @@ pub struct YieldStage {
     pub stage: String,
     pub peak: YieldPeak,
     /// (σ, τ) at the peak: σ is the mean over the smoothing window around
-    /// the peak, τ the smoothed peak value [Pa].
+    /// the peak, τ the smoothed peak value \[Pa\].
     pub point: YieldPoint,
     /// Set-point check over the same smoothing window.
     pub set_point: SetPointCheck,
@@ -115,10 +133,13 @@ pub struct ShearTest {
     /// construction applies.
     pub mohr: Option<MohrAnalysis>,
     pub mohr_note: Option<String>,
+    /// The `relative_noise` the yield-peak criterion used: the caller's, or
+    /// that of the smoothed pre-shear τ in its steady window.
+    pub yield_relative_noise: Option<f64>,
 }
 
 impl ShearTest {
-    /// `pre_shear_stress` [kPa], `yield_slope` [-], `yield_intercept` [kPa].
+    /// `pre_shear_stress` \[kPa\], `yield_slope` \[-\], `yield_intercept` \[kPa\].
     pub fn responses(&self) -> Vec<(ResponseKey, f64)> {
         vec![
             (ResponseKey::PreShearStress, self.pre_shear.steady.mean / 1e3),
@@ -129,7 +150,9 @@ impl ShearTest {
 }
 
 /// Shear test: pre-shear stage (target σ_pre) and yield stages with their
-/// targets σ_k [Pa]. The Mohr analysis uses the through-pre-shear-point
+/// targets σ_k \[Pa\]. Unless `opts.peak.relative_noise` is set, the yield
+/// peaks are judged against the noise of the smoothed pre-shear τ in its
+/// steady window ([`smoothed_relative_noise`]). The Mohr analysis uses the through-pre-shear-point
 /// construction and falls back to tangent-at-σ_pre (noted in `mohr_note`)
 /// when the pre-shear point lies above the locus.
 pub fn shear_test(
@@ -139,9 +162,23 @@ pub fn shear_test(
     opts: &ExtractOptions,
 ) -> Result<ShearTest, ResponseError> {
     let pre = steady_stage(pre_shear, columns::SHEAR_STRESS_PA, pre_shear_target_pa, opts)?;
+    // DEM τ noise is autocorrelated: take the peak criterion's noise level
+    // from the steady pre-shear window unless the caller gave one.
+    let tau_pre_window = &pre_shear.column(columns::SHEAR_STRESS_PA)?[pre.steady.start_index..=pre.steady.end_index];
+    let relative_noise = opts
+        .peak
+        .relative_noise
+        .or_else(|| smoothed_relative_noise(tau_pre_window, opts.peak.smoothing_samples));
+    let yield_opts = ExtractOptions {
+        peak: PeakCriterion {
+            relative_noise,
+            ..opts.peak
+        },
+        ..*opts
+    };
     let stages = yields
         .iter()
-        .map(|(s, target)| yield_stage(s, *target, opts))
+        .map(|(s, target)| yield_stage(s, *target, &yield_opts))
         .collect::<Result<Vec<_>, _>>()?;
     let points: Vec<YieldPoint> = stages.iter().map(|s| s.point).collect();
     let locus = yield_locus(&points)?;
@@ -162,6 +199,7 @@ pub fn shear_test(
         locus,
         mohr,
         mohr_note,
+        yield_relative_noise: relative_noise,
     })
 }
 
@@ -171,21 +209,23 @@ pub struct CompressTest {
     /// One per held step: steady piston height and set-point check.
     pub holds: Vec<SteadyStage>,
     pub curve: CompressibilityCurve,
-    /// Compressibility at the top stress [%].
+    /// Compressibility at the top stress \[%\].
     pub top_percent: f64,
 }
 
 impl CompressTest {
-    /// `compressibility` [%].
+    /// `compressibility` \[%\].
     pub fn responses(&self) -> Vec<(ResponseKey, f64)> {
         vec![(ResponseKey::Compressibility, self.top_percent)]
     }
 }
 
 /// Compressibility test from one series per held step (columns `time_s`,
-/// `head_z_m`, `normal_stress_pa`) with its target σ [Pa]; the piston height
+/// `head_z_m`, `normal_stress_pa`) with its target σ \[Pa\]; the piston height
 /// of a step is the mean of the steady window of `head_z_m`, its stress the
-/// achieved mean σ over that window. See [`compressibility_curve`] for the
+/// achieved mean σ over that window; steadiness is
+/// [`ExtractOptions::compress_steady`] with the drift relative to the bed
+/// height. See [`compressibility_curve`] for the
 /// definition of travel and initial height.
 pub fn compress_test(
     floor_z_m: f64,
@@ -193,9 +233,13 @@ pub fn compress_test(
     holds: &[(StageSeries, f64)],
     opts: &ExtractOptions,
 ) -> Result<CompressTest, ResponseError> {
+    let criterion = SteadyCriterion {
+        reference: DriftReference::Scale(bed_top_z_m - floor_z_m),
+        ..opts.compress_steady
+    };
     let holds = holds
         .iter()
-        .map(|(s, target)| steady_stage(s, columns::HEAD_Z_M, *target, opts))
+        .map(|(s, target)| steady_stage_with(s, columns::HEAD_Z_M, *target, &criterion, opts.set_point_tolerance))
         .collect::<Result<Vec<_>, _>>()?;
     let steps: Vec<CompressionStep> = holds
         .iter()
@@ -221,14 +265,14 @@ pub struct WallFrictionTest {
 }
 
 impl WallFrictionTest {
-    /// `wall_friction_angle` [deg].
+    /// `wall_friction_angle` \[deg\].
     pub fn responses(&self) -> Vec<(ResponseKey, f64)> {
         vec![(ResponseKey::WallFrictionAngle, self.wall.angle_deg)]
     }
 }
 
 /// Wall friction from one series per normal-stress stage (columns
-/// `time_s`, `shear_stress_pa`, `normal_stress_pa`) with its target σ [Pa]:
+/// `time_s`, `shear_stress_pa`, `normal_stress_pa`) with its target σ \[Pa\]:
 /// steady τ and achieved σ per stage, then [`wall_friction`].
 pub fn wall_friction_test(
     stages: &[(StageSeries, f64)],
@@ -309,6 +353,9 @@ mod tests {
         assert!((r.locus.intercept_pa() - 140.0).abs() < 49.0, "{:?}", r.locus.fit);
         let m = r.mohr.expect("pre-shear point below the locus");
         assert!(r.mohr_note.is_none());
+        // White 0.5 % noise smoothed over 11 samples: CV ≈ 0.5 %/√11 = 0.15 %.
+        let cv = r.yield_relative_noise.unwrap();
+        assert!(cv > 0.001 && cv < 0.0022, "{cv}");
         assert!(m.mps_pa > 3000.0 && m.uys_pa > 0.0 && m.ffc.unwrap() > 1.0);
         let keys: Vec<_> = r.responses().into_iter().map(|(k, _)| k).collect();
         assert_eq!(
@@ -350,6 +397,22 @@ mod tests {
         assert!((c.top_percent - 5.0).abs() < 0.001, "{}", c.top_percent);
         assert!((c.curve.points[1].percent - 0.05 * 2.0 / 15.0 * 100.0).abs() < 0.001);
         assert_eq!(c.responses()[0].0, ResponseKey::Compressibility);
+        // A piston still creeping 1 mm per 0.5 s moves 0.4 mm in the window:
+        // 2 % of the 20 mm bed, above the 0.2 % criterion.
+        let creeping = stage(
+            "creep",
+            vec![
+                ("time_s", t.clone()),
+                ("head_z_m", t.iter().map(|t| 0.019 - 2e-3 * t).collect()),
+                ("normal_stress_pa", vec![15e3; 1000]),
+            ],
+        );
+        let e = compress_test(0.0, 0.02, &[(creeping, 15e3)], &ExtractOptions::default()).unwrap_err();
+        assert!(
+            matches!(e, ResponseError::NoSteadyWindow { relative_drift, window_s, .. }
+                if (relative_drift - 2e-3 * window_s / 0.02).abs() < 1e-9),
+            "{e}"
+        );
     }
 
     #[test]

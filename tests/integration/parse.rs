@@ -150,6 +150,7 @@ fn error_on_proc_with_garbage_bytes_after_it() {
     assert_eq!(l.errors.len(), 1);
     assert_eq!(l.errors[0].proc, Some(0));
     assert_eq!(l.errors[0].message, "Cannot open mesh file does_not_exist.stl");
+    assert_eq!(l.errors[0].named_file.as_deref(), Some("does_not_exist.stl"));
     assert!(l.runs.is_empty());
     // The -log file of that run is empty: parses to nothing, not an error.
     let empty = log("error_file.log");
@@ -174,6 +175,9 @@ fn lost_atoms_and_nan_are_detected() {
     assert!(drops.iter().any(|&(_, a, b)| a == 600.0 && b < 600.0), "{drops:?}");
     let nan = l.non_finite();
     assert!(!nan.is_empty() && nan.iter().all(|(_, n)| n.column == "nanv" && n.value.is_nan()));
+    // Serialisable for run reports; non-finite values become JSON null.
+    let json = serde_json::to_string(&l).unwrap();
+    assert!(json.contains("null") && json.contains("\"lost_atoms\""));
     let problems = l.problems().join("\n");
     assert!(
         problems.contains("lost atoms") && problems.contains("non-finite"),
@@ -284,5 +288,225 @@ proptest! {
         let _ = parse_log(&text);
         let _ = parse_print(&text);
         let _ = parse_dump(&text);
+    }
+}
+
+#[test]
+fn two_rank_run_reports_its_ranks_for_per_core_throughput() {
+    let (two, one) = (log("ranks2.screen"), log("settle.screen"));
+    assert!(two.is_complete());
+    assert_eq!(two.runs.len(), 2);
+    for (a, b) in two.runs.iter().zip(&one.runs) {
+        assert_eq!(a.loop_time.unwrap().procs, 2);
+        assert_eq!(a.table.columns(), b.table.columns());
+        assert_eq!(a.table.column("Step").unwrap(), b.table.column("Step").unwrap());
+        assert_eq!(a.table.column("Atoms").unwrap(), b.table.column("Atoms").unwrap());
+    }
+    let t = two.throughput().unwrap();
+    assert_eq!(t.procs, 2);
+    assert_eq!(t.atom_steps_per_s_per_core(), t.atom_steps_per_s() / 2.0);
+}
+
+/// Every `print-*`, `dump-*` and `log-*` file under tests/data/bad/ is
+/// refused with the location and message in its `.expected` sidecar.
+#[test]
+fn bad_output_files_are_refused_with_their_messages() {
+    let dir = repo("tests/data/bad");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let result = if name.ends_with(".expected") {
+            continue;
+        } else if name.starts_with("print-") {
+            parse_print_file(&path).map(|_| ())
+        } else if name.starts_with("dump-") {
+            parse_dump_file(&path).map(|_| ())
+        } else if name.starts_with("log-") {
+            parse_log_file(&path).map(|_| ())
+        } else {
+            continue;
+        };
+        let expected = std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap();
+        let err = result.expect_err(&name).to_string();
+        for line in expected.lines().filter(|l| !l.trim().is_empty()) {
+            assert!(
+                err.contains(line.trim()),
+                "{name}: expected `{}` in: {err}",
+                line.trim()
+            );
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 8);
+}
+
+/// Run the settle deck with the installed LIGGGHTS now and parse what it
+/// writes: the parsers must read the output of the LIGGGHTS that CI
+/// installs, and it must agree with the committed capture (same deck and
+/// seeds on one rank; floats to 1e-6 relative, counts exactly).
+#[test]
+fn live_liggghts_output_parses_like_the_capture() {
+    assert!(
+        crate::helpers::have_program("liggghts"),
+        "liggghts not on PATH: run liggghts/install.sh"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(data("settle.in"), dir.path().join("settle.in")).unwrap();
+    let out = std::process::Command::new("liggghts")
+        .args(["-in", "settle.in", "-log", "settle.log"])
+        .current_dir(dir.path())
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let live = parse_log(&String::from_utf8_lossy(&out.stdout)).unwrap();
+    let captured = log("settle.screen");
+    assert!(live.is_complete());
+    assert_eq!(live.runs.len(), captured.runs.len());
+    for (a, b) in live.runs.iter().zip(&captured.runs) {
+        assert_eq!(a.table.columns(), b.table.columns());
+        assert_eq!(a.table.column("Step").unwrap(), b.table.column("Step").unwrap());
+        assert_eq!(a.table.column("Atoms").unwrap(), b.table.column("Atoms").unwrap());
+        for name in ["KinEng", "zmax"] {
+            for (x, y) in a.table.column(name).unwrap().iter().zip(b.table.column(name).unwrap()) {
+                assert!((x - y).abs() <= 1e-6 * y.abs(), "{name}: {x} vs {y}");
+            }
+        }
+    }
+    let print = parse_print_file(&dir.path().join("settle_print.txt")).unwrap();
+    assert_eq!(print.table.len(), 8);
+    let dump = parse_dump_file(&dir.path().join("settle_dump.txt")).unwrap();
+    assert_eq!(dump.snapshots.len(), 3);
+}
+
+/// `run N pre no post no` prints no `Memory usage` line before its header,
+/// and this thermo has no `Step` column: the header is found by its shape.
+#[test]
+fn run_without_setup_and_without_a_step_column() {
+    let l = log("prenone.screen");
+    assert_eq!(l.runs.len(), 2);
+    for run in &l.runs {
+        assert_eq!(run.table.columns(), ["Atoms", "KinEng", "zmax"]);
+        assert_eq!(run.loop_time.unwrap().steps, 1000);
+        assert_eq!(run.steps_run(), Some(1000), "no Step column: steps from `Loop time`");
+    }
+    assert_eq!((l.runs[0].table.len(), l.runs[1].table.len()), (3, 3));
+    // The second run starts where the first ended.
+    let (a, b) = (
+        l.runs[0].table.column("KinEng").unwrap(),
+        l.runs[1].table.column("KinEng").unwrap(),
+    );
+    assert_eq!(a[2], b[0]);
+}
+
+/// A real LIGGGHTS series through the parsers and the responses (the
+/// `plate` capture: force-controlled plate rotating on a bed).
+#[test]
+fn real_plate_series_through_the_responses() {
+    use ft4cal::responses::{PeakCriterion, SteadyCriterion, set_point_check, steady_state, yield_peak};
+    let l = log("plate.screen");
+    assert!(l.is_complete() && l.runs.len() == 3);
+    assert!(l.runs.iter().all(|r| r.atom_drops().is_empty()));
+    // The facts note: mesh forces of the set-up step of a continued run are
+    // doubled. The first fz row of run 3 repeats the last step of run 2.
+    let (f2, f3) = (
+        l.runs[1].table.column("fz").unwrap(),
+        l.runs[2].table.column("fz").unwrap(),
+    );
+    let ratio = f3[0] / f2[f2.len() - 1];
+    assert!((ratio - 2.0).abs() < 1e-3, "set-up step ratio {ratio}");
+
+    let p = parse_print_file(&data("plate_print.txt")).unwrap();
+    let t = p.column("time").unwrap();
+    let torque: Vec<f64> = p.column("tz").unwrap().iter().map(|v| v.abs()).collect();
+    let sigma: Vec<f64> = p.column("fz").unwrap().iter().map(|f| f.abs() / 36e-6).collect();
+
+    // The proportional controller holds σ below its 500 Pa target by more
+    // than 5 % (the facts note saw 1–2.4 % with a piston servo): flagged.
+    let any = SteadyCriterion {
+        max_relative_drift: f64::INFINITY,
+        ..Default::default()
+    };
+    let s_sigma = steady_state("sigma", t, &sigma, &any).unwrap();
+    let check = set_point_check("plate", 500.0, &sigma[s_sigma.start_index..], 0.05).unwrap();
+    assert!(check.warning && check.relative_deviation < -0.05, "{check:?}");
+
+    // Torque noise is strongly autocorrelated: the batch-means error of the
+    // mean is several times σ/√n, and the trailing-window drift is within
+    // about one batched error of zero — noise, not drift — yet above the
+    // default 5 % criterion, which therefore (rightly) asks for more data.
+    let s = steady_state("torque", t, &torque, &any).unwrap();
+    let naive = s.std / (s.samples as f64).sqrt();
+    assert!(s.mean_se.unwrap() > 2.0 * naive, "{s:?}");
+    assert!(s.relative_drift < 2.0 * s.relative_drift_se.unwrap(), "{s:?}");
+    assert!(steady_state("torque", t, &torque, &SteadyCriterion::default()).is_err());
+
+    // Smoothing hardly reduces that noise: the robust estimate of the
+    // smoothed-series noise is well above the white-noise σ_noise/√w.
+    let c = PeakCriterion::default();
+    let smoothed_noise = match yield_peak("torque", t, &torque, &c) {
+        Ok(pk) => {
+            assert!(pk.drop_threshold > 0.05 * pk.value);
+            (pk.smoothed_noise_std, pk.noise_std)
+        }
+        Err(e) => panic!("threshold figures are only reported with a peak here: {e}"),
+    };
+    assert!(
+        smoothed_noise.0 > 2.0 * smoothed_noise.1 / (c.smoothing_samples as f64).sqrt(),
+        "{smoothed_noise:?}"
+    );
+    // Judged against the noise of its own steady window (what shear_test
+    // does with the pre-shear), the start-up bump of this small, noisy
+    // system is not a yield peak.
+    let cv = ft4cal::responses::smoothed_relative_noise(&torque[s.start_index..], c.smoothing_samples).unwrap();
+    assert!(cv > 0.1, "smoothed torque CV {cv}");
+    let informed = PeakCriterion {
+        relative_noise: Some(cv),
+        ..c
+    };
+    assert!(yield_peak("torque", t, &torque, &informed).is_err());
+}
+
+/// Measurement, not a check: the figures of the `plate` capture quoted in
+/// reports. Run with
+/// `cargo test --test integration plate_figures -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn plate_figures() {
+    use ft4cal::responses::{SteadyCriterion, mean, set_point_check, smoothed_relative_noise, steady_state};
+    let p = parse_print_file(&data("plate_print.txt")).unwrap();
+    let t = p.column("time").unwrap();
+    let torque: Vec<f64> = p.column("tz").unwrap().iter().map(|v| v.abs()).collect();
+    let sigma: Vec<f64> = p.column("fz").unwrap().iter().map(|f| f.abs() / 36e-6).collect();
+    let any = SteadyCriterion {
+        max_relative_drift: f64::INFINITY,
+        ..Default::default()
+    };
+    for (name, v) in [("torque", &torque), ("sigma", &sigma)] {
+        let s = steady_state(name, t, v, &any).unwrap();
+        let w = &v[s.start_index..];
+        let m = mean(w);
+        let c0: f64 = w.iter().map(|x| (x - m).powi(2)).sum();
+        let c1: f64 = w.windows(2).map(|p| (p[0] - m) * (p[1] - m)).sum();
+        println!(
+            "{name}: window {} samples, CV {:.3}, lag-1 correlation {:.3}, batch SE / naive SE {:.2}, relative drift {:.3} ± {:.3}, smoothed (w = 11) CV {:.3}",
+            s.samples,
+            s.std / s.mean,
+            c1 / c0,
+            s.mean_se.unwrap() / (s.std / (s.samples as f64).sqrt()),
+            s.relative_drift,
+            s.relative_drift_se.unwrap(),
+            smoothed_relative_noise(w, 11).unwrap()
+        );
+        if name == "sigma" {
+            let c = set_point_check("plate", 500.0, w, 0.05).unwrap();
+            println!(
+                "sigma: mean {:.1} Pa vs target 500 Pa, deviation {:+.1} %",
+                c.mean_pa,
+                100.0 * c.relative_deviation
+            );
+        }
     }
 }
