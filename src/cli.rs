@@ -64,10 +64,10 @@ pub struct DesignArgs {
     #[arg(long)]
     pub runs: Option<usize>,
     /// Number of centre points appended after the factorial runs.
-    #[arg(long, default_value_t = 0)]
-    pub center: usize,
+    #[arg(long)]
+    pub center: Option<usize>,
     /// Read factors and design from a study file instead.
-    #[arg(long, conflicts_with_all = ["factors", "generators"])]
+    #[arg(long, conflicts_with_all = ["factors", "generators", "runs", "center"])]
     pub study: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,

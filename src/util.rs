@@ -45,7 +45,10 @@ mod tests {
 /// `x` with `digits` significant digits, in plain or exponent notation
 /// (whichever a person reads more easily), e.g. `0.01235`, `2.5e7`.
 pub fn sig(x: f64, digits: usize) -> String {
-    if x == 0.0 || !x.is_finite() {
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    if !x.is_finite() {
         return format!("{x}");
     }
     let mag = x.abs().log10().floor() as i32;
@@ -73,5 +76,6 @@ mod sig_tests {
         assert_eq!(sig(1.61, 4), "1.61");
         assert_eq!(sig(-350.0, 3), "-350");
         assert_eq!(sig(1e-9, 3), "1e-9");
+        assert_eq!(sig(-0.0, 3), "0");
     }
 }

@@ -5,6 +5,7 @@ use anyhow::Context;
 use ft4cal::config::Study;
 use ft4cal::doe::design_file::{warnings, DesignDoc};
 use ft4cal::doe::factor::parse_range;
+use ft4cal::doe::design::roman;
 use ft4cal::doe::{Design, Factor};
 use ft4cal::util::sig;
 
@@ -22,10 +23,10 @@ pub fn design_from_args(a: &DesignArgs) -> anyhow::Result<Design> {
         anyhow::bail!("no factors: give --factor NAME=LOW:HIGH (repeat per factor) or --study FILE");
     }
     let d = match (a.runs, a.generators.is_empty()) {
-        (Some(runs), true) => Design::with_runs(factors, runs, a.center)?,
-        (None, _) => Design::new(factors, &a.generators, a.center)?,
+        (Some(runs), true) => Design::with_runs(factors, runs, a.center.unwrap_or(0))?,
+        (None, _) => Design::new(factors, &a.generators, a.center.unwrap_or(0))?,
         (Some(runs), false) => {
-            let d = Design::new(factors, &a.generators, a.center)?;
+            let d = Design::new(factors, &a.generators, a.center.unwrap_or(0))?;
             if d.factorial_runs() != runs {
                 anyhow::bail!("--runs {runs} disagrees with the generators, which give {} runs", d.factorial_runs());
             }
@@ -62,10 +63,6 @@ fn csv_table(d: &Design) -> anyhow::Result<String> {
         w.write_record(&row)?;
     }
     Ok(String::from_utf8(w.into_inner()?)?)
-}
-
-fn roman(r: usize) -> String {
-    ["", "I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X"].get(r).map_or(r.to_string(), |s| s.to_string())
 }
 
 fn text(d: &Design) -> String {

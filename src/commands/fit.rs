@@ -119,7 +119,7 @@ fn summary(f: &ResponseFit) -> String {
     s += &format!(
         "  runs {}, R² {}, adj. R² {}, relative prediction error {}\n",
         f.runs_used.len(),
-        sig(f.r2, 4),
+        sig(if f.r2.abs() < 1e-12 { 0.0 } else { f.r2 }, 4),
         opt(f.adj_r2),
         opt(f.relative_prediction_error)
     );

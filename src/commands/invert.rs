@@ -35,7 +35,7 @@ pub fn compute(a: &InvertArgs) -> anyhow::Result<(Value, String)> {
     let inv = invert(&model, &chosen, &bounds, &InvertOptions { seed: a.seed, ..Default::default() })?;
     let seconds = t0.elapsed().as_secs_f64();
     let doc = document(&a.material, &model, &chosen, &bounds, &inv, seconds);
-    Ok((doc, text(&a.material, &model, &chosen, &inv)))
+    Ok((doc, text(&a.material, &model, &chosen, &bounds, &inv)))
 }
 
 fn choose_targets(a: &InvertArgs, model: &Model, material: &ft4cal::config::targets::Material) -> anyhow::Result<Vec<Target>> {
@@ -62,14 +62,39 @@ fn choose_targets(a: &InvertArgs, model: &Model, material: &ft4cal::config::targ
                     anyhow::bail!("--responses: material \"{}\" has no target for `{k}`", material.name);
                 }
             }
-            list.clone()
+            let mut uniq: Vec<String> = Vec::new();
+            for k in list {
+                if !uniq.contains(k) {
+                    uniq.push(k.clone());
+                }
+            }
+            if let Some(k) = uniq.iter().find(|k| material.values.get(&ResponseKey::parse(k).expect("checked")) == Some(&0.0)) {
+                anyhow::bail!("--responses: the target of `{k}` is 0, which a relative objective ((ŷ − t)/t) cannot use; leave `{k}` out of --responses");
+            }
+            uniq
         }
-        None => material.values.keys().map(|k| k.as_str().to_string()).filter(|k| in_model(k)).collect(),
+        None => {
+            let mut keys = Vec::new();
+            for (k, v) in &material.values {
+                if !in_model(k.as_str()) {
+                    continue;
+                }
+                if *v == 0.0 {
+                    eprintln!("warning: `{k}` is left out: its target is 0 and the objective is relative ((ŷ − t)/t)");
+                    continue;
+                }
+                keys.push(k.as_str().to_string());
+            }
+            keys
+        }
     };
     for k in weights.keys() {
         if !keys.contains(k) {
             anyhow::bail!("--weight {k}: `{k}` is not among the matched responses ({})", keys.join(", "));
         }
+    }
+    if !keys.is_empty() && keys.iter().all(|k| weights.get(k) == Some(&0.0)) {
+        anyhow::bail!("--weight: every matched response has weight 0, so any parameters would do; give at least one a positive weight");
     }
     if keys.is_empty() {
         anyhow::bail!(
@@ -85,6 +110,9 @@ fn choose_targets(a: &InvertArgs, model: &Model, material: &ft4cal::config::targ
         .collect())
 }
 
+/// Widest extrapolation `--bound` accepts, in coded units.
+const MAX_CODED: f64 = 3.0;
+
 fn bounds(a: &InvertArgs, model: &Model) -> anyhow::Result<Vec<(f64, f64)>> {
     let mut b = vec![(-1.0, 1.0); model.factors.len()];
     for s in &a.bounds {
@@ -95,7 +123,18 @@ fn bounds(a: &InvertArgs, model: &Model) -> anyhow::Result<Vec<(f64, f64)>> {
             .position(|f| f.name == name)
             .ok_or_else(|| anyhow::anyhow!("--bound {s}: unknown factor `{name}`; factors: {}", model.names().join(", ")))?;
         let f = &model.factors[i];
-        b[i] = (f.coded(lo), f.coded(hi));
+        let (cl, ch) = (f.coded(lo), f.coded(hi));
+        if cl < -MAX_CODED || ch > MAX_CODED {
+            anyhow::bail!(
+                "--bound {s}: reaches coded {cl:.2} … {ch:.2}; at most ±{MAX_CODED} (the fitted range {} … {} plus its width on each side) — a response equation says nothing that far out",
+                sig(f.low, 4),
+                sig(f.high, 4)
+            );
+        }
+        if f.low > 0.0 && lo <= 0.0 {
+            anyhow::bail!("--bound {s}: `{name}` was fitted on positive values ({} … {}); a bound at or below 0 admits unphysical parameters", sig(f.low, 4), sig(f.high, 4));
+        }
+        b[i] = (cl, ch);
     }
     Ok(b)
 }
@@ -131,23 +170,62 @@ fn document(material: &str, model: &Model, chosen: &[Target], bounds: &[(f64, f6
         "bounds_coded": Value::Object(names.iter().cloned().zip(bounds.iter().map(|&(l, h)| json!([l, h]))).collect()),
         "jacobian_coded": jac(false),
         "jacobian_physical": jac(true),
+        "free_directions": free_directions(inv, bounds),
         "search": {"starts_evaluated": inv.starts_evaluated, "starts_polished": inv.starts_polished, "seconds": seconds},
     })
 }
 
-fn text(material: &str, model: &Model, chosen: &[Target], inv: &Inversion) -> String {
-    let mut s = format!("optimum for \"{material}\" (objective {}):\n", sig(inv.objective, 4));
-    for (f, &x) in model.factors.iter().zip(&inv.coded) {
-        let flag = if x.abs() > 1.0 + 1e-9 { "  OUTSIDE fitted range" } else { "" };
-        s += &format!("  {:<14} {:>12}  (coded {:+.4}){flag}\n", f.name, sig(f.physical(x), 5), x);
+/// Number of independent directions of the coded Jacobian rows (rank by
+/// Gram–Schmidt with a 1e-9 relative cut-off).
+fn jacobian_rank(j: &[Vec<f64>]) -> usize {
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    for row in j {
+        let norm0 = row.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let mut r = row.clone();
+        for q in &basis {
+            let d: f64 = r.iter().zip(q).map(|(a, b)| a * b).sum();
+            r.iter_mut().zip(q).for_each(|(a, b)| *a -= d * b);
+        }
+        let n = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm0 > 0.0 && n > 1e-9 * norm0 {
+            basis.push(r.iter().map(|x| x / n).collect());
+        }
     }
-    s += &format!("\n  {:<22} {:>10} {:>10} {:>9}  {:>22}\n", "response", "target", "predicted", "rel.dev", "reachable in bounds");
+    basis.len()
+}
+
+/// Directions in which the optimum can move without changing any
+/// prediction to first order: factors strictly inside their bounds, minus
+/// the rank of the Jacobian restricted to them.
+fn free_directions(inv: &Inversion, bounds: &[(f64, f64)]) -> usize {
+    let interior: Vec<usize> = (0..inv.coded.len()).filter(|&i| inv.coded[i] > bounds[i].0 + 1e-9 && inv.coded[i] < bounds[i].1 - 1e-9).collect();
+    let j: Vec<Vec<f64>> = inv.jacobian.iter().map(|row| interior.iter().map(|&i| row[i]).collect()).collect();
+    interior.len() - jacobian_rank(&j)
+}
+
+fn text(material: &str, model: &Model, chosen: &[Target], bounds: &[(f64, f64)], inv: &Inversion) -> String {
+    let mut s = format!("optimum for \"{material}\" (objective {}):\n", sig(inv.objective, 4));
+    for ((f, &x), unit) in model.factors.iter().zip(&inv.coded).zip(&model.units) {
+        let flag = if x.abs() > 1.0 + 1e-9 { "  OUTSIDE fitted range" } else { "" };
+        let u = unit.as_deref().map_or(String::new(), |u| format!(" {u}"));
+        s += &format!("  {:<14} {:>14}  (coded {:+.4}){flag}\n", f.name, format!("{}{u}", sig(f.physical(x), 5)), x);
+    }
+    let free = free_directions(inv, bounds);
+    if free > 0 {
+        s += &format!(
+            "  note: {} response(s) constrain {} factor(s); {free} direction(s) inside the bounds are left free at the optimum, so this is one of many equally good parameter sets\n",
+            chosen.len(),
+            model.factors.len()
+        );
+    }
+    s += &format!("\n  {:<28} {:>10} {:>10} {:>9}  {:>22}\n", "response [unit]", "target", "predicted", "rel.dev", "reachable in bounds");
     for (i, t) in chosen.iter().enumerate() {
         let (lo, hi) = inv.reachable[i];
         let reach = if inv.out_of_reach.contains(&t.response) { "  OUT OF REACH" } else { "" };
+        let unit = ResponseKey::parse(&t.response).map_or("", |k| k.unit());
         s += &format!(
-            "  {:<22} {:>10} {:>10} {:>8.2}%  [{:>9}, {:>9}]{reach}\n",
-            t.response,
+            "  {:<28} {:>10} {:>10} {:>8.2}%  [{:>9}, {:>9}]{reach}\n",
+            format!("{} [{unit}]", t.response),
             sig(t.value, 4),
             sig(inv.predicted[i], 4),
             100.0 * inv.relative_deviation[i],
@@ -156,13 +234,13 @@ fn text(material: &str, model: &Model, chosen: &[Target], inv: &Inversion) -> St
         );
     }
     s += "\n  local sensitivity dŷ/dx (coded units):\n";
-    s += &format!("  {:<22}", "");
+    s += &format!("  {:<28}", "");
     for n in model.names() {
         s += &format!(" {:>10}", n);
     }
     s += "\n";
     for (t, row) in chosen.iter().zip(&inv.jacobian) {
-        s += &format!("  {:<22}", t.response);
+        s += &format!("  {:<28}", t.response);
         for g in row {
             s += &format!(" {:>10}", sig(*g, 3));
         }

@@ -100,6 +100,14 @@ impl Study {
         if factors.is_empty() {
             return Err(ConfigError::invalid(path, "factors", "no factors; give at least one `name = [low, high]`"));
         }
+        if let Some((name, _)) = raw.fixed.0.iter().find(|(n, _)| factors.iter().any(|f| &f.name == n)) {
+            return Err(ConfigError::invalid(path, format!("fixed.{name}"), "is also a factor; a parameter is either fixed or varied"));
+        }
+        for t in raw.tests.iter().flatten() {
+            if !["shear", "compress", "wallfric"].contains(&t.as_str()) {
+                return Err(ConfigError::invalid(path, "tests", format!("unknown test `{t}`; accepted: shear, compress, wallfric")));
+            }
+        }
         let d = &raw.design;
         let design = match (d.runs, d.generators.is_empty()) {
             (Some(runs), true) => Design::with_runs(factors, runs, d.center),

@@ -22,6 +22,10 @@ pub enum DesignError {
     TooManyFactors(usize),
     #[error("factor `{0}` is given twice")]
     DuplicateFactor(String),
+    #[error("{0}")]
+    BadName(String),
+    #[error("{0}")]
+    TooLarge(String),
     #[error("generator `{generator}`: {message}")]
     BadGenerator { generator: String, message: String },
     #[error("generators are not independent: {0}")]
@@ -68,6 +72,12 @@ impl Design {
         let resolved = resolve_generators(&raw, &names)?;
         let design = Design { factors, generators: resolved, center_points };
         design.check_distinct_columns()?;
+        if design.base_factors().len() > 16 || center_points > 1000 {
+            return Err(DesignError::TooLarge(format!(
+                "{} factorial runs + {center_points} centre points is too large (at most 2^16 runs and 1000 centre points); use generators for a fraction",
+                design.factorial_runs_checked().map_or("2^".to_string() + &design.base_factors().len().to_string(), |n| n.to_string())
+            )));
+        }
         Ok(design)
     }
 
@@ -82,6 +92,9 @@ impl Design {
         let base = runs.trailing_zeros() as usize;
         if base > k {
             return Err(DesignError::BadRunCount { runs, message: format!("the full factorial of {k} factors has only {} runs", 1usize << k) });
+        }
+        if runs > 1 << 16 {
+            return Err(DesignError::BadRunCount { runs, message: "at most 65536 factorial runs".into() });
         }
         if runs < k + 1 {
             return Err(DesignError::BadRunCount {
@@ -113,6 +126,10 @@ impl Design {
     /// Number of factorial runs, 2^(k−p).
     pub fn factorial_runs(&self) -> usize {
         1 << self.base_factors().len()
+    }
+
+    fn factorial_runs_checked(&self) -> Option<usize> {
+        1usize.checked_shl(self.base_factors().len() as u32)
     }
 
     /// The defining words `I = target·word`, one per generator.
@@ -218,6 +235,11 @@ impl Design {
     }
 }
 
+/// Roman numeral of a resolution (III, IV, V, …), as designs are named.
+pub fn roman(r: usize) -> String {
+    ["", "I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X"].get(r).map_or(r.to_string(), |s| s.to_string())
+}
+
 fn bad(g: &str, message: String) -> DesignError {
     DesignError::BadGenerator { generator: g.to_string(), message }
 }
@@ -230,6 +252,7 @@ fn check_factors(factors: &[Factor]) -> Result<(), DesignError> {
         return Err(DesignError::TooManyFactors(factors.len()));
     }
     for (i, f) in factors.iter().enumerate() {
+        super::factor::check_name(&f.name).map_err(DesignError::BadName)?;
         if factors[..i].iter().any(|g| g.name == f.name) {
             return Err(DesignError::DuplicateFactor(f.name.clone()));
         }

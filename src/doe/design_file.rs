@@ -90,7 +90,7 @@ pub fn warnings(d: &Design) -> Vec<String> {
             .collect();
         w.push(format!(
             "resolution {} design: main effects are aliased with two-factor interactions ({}); their estimates are confounded — use more runs or other generators",
-            d.resolution().unwrap_or(0),
+            super::design::roman(d.resolution().unwrap_or(0)),
             hit.join(", ")
         ));
     }

@@ -21,14 +21,14 @@ impl Factor {
         })
     }
 
-    /// Centre `c = (high + low)/2`, physical units.
+    /// Centre `c = (high + low)/2`, physical units (halves first: no overflow).
     pub fn center(&self) -> f64 {
-        0.5 * (self.high + self.low)
+        0.5 * self.high + 0.5 * self.low
     }
 
     /// Half-range `h = (high − low)/2`, physical units.
     pub fn half_range(&self) -> f64 {
-        0.5 * (self.high - self.low)
+        0.5 * self.high - 0.5 * self.low
     }
 
     /// Coded value `x = (v − c)/h`.
@@ -46,6 +46,25 @@ impl Factor {
             self.center() + self.half_range() * coded
         }
     }
+}
+
+/// Column names a factor may not take (they are results.csv/design columns).
+const RESERVED: &[&str] = &["run", "center", "status", "wall_time_s", "particles", "message", "1"];
+
+/// Check a factor name: non-empty, no white space or `* , = : "`, not a
+/// reserved column or response key, not ending in `_coded`.
+pub fn check_name(name: &str) -> Result<(), String> {
+    let accepted = "a factor name is letters, digits, `_`, `-` or `.`, e.g. young_pa";
+    if name.is_empty() {
+        return Err(format!("empty factor name; {accepted}"));
+    }
+    if let Some(c) = name.chars().find(|c| c.is_whitespace() || "*,=:\"'".contains(*c)) {
+        return Err(format!("factor name `{name}` contains `{c}`; {accepted}"));
+    }
+    if RESERVED.contains(&name) || crate::responses::ResponseKey::parse(name).is_some() || name.ends_with("_coded") {
+        return Err(format!("`{name}` is reserved for a results column; choose another factor name"));
+    }
+    Ok(())
 }
 
 /// Parse `NAME=LOW:HIGH` (the `--factor` and `--bound` syntax).
@@ -86,6 +105,16 @@ mod tests {
         assert_eq!(f.coded(25e6), 0.0);
         assert_eq!(f.coded(30e6), 1.0);
         assert_eq!(f.physical(0.5), 27.5e6);
+    }
+
+    #[test]
+    fn names_are_checked_and_huge_ranges_do_not_overflow() {
+        assert!(check_name("young_pa").is_ok());
+        assert!(check_name("a*b").unwrap_err().contains("contains `*`"));
+        assert!(check_name("status").unwrap_err().contains("reserved"));
+        assert!(check_name("compressibility").unwrap_err().contains("reserved"));
+        let f = Factor::new("x", -1e308, 1.7e308).unwrap();
+        assert!(f.center().is_finite() && f.physical(0.0).is_finite());
     }
 
     #[test]

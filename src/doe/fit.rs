@@ -16,6 +16,9 @@ use faer::linalg::solvers::SolveLstsq;
 use faer::Mat;
 use serde::Serialize;
 
+/// Fewest effects for which Lenth's test is used in term selection.
+pub const MIN_LENTH_EFFECTS: usize = 7;
+
 /// One observed run of one response.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Observation {
@@ -215,14 +218,20 @@ pub fn fit_response(name: &str, factors: &[Factor], obs: &[Observation], opts: &
     let effects_fit = least_squares(&fact.iter().map(|o| (*o).clone()).collect::<Vec<_>>(), &estimable);
     let effect_values: Vec<f64> = effects_fit.as_ref().map(|c| c[1..].iter().map(|b| 2.0 * b).collect()).unwrap_or_default();
     let full_df = obs.len() as isize - 1 - estimable.len() as isize;
+    let lenth_result = if effect_values.len() == estimable.len() { lenth(&effect_values, opts.alpha) } else { None };
+    // Lenth's test has no power below ~7 effects (with 3, t(0.975; 1) = 12.7
+    // rejects everything): then every estimable term is kept.
+    let enough = estimable.len() >= MIN_LENTH_EFFECTS;
     let use_lenth = opts.terms.is_none()
+        && enough
         && match opts.selection {
             Selection::All => false,
             Selection::Lenth => true,
             Selection::Auto => full_df < 3,
         };
-    let lenth_result = if effect_values.len() == estimable.len() { lenth(&effect_values, opts.alpha) } else { None };
-    let (kept, selection) = if use_lenth {
+    let (kept, selection) = if opts.terms.is_none() && opts.selection == Selection::Lenth && !enough {
+        (estimable.clone(), format!("all estimable terms: Lenth's test needs at least {MIN_LENTH_EFFECTS} effects, this design has {}", estimable.len()))
+    } else if use_lenth {
         match &lenth_result {
             Some(l) => {
                 let mut keep: Vec<Word> = estimable.iter().zip(&l.active).filter(|(_, a)| **a).map(|(w, _)| *w).collect();
@@ -482,28 +491,48 @@ mod tests {
 
     #[test]
     fn lenth_selects_the_active_terms_of_a_saturated_design() {
-        // 2^(5-1) has 16 runs for 15 main + 2FI terms: saturated. Lenth's
-        // individual error rate is ~alpha per inactive effect, so over many
-        // noise draws the true terms must always be found and the share of
-        // the 12 inactive ones called active must stay near alpha = 0.05
-        // (bound 0.08: the mean of 1 200 Bernoulli draws at 0.05 has sd 0.006).
+        // 2^(5-1): 16 runs for 15 main + 2FI terms, saturated. Normal noise
+        // σ = 0.02 gives each effect a standard error 2σ/√16 = 0.01; the true
+        // effects are 6–8 of those. Lenth at α = 0.05 (ME ≈ 2.57·PSE, PSE
+        // ≈ 1–1.3 standard errors) puts the cut near 3 standard errors, so each
+        // true term is missed with probability ≲ P(Z > 3) ≈ 0.001: bound
+        // detection ≥ 0.95. Of the 1 200 inactive calls about α are false
+        // positives; those of one draw share a PSE, so their spread is wider
+        // than binomial: bound 0.10.
         let d = Design::new(factors(5), &["E=ABCD".into()], 0).unwrap();
-        let mut false_positive = 0usize;
+        let (mut found, mut false_positive) = ([0usize; 3], 0usize);
         let draws = 100;
         for seed in 0..draws {
             let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-            let obs = observe(&d, |x| 3.0 + 0.5 * x[0] - 0.4 * x[2] + 0.3 * x[0] * x[2] + 0.002 * (rng.random::<f64>() - 0.5));
+            let mut normal = || {
+                let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-300), rng.random());
+                (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+            };
+            let obs = observe(&d, |x| 3.0 + 0.04 * x[0] - 0.035 * x[2] + 0.03 * x[0] * x[2] + 0.02 * normal());
             let fit = fit_response("y", &d.factors, &obs, &FitOptions::default()).unwrap();
             assert!(fit.selection.starts_with("Lenth"), "{}", fit.selection);
             let active: Vec<&str> = fit.effects.iter().filter(|e| e.active == Some(true)).map(|e| e.term.as_str()).collect();
-            for t in ["x0", "x2", "x0*x2"] {
-                assert!(active.contains(&t), "seed {seed}: {t} missed; active {active:?}");
+            for (n, t) in ["x0", "x2", "x0*x2"].iter().enumerate() {
+                found[n] += active.contains(t) as usize;
             }
-            false_positive += active.len() - 3;
-            assert!((coef(&fit, "x0*x2") - 0.3).abs() < 0.002);
+            false_positive += active.iter().filter(|t| !["x0", "x2", "x0*x2"].contains(t)).count();
+        }
+        for (n, f) in found.iter().enumerate() {
+            assert!(*f as f64 / draws as f64 >= 0.95, "term {n} found in {f}/{draws} draws");
         }
         let rate = false_positive as f64 / (12 * draws) as f64;
-        assert!(rate < 0.08, "false-positive rate {rate}");
+        eprintln!("Lenth: found {found:?} of {draws}, false-positive rate {rate}");
+        assert!(rate <= 0.10, "false-positive rate {rate}");
+    }
+
+    #[test]
+    fn lenth_is_not_used_on_too_few_effects() {
+        // 2^2 + 1: three effects; Lenth would need |effect| > 12.7·1.5·median.
+        let d = Design::new(factors(2), &[], 1).unwrap();
+        let obs = observe(&d, |x| 1.0 + 0.3 * x[0] + 0.1 * x[1] + 0.02 * x[0] * x[1]);
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions { selection: Selection::Lenth, ..Default::default() }).unwrap();
+        assert!(fit.selection.contains("needs at least 7 effects"), "{}", fit.selection);
+        assert_eq!(fit.term_names, vec!["x0", "x1", "x0*x1"]);
     }
 
     #[test]

@@ -35,14 +35,16 @@ pub fn lenth(effects: &[f64], alpha: f64) -> Option<Lenth> {
     if m < 3 || !(alpha > 0.0 && alpha < 1.0) {
         return None;
     }
-    let abs: Vec<f64> = effects.iter().map(|e| e.abs()).collect();
+    // Effects at round-off level of the largest are exactly zero in truth.
+    let largest = effects.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+    let abs: Vec<f64> = effects.iter().map(|e| if e.abs() <= 1e-12 * largest { 0.0 } else { e.abs() }).collect();
     let s0 = 1.5 * median(&mut abs.clone());
     let mut trimmed: Vec<f64> = abs.iter().copied().filter(|&a| a < 2.5 * s0).collect();
     let pse = 1.5 * median(&mut trimmed);
     let d = m as f64 / 3.0;
     let t = StudentsT::new(0.0, 1.0, d).ok()?.inverse_cdf(1.0 - alpha / 2.0);
     let me = t * pse;
-    Some(Lenth { pse, margin_of_error: me, alpha, degrees_of_freedom: d, active: abs.iter().map(|&a| a > me).collect() })
+    Some(Lenth { pse, margin_of_error: me, alpha, degrees_of_freedom: d, active: abs.iter().map(|&a| a > me && a > 0.0).collect() })
 }
 
 #[cfg(test)]

@@ -124,8 +124,12 @@ impl Model {
     /// Validate a raw model file (`path` is for messages).
     pub fn from_file(path: &Path, raw: &ModelFile) -> Result<Model, ConfigError> {
         let mut factors = Vec::new();
+        if raw.factors.is_empty() {
+            return Err(ConfigError::invalid(path, "factors", "the model has no factors"));
+        }
         for (i, f) in raw.factors.iter().enumerate() {
             let key = format!("factors[{i}]");
+            super::factor::check_name(&f.name).map_err(|m| ConfigError::invalid(path, &key, m))?;
             let factor = Factor::new(&f.name, f.low, f.high)
                 .ok_or_else(|| ConfigError::invalid(path, &key, format!("factor `{}`: need finite low < high, got {} .. {}", f.name, f.low, f.high)))?;
             if factors.iter().any(|g: &Factor| g.name == f.name) {
@@ -142,6 +146,13 @@ impl Model {
             let rkey = format!("responses[{ri}] ({})", r.name);
             if equations.iter().any(|e: &Equation| e.name == r.name) {
                 return Err(ConfigError::invalid(path, rkey, "response listed twice"));
+            }
+            let key = crate::responses::ResponseKey::parse(&r.name)
+                .ok_or_else(|| ConfigError::invalid(path, &rkey, format!("unknown response; accepted: {}", crate::responses::ResponseKey::accepted())))?;
+            if let Some(u) = &r.unit {
+                if u != key.unit() {
+                    return Err(ConfigError::invalid(path, format!("{rkey}.unit"), format!("`{}` is reported in {}, not `{u}` (coefficients must be in that unit)", key, key.unit())));
+                }
             }
             let mut intercept = None;
             let mut terms: Vec<(Word, f64)> = Vec::new();

@@ -1,9 +1,11 @@
 //! Reading a sweep directory for fitting: `design.json` + `results.csv`.
 //!
 //! results.csv columns (spec §9): `run`, one per factor (physical units), one
-//! per response key, `status`. Only rows with status `ok` are used; a failed,
-//! pending or missing run is listed, never read as zero. An empty response
-//! cell on an `ok` row excludes that run from that response only.
+//! per response key, `status`. Rows with status `ok` are used; a `failed`
+//! row (some stage failed) contributes only the responses its finished stages
+//! produced, and is listed; a pending or missing run is listed and excluded.
+//! An empty cell is never read as zero: it excludes that run from that
+//! response only.
 
 use super::design_file::DesignDoc;
 use super::factor::Factor;
@@ -61,9 +63,13 @@ pub fn read_sweep_dir(dir: &Path) -> Result<SweepResults, ResultsError> {
         let run: usize = rec.get(run_col).unwrap_or("").trim().parse().map_err(|_| fmt(format!("line {line}: `run` is not a run number")))?;
         seen.push(run);
         let status = rec.get(status_col).unwrap_or("").trim();
-        if status != "ok" {
-            out.excluded.push((run, format!("status `{status}`")));
-            continue;
+        match status {
+            "ok" => {}
+            "failed" => out.excluded.push((run, "status `failed`: only the responses it produced are used".into())),
+            other => {
+                out.excluded.push((run, format!("status `{other}`")));
+                continue;
+            }
         }
         let mut coded = Vec::new();
         for (f, &c) in factors.iter().zip(&factor_cols) {

@@ -74,14 +74,19 @@ fn synthetic_sweep(dir: &Path, f: impl Fn(&[f64]) -> f64) {
         Factor::new("friction", 0.1, 0.15).unwrap(),
         Factor::new("restitution", 0.4, 0.8).unwrap(),
     ];
-    let d = Design::new(factors, &[], 1).unwrap();
+    let d = Design::new(factors, &[], 2).unwrap();
     std::fs::write(dir.join("design.json"), serde_json::to_string(&DesignDoc::new(&d)).unwrap()).unwrap();
     let mut csv = String::from("run,young_pa,diameter_m,friction,restitution,pre_shear_stress,compressibility,status\n");
     for r in d.runs() {
         let p = d.physical(&r);
-        let status = if r.run == 6 { "failed" } else { "ok" };
+        let status = match r.run {
+            6 => "failed",
+            18 => "pending",
+            _ => "ok",
+        };
         let y = if status == "ok" { format!("{}", f(&r.coded)) } else { String::new() };
-        let c = if r.run == 3 { String::new() } else { format!("{}", 3.0 + r.coded[0]) };
+        // The failed run still produced a compressibility: it must be used.
+        let c = if r.run == 3 || r.run == 18 { String::new() } else { format!("{}", 3.0 + r.coded[0]) };
         csv += &format!("{},{},{},{},{},{y},{c},{status}\n", r.run, p[0], p[1], p[2], p[3]);
     }
     std::fs::write(dir.join("results.csv"), csv).unwrap();
@@ -95,6 +100,7 @@ fn fit_recovers_coefficients_excludes_failed_runs_and_draws_figures() {
     let out = ft4cal().args(["fit", "--results", dir.path().to_str().unwrap(), "--out", model_path.to_str().unwrap()]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stderr).contains("excluded run 6: status `failed`"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("excluded run 18: status `pending`"));
     let m = Model::load(&model_path).unwrap();
     let e = m.equation("pre_shear_stress").unwrap();
     let coef = |name: &str| {
@@ -110,6 +116,7 @@ fn fit_recovers_coefficients_excludes_failed_runs_and_draws_figures() {
     assert!(!resp["fit"]["runs_used"].as_array().unwrap().contains(&Value::from(6)));
     let comp = raw["responses"].as_array().unwrap().iter().find(|r| r["name"] == "compressibility").unwrap();
     assert_eq!(comp["fit"]["runs_without_this_response"], serde_json::json!([3]));
+    assert!(comp["fit"]["runs_used"].as_array().unwrap().contains(&Value::from(6)), "the failed run's compressibility is used");
     for kind in ["main-effects", "half-normal"] {
         let svg = std::fs::read_to_string(dir.path().join(format!("model.pre_shear_stress.{kind}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("pre_shear_stress"), "{kind} figure");
@@ -132,8 +139,15 @@ fn fit_with_fixed_terms() {
 fn invert_published_model_is_no_worse_than_a_dense_grid() {
     let model = repo("examples/data/published-model.json");
     let targets = repo("examples/data/lactohale.toml");
-    for material in ["Lactohale 100", "Lactohale 200", "Lactohale 220"] {
-        let v = json_stdout(&["invert", "--model", model.to_str().unwrap(), "--targets", targets.to_str().unwrap(), "--material", material, "--format", "json"]);
+    // The three materials with all responses end at a corner; the fourth case
+    // (two responses) has an interior optimum in mu, exercising the local polish.
+    let cases = [("Lactohale 100", None), ("Lactohale 200", None), ("Lactohale 220", None), ("Lactohale 100", Some("pre_shear_stress,yield_slope"))];
+    for (material, responses) in cases {
+        let mut args = vec!["invert", "--model", model.to_str().unwrap(), "--targets", targets.to_str().unwrap(), "--material", material, "--format", "json"];
+        if let Some(r) = responses {
+            args.extend(["--responses", r]);
+        }
+        let v = json_stdout(&args);
         for key in ["material", "coded", "physical", "predicted", "target", "relative_deviation", "objective", "outside_fitted_range", "reachable"] {
             assert!(v.get(key).is_some(), "missing `{key}`");
         }
@@ -143,7 +157,7 @@ fn invert_published_model_is_no_worse_than_a_dense_grid() {
         let t = ft4cal::config::Targets::load(&targets).unwrap();
         let mat = t.material(&targets, material).unwrap();
         let pairs: Vec<(&ft4cal::doe::model::Equation, f64)> =
-            mat.values.iter().filter_map(|(k, &tv)| m.equation(k.as_str()).map(|e| (e, tv))).collect();
+            mat.values.iter().filter(|(k, _)| responses.is_none_or(|r| r.contains(k.as_str()))).filter_map(|(k, &tv)| m.equation(k.as_str()).map(|e| (e, tv))).collect();
         let mut grid_best = f64::INFINITY;
         let n = 41;
         let mut x = [0.0; 4];
@@ -157,6 +171,11 @@ fn invert_published_model_is_no_worse_than_a_dense_grid() {
             grid_best = grid_best.min(f);
         }
         assert!(best <= grid_best + 1e-12, "{material}: invert {best} vs grid {grid_best}");
+        if responses.is_some() {
+            let mu = v["coded"]["mu"].as_f64().unwrap();
+            assert!(mu.abs() < 0.99, "expected an interior optimum in mu, got {mu}");
+            assert!(best < grid_best, "the polish must beat the 0.05-step grid off its nodes: {best} vs {grid_best}");
+        }
     }
 }
 
