@@ -1,0 +1,28 @@
+# Builds the ft4cal cohesion-model plugin and the liggghts-ft4 driver against
+# Debian's libliggghts-dev. Normally run by liggghts/build-plugins.sh, which
+# first generates the style headers into $(BUILD)/include.
+BUILD ?= ../liggghts/build
+LIGGGHTS_INC ?= /usr/include/liggghts
+CXX = mpicxx
+CXXFLAGS ?= -O2
+CPPFLAGS = -I. -isystem $(BUILD)/include -isystem $(LIGGGHTS_INC) -DLAMMPS_GZIP
+FLAGS = -std=c++11 -fPIC -fvisibility=hidden -fvisibility-inlines-hidden -Wall -Wno-unused-variable -Wno-unused-but-set-variable -Wno-maybe-uninitialized
+
+SRC = ft4_register_stock.cpp ft4_register_sjkr3.cpp ft4_register_sjkr_hys.cpp ft4_register_hvdw.cpp ft4_register_hsf.cpp
+OBJ = $(SRC:%.cpp=$(BUILD)/obj/%.o)
+HDR = $(wildcard *.h) $(wildcard $(BUILD)/include/*.h)
+
+all: $(BUILD)/libft4cohesion.so $(BUILD)/liggghts-ft4
+
+$(BUILD)/obj/%.o: %.cpp $(HDR)
+	@mkdir -p $(BUILD)/obj
+	$(CXX) $(FLAGS) $(CXXFLAGS) $(CPPFLAGS) -c $< -o $@
+
+$(BUILD)/libft4cohesion.so: $(OBJ) plugin.map
+	$(CXX) -shared -o $@ $(OBJ) -Wl,--version-script=plugin.map -Wl,--no-undefined -lliggghts
+
+$(BUILD)/liggghts-ft4: ft4_driver.cpp $(BUILD)/libft4cohesion.so
+	$(CXX) $(FLAGS) $(CXXFLAGS) $(CPPFLAGS) -o $@ ft4_driver.cpp \
+	  -Wl,--no-as-needed -L$(BUILD) -lft4cohesion -Wl,--as-needed -Wl,-rpath,'$$ORIGIN' -lliggghts
+
+.PHONY: all

@@ -1,0 +1,65 @@
+/* ft4cal: registration of optimised granular style variants in Debian's
+   LIGGGHTS 3.8 from a plugin (no LIGGGHTS rebuild).
+
+   LIGGGHTS picks a compiled pair/wall implementation by the 30-bit hash of
+   (normal, tangential, cohesion, rolling, surface) model ids; a hash that has
+   no compiled variant runs the generic one, which only knows the built-in
+   models. Each ft4_register_*.cpp registers, at load time, the variants that
+   the ft4cal decks use and Debian's library does not compile.
+
+   Include order matters: fix_insert_stream.h must come before
+   pair_gran_base.h (the shipped fix_insert_stream_predefined.h is incomplete),
+   and the generated style_*_model.h headers (build dir) must list the ft4cal
+   models. Do not include granular_styles.h: it defines the library's own
+   registration class. */
+#ifndef FT4_REGISTER_H_
+#define FT4_REGISTER_H_
+
+#include <mpi.h>
+#include "fix_insert_stream.h"
+#include "contact_models.h"
+#include "granular_pair_style.h"
+#include "granular_wall.h"
+#include "pair_gran_base.h"
+#include "fix_wall_gran_base.h"
+
+namespace FT4Plugin {
+
+using namespace LIGGGHTS;
+using namespace LIGGGHTS::ContactModels;
+
+template<typename T>
+LIGGGHTS::PairStyles::IGranularPairStyle *createPair(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::PairGran *parent, const int64_t hash)
+{
+    return new T(lmp, parent, hash);
+}
+
+template<typename T>
+LIGGGHTS::Walls::IGranularWall *createWall(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::FixWallGran *parent, const int64_t hash)
+{
+    return new T(lmp, parent, hash);
+}
+
+/// Registers the pair and the wall variant of one model combination.
+template<int NORMAL, int TANGENTIAL, int COHESION, int ROLLING, int SURFACE>
+void registerVariant()
+{
+    typedef GranStyle<NORMAL, TANGENTIAL, COHESION, ROLLING, SURFACE> Style;
+    typedef ContactModel<Style> CModel;
+    const int hash = static_cast<int>(Style::HASHCODE);
+    PairStyles::Factory::instance().addStyle("gran", hash, &createPair<PairStyles::Granular<CModel> >);
+    Walls::Factory::instance().addStyle("gran", hash, &createWall<Walls::Granular<CModel> >);
+}
+
+/// The ft4cal deck family: hertz / tangential history / COHESION /
+/// rolling off or cdt / default surface.
+template<int COHESION>
+void registerDeckVariants()
+{
+    registerVariant<HERTZ, TANGENTIAL_HISTORY, COHESION, ROLLING_OFF, SURFACE_DEFAULT>();
+    registerVariant<HERTZ, TANGENTIAL_HISTORY, COHESION, ROLLING_CDT, SURFACE_DEFAULT>();
+}
+
+} // namespace FT4Plugin
+
+#endif
