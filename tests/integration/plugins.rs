@@ -1,8 +1,8 @@
 //! Verification of the ft4cal cohesion-model plugins (cohesion_models_cpp/)
 //! inside Debian's LIGGGHTS, through the driver `liggghts/build/liggghts-ft4`.
 //!
-//! Each case drives one contact (a particle pair, or a particle on a
-//! primitive wall) by prescribed motion (`fix move linear`, no integrator)
+//! Each case drives one contact (a particle pair, a particle on a primitive
+//! wall, a particle on a mesh wall) by prescribed motion (`fix move linear`, no integrator)
 //! through load → unload → separation → reload → unload, recording
 //! positions, velocities and forces every step (liggghts/verify/contact.in).
 //! The test recomputes the normal force of every recorded step from the
@@ -78,19 +78,29 @@ const SETUP: Setup = Setup {
 
 /// Step counts of the motion segments: load 700 (100 to touch, then 600 nm
 /// of overlap), unload 300 + 400 (restart point after the 300), reload 500,
-/// unload 300 (to a smaller maximum than the first loading).
-const SEGMENTS: [(&str, u32); 5] = [
+/// unload 300 (to a smaller maximum than the first loading), then two
+/// periods of a sine wiggle (amplitude WIGGLE_AMPLITUDE around 100 nm
+/// overlap) that separate and reload the contact inside one run.
+const SEGMENTS: [(&str, u32); 6] = [
     ("nload", 700),
     ("nunload1", 300),
     ("nunload2", 400),
     ("nreload", 500),
     ("nunload3", 300),
+    ("nwiggle", 1200),
 ];
+/// Wiggle amplitude [m] and period [steps].
+const WIGGLE_AMPLITUDE: f64 = 3.0e-7;
+const WIGGLE_PERIOD_STEPS: f64 = 600.0;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Case {
+    /// Particle 2 pressed onto particle 1.
     Pair,
+    /// Particle 1 pressed onto the primitive plane x = 0.
     Wall,
+    /// Particle 1 pressed onto the mesh plane x = 0 (plane_x0.stl).
+    Mesh,
 }
 
 impl Case {
@@ -98,6 +108,7 @@ impl Case {
         match self {
             Case::Pair => "pair",
             Case::Wall => "wall",
+            Case::Mesh => "mesh",
         }
     }
 }
@@ -274,7 +285,7 @@ fn expected_forces(frames: &[Frame], case: Case, model: Model, rule: HistoryRule
     let (m1, m2) = (mass(s.r1, s.rho1), mass(s.r2, s.rho2));
     let (r_eff, m_eff) = match case {
         Case::Pair => (r_i * r_j / (r_i + r_j), m1 * m2 / (m1 + m2)),
-        Case::Wall => (r_i, m1),
+        Case::Wall | Case::Mesh => (r_i, m1),
     };
     let nu2 = 1.0 - s.poisson * s.poisson;
     let e_eff = 1.0 / (nu2 / s.young1 + nu2 / s.young2);
@@ -283,12 +294,12 @@ fn expected_forces(frames: &[Frame], case: Case, model: Model, rule: HistoryRule
     // Spec §4: reference weight and area.
     let (d_ref, rho_ref) = match case {
         Case::Pair => (4.0 * r_i * r_j / (r_i + r_j), 0.5 * (s.rho1 + s.rho2)),
-        Case::Wall => (2.0 * r_i, s.rho1),
+        Case::Wall | Case::Mesh => (2.0 * r_i, s.rho1),
     };
     let w = rho_ref * model.gravity() * std::f64::consts::PI * d_ref.powi(3) / 6.0;
     let area_radius = match case {
         Case::Pair => 2.0 * r_eff,
-        Case::Wall => r_i,
+        Case::Wall | Case::Mesh => r_i,
     };
 
     let (mut area_max, mut fh_max) = (0.0_f64, 0.0_f64);
@@ -302,7 +313,7 @@ fn expected_forces(frames: &[Frame], case: Case, model: Model, rule: HistoryRule
                     let (a, b) = (fr.atoms[&1], fr.atoms[&2]);
                     (sub(b.x, a.x), sub(b.v, a.v))
                 }
-                Case::Wall => {
+                Case::Wall | Case::Mesh => {
                     let a = fr.atoms[&1];
                     ([a.x[0], 0.0, 0.0], a.v)
                 }
@@ -364,7 +375,7 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 fn mover(case: Case) -> u32 {
     match case {
         Case::Pair => 2,
-        Case::Wall => 1,
+        Case::Wall | Case::Mesh => 1,
     }
 }
 
@@ -432,6 +443,8 @@ impl Run {
             ("dt", s.dt),
             ("gap", s.gap),
             ("probe", s.probe),
+            ("amp", WIGGLE_AMPLITUDE),
+            ("period", WIGGLE_PERIOD_STEPS * s.dt),
         ] {
             var(k, format!("{v:e}"));
         }
@@ -502,7 +515,7 @@ fn verify_model_case(model: Model, case: Case) {
     // The contact must really open and close again in the run.
     let touching: Vec<bool> = expected.iter().map(|e| e.1 > 0.0).collect();
     let closings = touching.windows(2).filter(|w| !w[0] && w[1]).count();
-    assert_eq!(closings, 2, "expected two contact closings (load and reload)");
+    assert_eq!(closings, 4, "expected four contact closings (load, reload, two in the wiggle)");
 
     // The recorded forces must reject the faulty history rules.
     if model.has_history() {
@@ -600,7 +613,7 @@ fn reload_follows_loading(frames: &[Frame], case: Case, model: Model) {
     let overlap = |fr: &Frame| -> f64 {
         match case {
             Case::Pair => SETUP.r1 + SETUP.r2 - (fr.atoms[&2].x[0] - fr.atoms[&1].x[0]),
-            Case::Wall => SETUP.r1 - fr.atoms[&1].x[0],
+            Case::Wall | Case::Mesh => SETUP.r1 - fr.atoms[&1].x[0],
         }
     };
     let touching: Vec<bool> = expected.iter().map(|e| e.1 > 0.0).collect();
@@ -632,25 +645,29 @@ fn reload_follows_loading(frames: &[Frame], case: Case, model: Model) {
 }
 
 #[test]
-fn plugin_sjkr3_pair_and_wall() {
+fn plugin_sjkr3_pair_wall_mesh() {
     verify_model_case(MODELS[0], Case::Pair);
     verify_model_case(MODELS[0], Case::Wall);
+    verify_model_case(MODELS[0], Case::Mesh);
 }
 
 #[test]
-fn plugin_sjkr_hys_pair_and_wall() {
+fn plugin_sjkr_hys_pair_wall_mesh() {
     verify_model_case(MODELS[1], Case::Pair);
     verify_model_case(MODELS[1], Case::Wall);
+    verify_model_case(MODELS[1], Case::Mesh);
 }
 
 #[test]
-fn plugin_hvdw_pair_and_wall() {
+fn plugin_hvdw_pair_wall_mesh() {
     verify_model_case(MODELS[2], Case::Pair);
     verify_model_case(MODELS[2], Case::Wall);
+    verify_model_case(MODELS[2], Case::Mesh);
 }
 
 #[test]
-fn plugin_hsf_pair_and_wall() {
+fn plugin_hsf_pair_wall_mesh() {
     verify_model_case(MODELS[3], Case::Pair);
     verify_model_case(MODELS[3], Case::Wall);
+    verify_model_case(MODELS[3], Case::Mesh);
 }
