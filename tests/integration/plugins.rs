@@ -189,10 +189,21 @@ impl Model {
 /// the force by percent on unloading). HSF uses g = 1e4 m/s² so that
 /// F_h,max/W is of order one (with 9.81 it saturates at 1e-3 of the overlap).
 const MODELS: [Model; 4] = [
-    Model::Sjkr3 { coh_e: 1e5, bo: 3000.0 },
-    Model::SjkrHys { coh_e: 2e5, bo: 3000.0, k_hys: 0.6 },
+    Model::Sjkr3 {
+        coh_e: 1e5,
+        bo: 3000.0,
+    },
+    Model::SjkrHys {
+        coh_e: 2e5,
+        bo: 3000.0,
+        k_hys: 0.6,
+    },
     Model::Hvdw { bo: 3000.0, k: 2e4 },
-    Model::Hsf { bo_i: 1.0, bo_max: 3.0, g: 1e4 },
+    Model::Hsf {
+        bo_i: 1.0,
+        bo_max: 3.0,
+        g: 1e4,
+    },
 ];
 
 /// One atom row of a dump frame.
@@ -243,7 +254,13 @@ fn read_dump(path: &Path) -> Vec<Frame> {
         for _ in 0..n {
             let (ln, row) = lines.next().expect("atom row");
             let c: Vec<f64> = row.split_whitespace().map(|s| num(s, ln)).collect();
-            assert_eq!(c.len(), 10, "{}:{}: expected 10 columns", path.display(), ln + 1);
+            assert_eq!(
+                c.len(),
+                10,
+                "{}:{}: expected 10 columns",
+                path.display(),
+                ln + 1
+            );
             atoms.insert(
                 c[0] as u32,
                 AtomRow {
@@ -277,7 +294,12 @@ enum HistoryRule {
 /// The spec §3/§4 normal force on the moving particle for every frame.
 /// Returns (expected force along x, force scale) per frame; (0, 0) when the
 /// surfaces do not overlap.
-fn expected_forces(frames: &[Frame], case: Case, model: Model, rule: HistoryRule) -> Vec<(f64, f64)> {
+fn expected_forces(
+    frames: &[Frame],
+    case: Case,
+    model: Model,
+    rule: HistoryRule,
+) -> Vec<(f64, f64)> {
     let s = SETUP;
     let (r_i, r_j) = (s.r1, if case == Case::Pair { s.r2 } else { 0.0 });
     // Spec §3: R*, m*, E*, β. Wall: R* = r_i, m* = m_i, wall type 2 material.
@@ -406,14 +428,21 @@ struct Run {
 }
 
 impl Run {
-    fn command(&self, tag: &str, deck: &str, ranks: u32, part: &str) -> (Command, PathBuf, PathBuf) {
+    fn command(
+        &self,
+        tag: &str,
+        deck: &str,
+        ranks: u32,
+        part: &str,
+    ) -> (Command, PathBuf, PathBuf) {
         let out = self.dir.join(format!("{tag}.dump"));
         let log = self.dir.join(format!("{tag}.log"));
         let mut cmd = if ranks > 1 {
             let mut c = Command::new("mpirun");
             c.args(["-np", &ranks.to_string()]).arg(driver());
             // OpenMPI refuses root without these (CI runs as root).
-            c.env("OMPI_ALLOW_RUN_AS_ROOT", "1").env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
+            c.env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+                .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
             c
         } else {
             Command::new(driver())
@@ -429,7 +458,13 @@ impl Run {
         var("model", self.model.keyword().into());
         var("case", self.case.name().into());
         var("part", part.into());
-        var("restart", self.dir.join(format!("{}.restart", self.model.keyword())).display().to_string());
+        var(
+            "restart",
+            self.dir
+                .join(format!("{}.restart", self.model.keyword()))
+                .display()
+                .to_string(),
+        );
         for (k, v) in [
             ("r1", s.r1),
             ("r2", s.r2),
@@ -494,10 +529,18 @@ fn tail(s: &str, n: usize) -> String {
 /// and a restart in mid-unload continuing the same curve.
 fn verify_model_case(model: Model, case: Case) {
     let tmp = tempfile::tempdir().expect("temp dir");
-    let run = Run { model, case, dir: tmp.path().to_path_buf() };
+    let run = Run {
+        model,
+        case,
+        dir: tmp.path().to_path_buf(),
+    };
     let full = run.run("full", "contact.in", 1, "all");
     let total: u32 = SEGMENTS.iter().map(|s| s.1).sum();
-    assert_eq!(full.len() as u32, total + 1, "one frame per step 0..={total}");
+    assert_eq!(
+        full.len() as u32,
+        total + 1,
+        "one frame per step 0..={total}"
+    );
 
     let expected = expected_forces(&full, case, model, HistoryRule::Correct);
     let (dev, step) = worst_deviation(&full, &expected, case);
@@ -515,14 +558,25 @@ fn verify_model_case(model: Model, case: Case) {
     // The contact must really open and close again in the run.
     let touching: Vec<bool> = expected.iter().map(|e| e.1 > 0.0).collect();
     let closings = touching.windows(2).filter(|w| !w[0] && w[1]).count();
-    assert_eq!(closings, 4, "expected four contact closings (load, reload, two in the wiggle)");
+    assert_eq!(
+        closings, 4,
+        "expected four contact closings (load, reload, two in the wiggle)"
+    );
 
     // The recorded forces must reject the faulty history rules.
     if model.has_history() {
-        for rule in [HistoryRule::Memoryless, HistoryRule::NeverReset, HistoryRule::SetupPassUpdates] {
+        for rule in [
+            HistoryRule::Memoryless,
+            HistoryRule::NeverReset,
+            HistoryRule::SetupPassUpdates,
+        ] {
             let wrong = expected_forces(&full, case, model, rule);
             let (dev, _) = worst_deviation(&full, &wrong, case);
-            println!("plugin-verify {} {}: rule {rule:?} misses by {dev:.3e}", model.keyword(), case.name());
+            println!(
+                "plugin-verify {} {}: rule {rule:?} misses by {dev:.3e}",
+                model.keyword(),
+                case.name()
+            );
             assert!(
                 dev > DISCRIMINATION,
                 "{} {}: history rule {rule:?} fits the recorded forces too ({dev:e}); the test cannot see history faults",
@@ -543,7 +597,11 @@ fn verify_model_case(model: Model, case: Case) {
     let restart_step = first.last().expect("frames before restart").step;
     let mut joined = first.clone();
     joined.extend(second.into_iter().filter(|f| f.step > restart_step));
-    assert_eq!(joined.len(), full.len(), "restart run covers the same steps");
+    assert_eq!(
+        joined.len(),
+        full.len(),
+        "restart run covers the same steps"
+    );
     let expected_joined = expected_forces(&joined, case, model, HistoryRule::Correct);
     let (dev, step) = worst_deviation(&joined, &expected_joined, case);
     println!(
@@ -551,9 +609,19 @@ fn verify_model_case(model: Model, case: Case) {
         model.keyword(),
         case.name()
     );
-    assert!(dev <= TOLERANCE, "{} {} after restart: deviation {dev:e} at step {step}", model.keyword(), case.name());
+    assert!(
+        dev <= TOLERANCE,
+        "{} {} after restart: deviation {dev:e} at step {step}",
+        model.keyword(),
+        case.name()
+    );
     let (dev, step) = same_forces(&full, &joined, mover(case));
-    assert!(dev <= TOLERANCE, "{} {}: restart changes the force by {dev:e} at step {step}", model.keyword(), case.name());
+    assert!(
+        dev <= TOLERANCE,
+        "{} {}: restart changes the force by {dev:e} at step {step}",
+        model.keyword(),
+        case.name()
+    );
 
     if case == Case::Pair {
         // 2 MPI ranks: the two particles sit on different ranks (the box is
@@ -565,14 +633,26 @@ fn verify_model_case(model: Model, case: Case) {
             "plugin-verify {} pair 2 ranks: worst deviation {dev:.3e} (step {step})",
             model.keyword()
         );
-        assert!(dev <= TOLERANCE, "{} pair on 2 ranks: deviation {dev:e} at step {step}", model.keyword());
+        assert!(
+            dev <= TOLERANCE,
+            "{} pair on 2 ranks: deviation {dev:e} at step {step}",
+            model.keyword()
+        );
         for id in [1, 2] {
             let (dev, step) = same_forces(&full, &two, id);
-            assert!(dev <= TOLERANCE, "{} pair: 2 ranks differ from 1 rank on atom {id} by {dev:e} at step {step}", model.keyword());
+            assert!(
+                dev <= TOLERANCE,
+                "{} pair: 2 ranks differ from 1 rank on atom {id} by {dev:e} at step {step}",
+                model.keyword()
+            );
         }
         // Newton's third law on the pair.
         let (dev, step) = action_reaction(&two);
-        assert!(dev <= TOLERANCE, "{} pair on 2 ranks: F1 + F2 = {dev:e} at step {step}", model.keyword());
+        assert!(
+            dev <= TOLERANCE,
+            "{} pair on 2 ranks: F1 + F2 = {dev:e} at step {step}",
+            model.keyword()
+        );
     }
 }
 
@@ -583,7 +663,11 @@ fn same_forces(a: &[Frame], b: &[Frame], id: u32) -> (f64, u64) {
         assert_eq!(fa.step, fb.step, "frames out of step");
         let (x, y) = (fa.atoms[&id].f[0], fb.atoms[&id].f[0]);
         let scale = x.abs().max(y.abs());
-        let dev = if scale == 0.0 { 0.0 } else { (x - y).abs() / scale };
+        let dev = if scale == 0.0 {
+            0.0
+        } else {
+            (x - y).abs() / scale
+        };
         if dev > worst.0 {
             worst = (dev, fa.step);
         }
@@ -596,7 +680,11 @@ fn action_reaction(frames: &[Frame]) -> (f64, u64) {
     for fr in frames {
         let (a, b) = (fr.atoms[&1].f[0], fr.atoms[&2].f[0]);
         let scale = a.abs().max(b.abs());
-        let dev = if scale == 0.0 { 0.0 } else { (a + b).abs() / scale };
+        let dev = if scale == 0.0 {
+            0.0
+        } else {
+            (a + b).abs() / scale
+        };
         if dev > worst.0 {
             worst = (dev, fr.step);
         }
@@ -617,9 +705,13 @@ fn reload_follows_loading(frames: &[Frame], case: Case, model: Model) {
         }
     };
     let touching: Vec<bool> = expected.iter().map(|e| e.1 > 0.0).collect();
-    let starts: Vec<usize> = (1..frames.len()).filter(|&i| touching[i] && !touching[i - 1]).collect();
+    let starts: Vec<usize> = (1..frames.len())
+        .filter(|&i| touching[i] && !touching[i - 1])
+        .collect();
     let end_of = |s: usize| {
-        (s..frames.len()).find(|&i| frames[i].atoms[&mover(case)].v[0] > 0.0).unwrap_or(frames.len())
+        (s..frames.len())
+            .find(|&i| frames[i].atoms[&mover(case)].v[0] > 0.0)
+            .unwrap_or(frames.len())
     };
     let load: Vec<usize> = (starts[0]..end_of(starts[0])).collect();
     let (mut worst, mut worst_shift) = (0.0_f64, 0.0_f64);
@@ -629,10 +721,17 @@ fn reload_follows_loading(frames: &[Frame], case: Case, model: Model) {
         let d = overlap(&frames[i]);
         let k = *load
             .iter()
-            .min_by(|&&a, &&b| (overlap(&frames[a]) - d).abs().total_cmp(&(overlap(&frames[b]) - d).abs()))
+            .min_by(|&&a, &&b| {
+                (overlap(&frames[a]) - d)
+                    .abs()
+                    .total_cmp(&(overlap(&frames[b]) - d).abs())
+            })
             .expect("loading steps");
         worst_shift = worst_shift.max((overlap(&frames[k]) - d).abs() / d);
-        let (f, f_load) = (frames[i].atoms[&mover(case)].f[0], frames[k].atoms[&mover(case)].f[0]);
+        let (f, f_load) = (
+            frames[i].atoms[&mover(case)].f[0],
+            frames[k].atoms[&mover(case)].f[0],
+        );
         worst = worst.max((f - f_load).abs() / expected[i].1);
     }
     println!(
@@ -640,8 +739,16 @@ fn reload_follows_loading(frames: &[Frame], case: Case, model: Model) {
         model.keyword(),
         case.name()
     );
-    assert!(worst_shift < 1e-9, "reload overlaps are not on the loading grid ({worst_shift:e})");
-    assert!(worst < 1e-6, "{} {}: reload departs from the loading curve by {worst:e}", model.keyword(), case.name());
+    assert!(
+        worst_shift < 1e-9,
+        "reload overlaps are not on the loading grid ({worst_shift:e})"
+    );
+    assert!(
+        worst < 1e-6,
+        "{} {}: reload departs from the loading curve by {worst:e}",
+        model.keyword(),
+        case.name()
+    );
 }
 
 #[test]
@@ -670,4 +777,153 @@ fn plugin_hsf_pair_wall_mesh() {
     verify_model_case(MODELS[3], Case::Pair);
     verify_model_case(MODELS[3], Case::Wall);
     verify_model_case(MODELS[3], Case::Mesh);
+}
+
+// ---------------------------------------------------------------------------
+// Bulk path: liggghts/verify/bulk.in (fill, settle, trim, piston) with each
+// cohesion model and rolling friction off and cdt.
+
+/// Small bulk scene: ~800 inserted particles of nominal radius 100 µm in a
+/// 1 mm-radius, 1.5 mm-high vessel; a few seconds per run.
+const BULK_VARS: [(&str, &str); 13] = [
+    ("R", "1e-3"),
+    ("H", "1.5e-3"),
+    ("Hins", "5e-3"),
+    ("vins", "0.5"),
+    ("r", "1e-4"),
+    ("E", "2e7"),
+    ("nins", "800"),
+    ("dt", "7e-7"),
+    ("nfill", "10000"),
+    ("nsettle", "3000"),
+    ("ncomp", "4000"),
+    ("vp", "0.05"),
+    ("rolling", "off"),
+];
+
+/// Runs the bulk deck with `model` and `rolling`; checks that the vessel was
+/// overfilled and trimmed, that no particle is lost while the piston
+/// compresses the bed, and that the piston force builds up.
+fn bulk_run(model: &str, rolling: &str) {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let (out, log) = (tmp.path().join("piston.txt"), tmp.path().join("log.lammps"));
+    let verify = repo("liggghts/verify");
+    let mut cmd = Command::new(driver());
+    cmd.arg("-in")
+        .arg(verify.join("bulk.in"))
+        .arg("-log")
+        .arg(&log);
+    cmd.args(["-var", "dir"])
+        .arg(&verify)
+        .args(["-var", "out"])
+        .arg(&out);
+    cmd.args(["-var", "model", model]);
+    for (k, v) in BULK_VARS {
+        cmd.args(["-var", k, if k == "rolling" { rolling } else { v }]);
+    }
+    let status = cmd.output().expect("start liggghts-ft4");
+    let text = std::fs::read_to_string(&log).unwrap_or_default();
+    assert!(
+        status.status.success() && !text.contains("ERROR"),
+        "bulk {model}/{rolling} failed: {}\n{}",
+        status.status,
+        tail(&text, 15)
+    );
+    assert!(
+        !text.contains("whitelist"),
+        "bulk {model}/{rolling}: generic (unoptimised) variant used"
+    );
+    let field = |key: &str| -> Vec<u64> {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(key))
+            .unwrap_or_else(|| panic!("bulk {model}/{rolling}: no '{key}' line in the log"));
+        line[key.len()..]
+            .split_whitespace()
+            .map(|w| w.parse().expect("count"))
+            .collect()
+    };
+    let filled = field("ft4-bulk filled")[0];
+    let done = field("ft4-bulk done");
+    let inserted: u64 = BULK_VARS
+        .iter()
+        .find(|kv| kv.0 == "nins")
+        .map(|kv| kv.1.parse().unwrap())
+        .unwrap();
+    assert!(
+        filled < inserted && filled > inserted / 4,
+        "bulk {model}/{rolling}: {filled} of {inserted} particles kept by the trim"
+    );
+    assert_eq!(
+        done,
+        vec![filled, filled],
+        "bulk {model}/{rolling}: particles lost during compression"
+    );
+
+    let rows: Vec<(f64, f64)> = std::fs::read_to_string(&out)
+        .expect("piston record")
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("piston"))
+        .map(|l| {
+            let c: Vec<f64> = l
+                .split_whitespace()
+                .map(|w| w.parse().expect("number"))
+                .collect();
+            (c[0], c[1])
+        })
+        .collect();
+    assert!(
+        rows.len() > 10,
+        "bulk {model}/{rolling}: piston record too short"
+    );
+    let area = std::f64::consts::PI * 1e-3_f64.powi(2);
+    let stress_end = rows.last().unwrap().1 / area;
+    let touch = rows
+        .iter()
+        .position(|r| r.1 > 0.0)
+        .expect("piston never touched the bed");
+    let half = rows.len() - (rows.len() - touch) / 2;
+    let mean = |s: &[(f64, f64)]| s.iter().map(|r| r.1).sum::<f64>() / s.len() as f64;
+    assert!(
+        mean(&rows[half..]) > mean(&rows[touch..half]) && stress_end > 0.0,
+        "bulk {model}/{rolling}: piston force does not build up"
+    );
+    let travel_300 = rows
+        .iter()
+        .find(|r| r.1 / area >= 300.0)
+        .map(|r| (rows[touch].0 - r.0) / 1.5e-3 * 100.0);
+    println!(
+        "plugin-bulk {model}/{rolling}: {filled} particles, final piston stress {stress_end:.0} Pa, travel to 300 Pa {} % of H",
+        travel_300.map_or("n/a".to_owned(), |t| format!("{t:.2}"))
+    );
+}
+
+#[test]
+fn plugin_bulk_sjkr2_optimised() {
+    bulk_run("sjkr2", "off");
+    bulk_run("sjkr2", "cdt");
+}
+
+#[test]
+fn plugin_bulk_sjkr3() {
+    bulk_run("sjkr3", "off");
+    bulk_run("sjkr3", "cdt");
+}
+
+#[test]
+fn plugin_bulk_sjkr_hys() {
+    bulk_run("sjkr_hys", "off");
+    bulk_run("sjkr_hys", "cdt");
+}
+
+#[test]
+fn plugin_bulk_hvdw() {
+    bulk_run("hvdw", "off");
+    bulk_run("hvdw", "cdt");
+}
+
+#[test]
+fn plugin_bulk_hsf() {
+    bulk_run("hsf", "off");
+    bulk_run("hsf", "cdt");
 }
