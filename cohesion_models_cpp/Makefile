@@ -14,15 +14,18 @@ HDR = $(wildcard *.h) $(wildcard $(BUILD)/include/*.h)
 
 all: $(BUILD)/libft4cohesion.so $(BUILD)/liggghts-ft4
 
-$(BUILD)/obj/%.o: %.cpp $(HDR)
+$(BUILD)/obj/%.o: %.cpp $(HDR) Makefile
 	@mkdir -p $(BUILD)/obj
-	$(CXX) $(FLAGS) $(CXXFLAGS) $(CPPFLAGS) -c $< -o $@
+	$(CXX) $(FLAGS) $(CXXFLAGS) $(CPPFLAGS) -MMD -MP -c $< -o $@
 
 $(BUILD)/libft4cohesion.so: $(OBJ) plugin.map
 	$(CXX) -shared -o $@ $(OBJ) -Wl,--version-script=plugin.map -Wl,--no-undefined -lliggghts
 
-$(BUILD)/liggghts-ft4: ft4_driver.cpp $(BUILD)/libft4cohesion.so
+$(BUILD)/liggghts-ft4: ft4_driver.cpp $(BUILD)/libft4cohesion.so Makefile
 	$(CXX) $(FLAGS) $(CXXFLAGS) $(CPPFLAGS) -o $@ ft4_driver.cpp \
 	  -Wl,--no-as-needed -L$(BUILD) -lft4cohesion -Wl,--as-needed -Wl,-rpath,'$$ORIGIN' -lliggghts
+
+# header dependencies (the installed LIGGGHTS headers included) from -MMD
+-include $(OBJ:.o=.d)
 
 .PHONY: all

@@ -116,6 +116,8 @@ impl Case {
 /// The four plugin models with their (1,2) type-pair parameters.
 #[derive(Clone, Copy, Debug)]
 enum Model {
+    /// LIGGGHTS built-in: F = cohE·A
+    Sjkr2 { coh_e: f64 },
     /// F = cohE·A + Bo·W
     Sjkr3 { coh_e: f64, bo: f64 },
     /// F = cohE·(k·A + (1-k)·A_max) + Bo·W
@@ -134,6 +136,7 @@ const GRAVITY: f64 = 9.81;
 impl Model {
     fn keyword(self) -> &'static str {
         match self {
+            Model::Sjkr2 { .. } => "sjkr2",
             Model::Sjkr3 { .. } => "sjkr3",
             Model::SjkrHys { .. } => "sjkr_hys",
             Model::Hvdw { .. } => "hvdw",
@@ -144,6 +147,7 @@ impl Model {
     /// The `-var` values the model blocks liggghts/verify/model_*.in read.
     fn vars(self) -> Vec<(&'static str, f64)> {
         match self {
+            Model::Sjkr2 { coh_e } => vec![("cohE", coh_e)],
             Model::Sjkr3 { coh_e, bo } => vec![("cohE", coh_e), ("bo", bo)],
             Model::SjkrHys { coh_e, bo, k_hys } => {
                 vec![("cohE", coh_e), ("bo", bo), ("khys", k_hys)]
@@ -154,7 +158,7 @@ impl Model {
     }
 
     fn has_history(self) -> bool {
-        !matches!(self, Model::Sjkr3 { .. })
+        !matches!(self, Model::Sjkr2 { .. } | Model::Sjkr3 { .. })
     }
 
     fn gravity(self) -> f64 {
@@ -169,6 +173,7 @@ impl Model {
     /// the reference weight `w` [N].
     fn attraction(self, area: f64, area_max: f64, fh_max: f64, w: f64) -> f64 {
         match self {
+            Model::Sjkr2 { coh_e } => coh_e * area,
             Model::Sjkr3 { coh_e, bo } => coh_e * area + bo * w,
             Model::SjkrHys { coh_e, bo, k_hys } => {
                 coh_e * (k_hys * area + (1.0 - k_hys) * area_max) + bo * w
@@ -425,6 +430,9 @@ struct Run {
     model: Model,
     case: Case,
     dir: PathBuf,
+    /// Debian's stock `liggghts` instead of the driver (stock models only;
+    /// it runs them on its generic path).
+    stock: bool,
 }
 
 impl Run {
@@ -437,15 +445,20 @@ impl Run {
     ) -> (Command, PathBuf, PathBuf) {
         let out = self.dir.join(format!("{tag}.dump"));
         let log = self.dir.join(format!("{tag}.log"));
+        let program = if self.stock {
+            PathBuf::from("liggghts")
+        } else {
+            driver()
+        };
         let mut cmd = if ranks > 1 {
             let mut c = Command::new("mpirun");
-            c.args(["-np", &ranks.to_string()]).arg(driver());
+            c.args(["-np", &ranks.to_string()]).arg(&program);
             // OpenMPI refuses root without these (CI runs as root).
             c.env("OMPI_ALLOW_RUN_AS_ROOT", "1")
                 .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
             c
         } else {
-            Command::new(driver())
+            Command::new(&program)
         };
         let verify = repo("liggghts/verify");
         let s = SETUP;
@@ -495,7 +508,7 @@ impl Run {
     /// Runs `deck` on `ranks` MPI ranks and returns the recorded frames.
     fn run(&self, tag: &str, deck: &str, ranks: u32, part: &str) -> Vec<Frame> {
         let (mut cmd, out, log) = self.command(tag, deck, ranks, part);
-        let output = cmd.output().expect("start liggghts-ft4");
+        let output = cmd.output().expect("start LIGGGHTS");
         let log_text = std::fs::read_to_string(&log).unwrap_or_default();
         let screen = String::from_utf8_lossy(&output.stdout);
         assert!(
@@ -507,12 +520,16 @@ impl Run {
             tail(&log_text, 15),
             String::from_utf8_lossy(&output.stderr)
         );
-        // An unregistered combination would run LIGGGHTS's generic variant.
-        assert!(
-            !log_text.contains("whitelist") && !screen.contains("whitelist"),
-            "{} {}: the optimised plugin variant was not used:\n{}",
+        // An unregistered combination would run LIGGGHTS's generic variant;
+        // Debian's own sjkr2 runs only on it.
+        let generic = log_text.contains("whitelist") || screen.contains("whitelist");
+        assert_eq!(
+            generic,
+            self.stock,
+            "{} {} (stock {}): generic variant used = {generic}:\n{}",
             self.model.keyword(),
             self.case.name(),
+            self.stock,
             tail(&log_text, 30)
         );
         read_dump(&out)
@@ -533,6 +550,7 @@ fn verify_model_case(model: Model, case: Case) {
         model,
         case,
         dir: tmp.path().to_path_buf(),
+        stock: false,
     };
     let full = run.run("full", "contact.in", 1, "all");
     let total: u32 = SEGMENTS.iter().map(|s| s.1).sum();
@@ -749,6 +767,48 @@ fn reload_follows_loading(frames: &[Frame], case: Case, model: Model) {
         model.keyword(),
         case.name()
     );
+}
+
+/// The plugin's optimised hertz/history/sjkr2 variant against Debian's own
+/// (generic-path) sjkr2 on the same decks, and both against F = cohE·A.
+#[test]
+fn plugin_sjkr2_optimised_variant_matches_stock() {
+    let model = Model::Sjkr2 { coh_e: 2e5 };
+    for case in [Case::Pair, Case::Wall, Case::Mesh] {
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let mut run = Run {
+            model,
+            case,
+            dir: tmp.path().to_path_buf(),
+            stock: true,
+        };
+        let stock = run.run("stock", "contact.in", 1, "all");
+        run.stock = false;
+        let plugin = run.run("plugin", "contact.in", 1, "all");
+        for (name, frames) in [("stock", &stock), ("plugin", &plugin)] {
+            let expected = expected_forces(frames, case, model, HistoryRule::Correct);
+            let (dev, step) = worst_deviation(frames, &expected, case);
+            println!(
+                "plugin-verify sjkr2 {} {name}: worst deviation {dev:.3e} (step {step})",
+                case.name()
+            );
+            assert!(
+                dev <= TOLERANCE,
+                "sjkr2 {} {name}: deviation {dev:e} at step {step}",
+                case.name()
+            );
+        }
+        let (dev, step) = same_forces(&stock, &plugin, mover(case));
+        println!(
+            "plugin-verify sjkr2 {}: plugin vs stock {dev:.3e}",
+            case.name()
+        );
+        assert!(
+            dev <= TOLERANCE,
+            "sjkr2 {}: plugin variant differs from stock by {dev:e} at step {step}",
+            case.name()
+        );
+    }
 }
 
 #[test]
