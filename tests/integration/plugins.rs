@@ -2,14 +2,24 @@
 //! inside Debian's LIGGGHTS, through the driver `liggghts/build/liggghts-ft4`.
 //!
 //! Each case drives one contact (a particle pair, a particle on a primitive
-//! wall, a particle on a mesh wall) by prescribed motion (`fix move linear`, no integrator)
-//! through load → unload → separation → reload → unload, recording
-//! positions, velocities and forces every step (liggghts/verify/contact.in).
+//! wall, a particle on a mesh wall) by prescribed motion: the moving
+//! particle follows `fix move linear` / `fix move wiggle` and there is no
+//! integrator, so positions and velocities are exactly prescribed while
+//! LIGGGHTS computes the contact forces (liggghts/verify/contact.in). The
+//! path: load → unload (restart point) → separation → reload → unload, then
+//! a sine wiggle that separates and reloads inside one run (no neighbour
+//! rebuild in between). Before the unload, a `run 0` shows the set-up force
+//! pass a deeper overlap that must not enter the history. Positions,
+//! velocities and forces are dumped every step.
+//!
 //! The test recomputes the normal force of every recorded step from the
 //! recorded positions and velocities with the spec §3 Hertz + damping law and
 //! the spec §4 cohesion formulas, with its own history bookkeeping (maxima
 //! since the contact closed, this step included, forgotten when it opens),
-//! and requires agreement to 1e-9 relative.
+//! and requires agreement to 1e-9. It also requires that three faulty
+//! history rules (no memory, never reset, set-up pass updates) miss the
+//! recorded forces clearly, that a restart in mid-unload and a 2-rank run
+//! reproduce the forces, and that the reload follows the loading curve.
 //!
 //! Tolerance: 1e-9 of the force scale |k_n δn| + |γ_n v_n| + |F_coh| of the
 //! step (the net force crosses zero during unloading, so a relative error of
