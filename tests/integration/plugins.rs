@@ -132,8 +132,14 @@ enum Model {
     Sjkr3 { coh_e: f64, bo: f64 },
     /// F = cohE·(k·A + (1-k)·A_max) + Bo·W
     SjkrHys { coh_e: f64, bo: f64, k_hys: f64 },
-    /// F = Bo·W·(D_max/D)², D = (D_max - D_min)·exp(-k·F_h,max) + D_min
-    Hvdw { bo: f64, k: f64 },
+    /// F = Bo·W·(D_max/D)², D = (D_max - D_min)·exp(-k·F_h,max) + D_min;
+    /// `distances` = Some((D_max, D_min)) sets the scalars, None keeps the
+    /// shipped defaults.
+    Hvdw {
+        bo: f64,
+        k: f64,
+        distances: Option<(f64, f64)>,
+    },
     /// F = (Bo_max - Bo_i)·W·(1 - exp(-F_h,max/W)) + Bo_i·W, W with gravity g
     Hsf { bo_i: f64, bo_max: f64, g: f64 },
 }
@@ -162,8 +168,31 @@ impl Model {
             Model::SjkrHys { coh_e, bo, k_hys } => {
                 vec![("cohE", coh_e), ("bo", bo), ("khys", k_hys)]
             }
-            Model::Hvdw { bo, k } => vec![("bo", bo), ("dfc", k)],
+            Model::Hvdw { bo, k, distances } => {
+                let mut v = vec![("bo", bo), ("dfc", k)];
+                if let Some((d_max, d_min)) = distances {
+                    v.extend([("dmax", d_max), ("dmin", d_min)]);
+                }
+                v
+            }
             Model::Hsf { bo_i, bo_max, g } => vec![("bo", bo_i), ("bomax", bo_max), ("g", g)],
+        }
+    }
+
+    /// Word-valued `-var` switches of the model blocks.
+    fn switches(self) -> Vec<(&'static str, &'static str)> {
+        match self {
+            Model::Hvdw { distances, .. } => {
+                vec![(
+                    "hvdwdist",
+                    if distances.is_some() {
+                        "set"
+                    } else {
+                        "default"
+                    },
+                )]
+            }
+            _ => Vec::new(),
         }
     }
 
@@ -188,9 +217,10 @@ impl Model {
             Model::SjkrHys { coh_e, bo, k_hys } => {
                 coh_e * (k_hys * area + (1.0 - k_hys) * area_max) + bo * w
             }
-            Model::Hvdw { bo, k } => {
-                let d = (HVDW_D_MAX - HVDW_D_MIN) * (-k * fh_max).exp() + HVDW_D_MIN;
-                bo * w * (HVDW_D_MAX / d).powi(2)
+            Model::Hvdw { bo, k, distances } => {
+                let (d_max, d_min) = distances.unwrap_or((HVDW_D_MAX, HVDW_D_MIN));
+                let d = (d_max - d_min) * (-k * fh_max).exp() + d_min;
+                bo * w * (d_max / d).powi(2)
             }
             Model::Hsf { bo_i, bo_max, g: _ } => {
                 (bo_max - bo_i) * w * (1.0 - (-fh_max / w).exp()) + bo_i * w
@@ -213,7 +243,11 @@ const MODELS: [Model; 4] = [
         bo: 3000.0,
         k_hys: 0.6,
     },
-    Model::Hvdw { bo: 3000.0, k: 2e4 },
+    Model::Hvdw {
+        bo: 3000.0,
+        k: 2e4,
+        distances: None,
+    },
     Model::Hsf {
         bo_i: 1.0,
         bo_max: 3.0,
@@ -511,6 +545,9 @@ impl Run {
         }
         for (k, v) in self.model.vars() {
             var(k, format!("{v:e}"));
+        }
+        for (k, w) in self.model.switches() {
+            var(k, w.to_owned());
         }
         (cmd, out, log)
     }
@@ -840,6 +877,16 @@ fn plugin_hvdw_pair_wall_mesh() {
     verify_model_case(MODELS[2], Case::Pair);
     verify_model_case(MODELS[2], Case::Wall);
     verify_model_case(MODELS[2], Case::Mesh);
+    // The scalars maximumDistance / minimumDistance, when a deck sets them.
+    let Model::Hvdw { bo, k, .. } = MODELS[2] else {
+        unreachable!()
+    };
+    let custom = Model::Hvdw {
+        bo,
+        k,
+        distances: Some((12e-9, 3e-9)),
+    };
+    verify_model_case(custom, Case::Pair);
 }
 
 #[test]
