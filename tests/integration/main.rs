@@ -3,4 +3,5 @@
 mod doe;
 mod helpers;
 mod parse;
+mod plugins;
 mod sweep;
