@@ -1,0 +1,1 @@
+//! Cross-check of the native DEM against LIGGGHTS (filled in below).

@@ -1,0 +1,103 @@
+//! Particle state as a struct of arrays (one `Vec` per quantity), the layout
+//! the bulk engine's cell lists and force loops stream through.
+
+use super::contact::BodyState;
+use super::material::sphere_mass;
+use super::{DemError, Vec3, positive};
+
+/// All particles of a system. Index `k` in every array is particle `k`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Particles {
+    /// Position [m].
+    pub x: Vec<Vec3>,
+    /// Velocity [m/s].
+    pub v: Vec<Vec3>,
+    /// Angular velocity [rad/s].
+    pub omega: Vec<Vec3>,
+    /// Force of the current step [N].
+    pub f: Vec<Vec3>,
+    /// Torque of the current step [N m].
+    pub torque: Vec<Vec3>,
+    /// Radius [m].
+    pub radius: Vec<f64>,
+    /// Density [kg/m³].
+    pub density: Vec<f64>,
+    /// Mass [kg], 4/3 π r³ ρ.
+    pub mass: Vec<f64>,
+}
+
+/// The initial state of one particle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParticleInit {
+    pub x: Vec3,
+    pub v: Vec3,
+    pub omega: Vec3,
+    pub radius_m: f64,
+    pub density_kg_m3: f64,
+}
+
+impl Particles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Add a particle; returns its index.
+    pub fn push(&mut self, p: ParticleInit) -> Result<usize, DemError> {
+        positive("particle radius [m]", p.radius_m)?;
+        positive("particle density [kg/m³]", p.density_kg_m3)?;
+        for (what, v) in [
+            ("position [m]", p.x),
+            ("velocity [m/s]", p.v),
+            ("angular velocity [rad/s]", p.omega),
+        ] {
+            if ![v.x, v.y, v.z].iter().all(|c| c.is_finite()) {
+                return Err(DemError::InvalidParameter {
+                    what,
+                    value: f64::NAN,
+                    accepted: "finite components",
+                });
+            }
+        }
+        self.x.push(p.x);
+        self.v.push(p.v);
+        self.omega.push(p.omega);
+        self.f.push(Vec3::ZERO);
+        self.torque.push(Vec3::ZERO);
+        self.radius.push(p.radius_m);
+        self.density.push(p.density_kg_m3);
+        self.mass.push(sphere_mass(p.radius_m, p.density_kg_m3));
+        Ok(self.len() - 1)
+    }
+
+    /// The state of particle `k` a contact needs.
+    pub fn body(&self, k: usize) -> BodyState {
+        BodyState {
+            v: self.v[k],
+            omega: self.omega[k],
+            radius: self.radius[k],
+            mass: self.mass[k],
+            density: self.density[k],
+        }
+    }
+
+    /// Set every force and torque to zero.
+    pub fn clear_forces(&mut self) {
+        self.f.iter_mut().for_each(|f| *f = Vec3::ZERO);
+        self.torque.iter_mut().for_each(|t| *t = Vec3::ZERO);
+    }
+
+    /// Kinetic energy Σ ½ m v² + ½ I ω² with I = 0.4 m r² [J].
+    pub fn kinetic_energy(&self) -> f64 {
+        (0..self.len())
+            .map(|k| {
+                0.5 * self.mass[k] * self.v[k].norm2()
+                    + 0.5 * 0.4 * self.mass[k] * self.radius[k].powi(2) * self.omega[k].norm2()
+            })
+            .sum()
+    }
+}
