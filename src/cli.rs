@@ -5,7 +5,11 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 #[derive(Debug, Parser)]
-#[command(name = "ft4cal", version, about = "Calibrate DEM cohesion models against the FT4 powder rheometer")]
+#[command(
+    name = "ft4cal",
+    version,
+    about = "Calibrate DEM cohesion models against the FT4 powder rheometer"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -195,4 +199,12 @@ pub struct CrosscheckArgs {
     pub work: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    /// Debian's LIGGGHTS executable, for the none/sjkr2 scenarios.
+    #[arg(long, default_value = "liggghts")]
+    pub liggghts: PathBuf,
+    /// The ft4cal plugin driver for the sjkr3/sjkr_hys/hvdw/hsf scenarios
+    /// (default: liggghts/build/liggghts-ft4 if it exists). Without it those
+    /// scenarios are checked against the spec §4 formulas.
+    #[arg(long)]
+    pub plugin_driver: Option<PathBuf>,
 }

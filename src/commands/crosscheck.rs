@@ -1,7 +1,97 @@
-//! `ft4cal crosscheck`.
+//! `ft4cal crosscheck`: the native DEM against LIGGGHTS, scenario by scenario.
 
-use crate::cli::CrosscheckArgs;
+use std::path::PathBuf;
 
-pub fn run(_args: &CrosscheckArgs) -> anyhow::Result<()> {
-    anyhow::bail!("`crosscheck` is not implemented yet")
+use anyhow::Context;
+use ft4cal::dem::crosscheck::{self, Options, ScenarioResult};
+
+use crate::cli::{CrosscheckArgs, Format};
+
+/// Default location of the plugin driver built by `liggghts/build-plugins.sh`.
+const DEFAULT_PLUGIN_DRIVER: &str = "liggghts/build/liggghts-ft4";
+
+pub fn run(args: &CrosscheckArgs) -> anyhow::Result<()> {
+    let (work_dir, temporary) = match &args.work {
+        Some(w) => (w.clone(), false),
+        None => (std::env::temp_dir().join(format!("ft4cal-crosscheck-{}", std::process::id())), true),
+    };
+    let plugin_driver = args.plugin_driver.clone().or_else(|| {
+        let p = PathBuf::from(DEFAULT_PLUGIN_DRIVER);
+        p.is_file().then(|| std::fs::canonicalize(&p).unwrap_or(p))
+    });
+    if let Some(p) = &plugin_driver {
+        anyhow::ensure!(p.is_file(), "plugin driver {} does not exist (build it with liggghts/build-plugins.sh)", p.display());
+    }
+    let options = Options { liggghts: args.liggghts.clone(), plugin_driver, work_dir: work_dir.clone(), filter: args.filter.clone() };
+    let results = crosscheck::run_all(&options).context("crosscheck");
+    if temporary {
+        let _ = std::fs::remove_dir_all(&work_dir);
+    }
+    let results = results?;
+    anyhow::ensure!(!results.is_empty(), "no scenario matches the filter {:?}", args.filter.as_deref().unwrap_or(""));
+    match args.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "scenarios": results }))?),
+        Format::Csv => print!("{}", csv_table(&results)?),
+        Format::Text => print!("{}", text_table(&results)),
+    }
+    let failed: Vec<&str> = results.iter().filter(|r| !r.passed).map(|r| r.name.as_str()).collect();
+    anyhow::ensure!(failed.is_empty(), "{} scenario(s) beyond tolerance: {}", failed.len(), failed.join(", "));
+    Ok(())
+}
+
+fn reference(r: &ScenarioResult) -> String {
+    serde_json::to_value(r.reference).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
+}
+
+fn text_table(results: &[ScenarioResult]) -> String {
+    let mut out = format!(
+        "{:<36} {:>5} {:>10} {:>10} {:>10} {:>10} {:>7}  {}\n",
+        "scenario", "steps", "rel dF", "rel dT", "rel dv", "dx/r", "tol", "reference"
+    );
+    for r in results {
+        out += &format!(
+            "{:<36} {:>5} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>7.0e}  {}{}\n",
+            r.name,
+            r.steps,
+            r.max_rel_force_diff,
+            r.max_rel_torque_diff,
+            r.max_rel_velocity_diff,
+            r.max_rel_position_diff,
+            r.tolerance,
+            reference(r),
+            if r.passed { "" } else { "  FAILED" }
+        );
+    }
+    out
+}
+
+fn csv_table(results: &[ScenarioResult]) -> anyhow::Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "name",
+        "models",
+        "steps",
+        "max_rel_force_diff",
+        "max_rel_torque_diff",
+        "max_rel_velocity_diff",
+        "max_rel_position_diff",
+        "tolerance",
+        "reference",
+        "passed",
+    ])?;
+    for r in results {
+        w.write_record([
+            r.name.clone(),
+            r.models.join("+"),
+            r.steps.to_string(),
+            format!("{:e}", r.max_rel_force_diff),
+            format!("{:e}", r.max_rel_torque_diff),
+            format!("{:e}", r.max_rel_velocity_diff),
+            format!("{:e}", r.max_rel_position_diff),
+            format!("{:e}", r.tolerance),
+            reference(r),
+            r.passed.to_string(),
+        ])?;
+    }
+    Ok(String::from_utf8(w.into_inner()?)?)
 }

@@ -54,6 +54,9 @@ pub struct ContactSample {
     /// Elastic Hertz force k_n δn [N] and the signed cohesion force [N].
     pub elastic_n: f64,
     pub cohesion_n: f64,
+    /// Normal force entering the Coulomb limit [N] and the tangential force on i [N].
+    pub force_n: f64,
+    pub tangential: Vec3,
     /// Total contact force on i [N].
     pub force_i: Vec3,
 }
@@ -171,6 +174,8 @@ impl<C: Cohesion> System<C> {
                         r: g.r,
                         elastic_n: c.normal.elastic_n,
                         cohesion_n: c.cohesion_n,
+                        force_n: c.force_n,
+                        tangential: c.tangential,
                         force_i: c.force_i,
                     });
                 }
@@ -203,6 +208,8 @@ impl<C: Cohesion> System<C> {
                             r: g.r,
                             elastic_n: c.normal.elastic_n,
                             cohesion_n: c.cohesion_n,
+                            force_n: c.force_n,
+                            tangential: c.tangential,
                             force_i: c.force_i,
                         });
                     }

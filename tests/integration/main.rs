@@ -1,3 +1,4 @@
 //! The one integration-test binary: real files, real processes.
 
 mod helpers;
+mod crosscheck;

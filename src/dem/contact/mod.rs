@@ -93,6 +93,9 @@ pub struct ContactForces {
     pub normal: NormalForce,
     /// Signed cohesion force along e_n [N] (< 0 attractive).
     pub cohesion_n: f64,
+    /// The normal force that entered the Coulomb limit [N] (F_n, plus the
+    /// cohesion force under `tangential_reduce`).
+    pub force_n: f64,
     /// Tangential force on i [N].
     pub tangential: Vec3,
 }
@@ -238,6 +241,7 @@ impl<C: Cohesion> ContactLaw<C> {
             torque_j,
             normal,
             cohesion_n,
+            force_n,
             tangential: ft,
         }
     }

@@ -1,1 +1,319 @@
-//! Cross-check of the native DEM against LIGGGHTS (filled in below).
+//! `ft4cal crosscheck`: scripted scenarios run in the native DEM and in
+//! LIGGGHTS from the same initial state, compared step by step.
+//!
+//! A scenario ([`Scenario`]) is plain data: particles, walls, materials,
+//! cohesion model, gravity, added forces, time step. [`native`] runs it in
+//! [`crate::dem::system::System`]; [`deck`] renders the LIGGGHTS deck from
+//! `templates/crosscheck/scenario.lmp.tera`; [`dump`] reads LIGGGHTS'
+//! per-step `dump custom`; [`compare`] measures the differences. Scenarios
+//! of the plugin models run against LIGGGHTS only when the plugin driver is
+//! given; otherwise [`spec_check`] checks the native cohesion force of every
+//! contact and step against the spec §4 formulas.
+
+pub mod compare;
+pub mod deck;
+pub mod dump;
+pub mod native;
+pub mod scenarios;
+pub mod spec_check;
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::dem::contact::sphere_cylinder::Cylinder;
+use crate::dem::contact::sphere_plane::Plane;
+use crate::dem::contact::sphere_triangle::Triangle;
+use crate::dem::model::cohesion::{Cohesion, Hsf, Hvdw, Property, Sjkr2, Sjkr3, SjkrHys};
+use crate::dem::particles::ParticleInit;
+use crate::dem::system::AddedForce;
+use crate::dem::{DemError, Vec3};
+
+/// Steps over which the forces are compared (issue 5: the first 1 000).
+pub const COMPARED_STEPS: u64 = 1000;
+
+/// Target relative force difference against LIGGGHTS (relative to the
+/// scenario's peak force).
+pub const FORCE_TOLERANCE: f64 = 1e-9;
+
+/// Errors of a cross-check run.
+#[derive(Debug, thiserror::Error)]
+pub enum CrosscheckError {
+    #[error("scenario `{scenario}`: {source}")]
+    Dem {
+        scenario: String,
+        #[source]
+        source: DemError,
+    },
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("cannot run LIGGGHTS `{}`: {source} (install it with liggghts/install.sh or pass --liggghts PATH)", program.display())]
+    Spawn {
+        program: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("LIGGGHTS failed on scenario `{scenario}` (exit status {status}); see {}: {last_lines}", log.display())]
+    Liggghts { scenario: String, status: String, log: PathBuf, last_lines: String },
+    #[error("{}:{line}: {message}", path.display())]
+    Dump { path: PathBuf, line: usize, message: String },
+    #[error("cannot render the deck of scenario `{scenario}`: {message}")]
+    Template { scenario: String, message: String },
+    #[error("scenario `{scenario}`: LIGGGHTS wrote {liggghts} steps and {atoms_l} atoms, the native run {native} steps and {atoms_n} atoms")]
+    Mismatch { scenario: String, liggghts: usize, native: usize, atoms_l: usize, atoms_n: usize },
+}
+
+/// The cohesion model of a scenario, with its parameters (the same for
+/// particle pairs and the particle–wall contacts).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CohesionChoice {
+    None,
+    Sjkr2(Sjkr2),
+    Sjkr3(Sjkr3),
+    SjkrHys(SjkrHys),
+    Hvdw(Hvdw),
+    Hsf(Hsf),
+}
+
+impl CohesionChoice {
+    /// The model keyword (`none`, `sjkr2`, `sjkr3`, `sjkr_hys`, `hvdw`, `hsf`).
+    pub fn name(&self) -> &'static str {
+        use crate::dem::model::cohesion::NoCohesion;
+        match self {
+            CohesionChoice::None => NoCohesion::NAME,
+            CohesionChoice::Sjkr2(_) => Sjkr2::NAME,
+            CohesionChoice::Sjkr3(_) => Sjkr3::NAME,
+            CohesionChoice::SjkrHys(_) => SjkrHys::NAME,
+            CohesionChoice::Hvdw(_) => Hvdw::NAME,
+            CohesionChoice::Hsf(_) => Hsf::NAME,
+        }
+    }
+
+    /// LIGGGHTS `cohesion` keyword, if any.
+    pub fn keyword(&self) -> Option<&'static str> {
+        use crate::dem::model::cohesion::NoCohesion;
+        match self {
+            CohesionChoice::None => NoCohesion::LIGGGHTS_KEYWORD,
+            CohesionChoice::Sjkr2(_) => Sjkr2::LIGGGHTS_KEYWORD,
+            CohesionChoice::Sjkr3(_) => Sjkr3::LIGGGHTS_KEYWORD,
+            CohesionChoice::SjkrHys(_) => SjkrHys::LIGGGHTS_KEYWORD,
+            CohesionChoice::Hvdw(_) => Hvdw::LIGGGHTS_KEYWORD,
+            CohesionChoice::Hsf(_) => Hsf::LIGGGHTS_KEYWORD,
+        }
+    }
+
+    /// Is the model built into Debian's LIGGGHTS (no plugin needed)?
+    pub fn is_stock(&self) -> bool {
+        matches!(self, CohesionChoice::None | CohesionChoice::Sjkr2(_))
+    }
+
+    /// The `fix property/global` values of the deck.
+    pub fn properties(&self) -> Vec<Property> {
+        match self {
+            CohesionChoice::None => Vec::new(),
+            CohesionChoice::Sjkr2(m) => m.liggghts_properties(),
+            CohesionChoice::Sjkr3(m) => m.liggghts_properties(),
+            CohesionChoice::SjkrHys(m) => m.liggghts_properties(),
+            CohesionChoice::Hvdw(m) => m.liggghts_properties(),
+            CohesionChoice::Hsf(m) => m.liggghts_properties(),
+        }
+    }
+}
+
+/// Material constants of one contact kind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactMaterial {
+    pub young_pa: f64,
+    pub poisson: f64,
+    pub restitution: f64,
+    pub friction: f64,
+}
+
+/// A wall of a scenario.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WallSpec {
+    Plane(Plane),
+    Cylinder(Cylinder),
+    /// A one-triangle mesh (`mesh/surface`).
+    Triangle(Triangle),
+}
+
+/// One scripted scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Contains the model keyword and the kind (impact, oblique, wall, cluster).
+    pub name: String,
+    /// What the scenario exercises, one line.
+    pub about: &'static str,
+    pub cohesion: CohesionChoice,
+    /// Particle material (and particle–particle restitution and friction).
+    pub particle: ContactMaterial,
+    /// Wall material (and particle–wall restitution and friction).
+    pub wall: ContactMaterial,
+    pub particles: Vec<ParticleInit>,
+    pub walls: Vec<WallSpec>,
+    /// Gravitational acceleration [m/s²].
+    pub gravity: Vec3,
+    pub forces: Vec<AddedForce>,
+    /// Time step [s] and number of steps.
+    pub dt: f64,
+    pub steps: u64,
+}
+
+impl Scenario {
+    /// The models the scenario uses, e.g. `["hertz", "tangential_history", "sjkr2"]`.
+    pub fn models(&self) -> Vec<String> {
+        let mut m = vec!["hertz".to_string(), "tangential_history".to_string()];
+        if self.cohesion.keyword().is_some() {
+            m.push(self.cohesion.name().to_string());
+        }
+        m
+    }
+}
+
+/// How a scenario was checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reference {
+    /// Against Debian's LIGGGHTS.
+    Liggghts,
+    /// Against LIGGGHTS with the ft4cal plugin driver.
+    LiggghtsPlugins,
+    /// The native cohesion force of each contact and step against the spec §4 formulas.
+    SpecFormulas,
+}
+
+/// The outcome of one scenario (one element of the JSON `scenarios` array).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ScenarioResult {
+    pub name: String,
+    pub models: Vec<String>,
+    /// Steps compared.
+    pub steps: u64,
+    /// max over compared steps and particles of |F_native - F_ref| / max |F_ref|.
+    pub max_rel_force_diff: f64,
+    pub tolerance: f64,
+    /// Why the tolerance is what it is, and what the reference was.
+    pub tolerance_note: String,
+    pub reference: Reference,
+    pub passed: bool,
+    /// Same measure for torques (0 when the reference has no torque).
+    pub max_rel_torque_diff: f64,
+    /// max |v_native - v_ref| / max |v_ref|.
+    pub max_rel_velocity_diff: f64,
+    /// max |x_native - x_ref| / smallest radius.
+    pub max_rel_position_diff: f64,
+    /// Peak force of the reference [N].
+    pub peak_force_n: f64,
+}
+
+/// Where and with what to run LIGGGHTS.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Debian's `liggghts` executable.
+    pub liggghts: PathBuf,
+    /// The ft4cal plugin driver; `None`: plugin scenarios are checked against the spec formulas.
+    pub plugin_driver: Option<PathBuf>,
+    /// Working directory for decks and dumps.
+    pub work_dir: PathBuf,
+    /// Only scenarios whose name contains this string.
+    pub filter: Option<String>,
+}
+
+/// Run every (selected) scenario; results in scenario order.
+pub fn run_all(options: &Options) -> Result<Vec<ScenarioResult>, CrosscheckError> {
+    scenarios::all()
+        .iter()
+        .filter(|s| options.filter.as_deref().is_none_or(|f| s.name.contains(f)))
+        .map(|s| run_one(s, options))
+        .collect()
+}
+
+/// Run one scenario in both engines (or against the spec formulas) and compare.
+pub fn run_one(s: &Scenario, options: &Options) -> Result<ScenarioResult, CrosscheckError> {
+    let native = native::run(s).map_err(|source| CrosscheckError::Dem { scenario: s.name.clone(), source })?;
+    let steps = s.steps.min(COMPARED_STEPS);
+    let program = if s.cohesion.is_stock() { Some(options.liggghts.as_path()) } else { options.plugin_driver.as_deref() };
+    match program {
+        Some(program) => {
+            let reference = if s.cohesion.is_stock() { Reference::Liggghts } else { Reference::LiggghtsPlugins };
+            let frames = run_liggghts(s, program, &options.work_dir)?;
+            let c = compare::frames(s, &native.frames, &frames, steps)?;
+            Ok(result(s, steps, reference, c, liggghts_note(reference)))
+        }
+        None => {
+            let c = spec_check::check(s, &native, steps);
+            Ok(result(s, steps, Reference::SpecFormulas, c, SPEC_NOTE.to_string()))
+        }
+    }
+}
+
+const SPEC_NOTE: &str = "1e-9 of the peak force; reference: spec §4 formulas evaluated independently on every native \
+contact and step (cohesion force only; Hertz, tangential history and integration are checked against LIGGGHTS by \
+the none/sjkr2 scenarios). No LIGGGHTS plugin driver was given (--plugin-driver), so this scenario did not run in LIGGGHTS.";
+
+fn liggghts_note(r: Reference) -> String {
+    let which = match r {
+        Reference::LiggghtsPlugins => "LIGGGHTS 3.8 with the ft4cal plugin driver",
+        _ => "Debian's LIGGGHTS 3.8",
+    };
+    format!(
+        "1e-9 of the peak force (issue 5 target); reference: {which}, dump custom at 17 significant digits every step; \
+         differences come from summation order only"
+    )
+}
+
+fn result(s: &Scenario, steps: u64, reference: Reference, c: compare::Comparison, note: String) -> ScenarioResult {
+    let passed = c.max_rel_force_diff <= FORCE_TOLERANCE && c.max_rel_torque_diff <= FORCE_TOLERANCE;
+    ScenarioResult {
+        name: s.name.clone(),
+        models: s.models(),
+        steps,
+        max_rel_force_diff: c.max_rel_force_diff,
+        tolerance: FORCE_TOLERANCE,
+        tolerance_note: note,
+        reference,
+        passed,
+        max_rel_torque_diff: c.max_rel_torque_diff,
+        max_rel_velocity_diff: c.max_rel_velocity_diff,
+        max_rel_position_diff: c.max_rel_position_diff,
+        peak_force_n: c.peak_force_n,
+    }
+}
+
+/// Render the deck, run LIGGGHTS in `work/<scenario>/`, read its dump.
+pub fn run_liggghts(s: &Scenario, program: &Path, work: &Path) -> Result<Vec<dump::Frame>, CrosscheckError> {
+    let dir = work.join(&s.name);
+    std::fs::create_dir_all(&dir).map_err(|source| CrosscheckError::Write { path: dir.clone(), source })?;
+    let files = deck::render(s)?;
+    for (name, text) in &files {
+        let path = dir.join(name);
+        crate::util::write_atomic(&path, text.as_bytes()).map_err(|source| CrosscheckError::Write { path, source })?;
+    }
+    let log = dir.join("log.lammps");
+    let screen = dir.join("screen.txt");
+    let screen_file =
+        std::fs::File::create(&screen).map_err(|source| CrosscheckError::Write { path: screen.clone(), source })?;
+    let status = std::process::Command::new(program)
+        .current_dir(&dir)
+        .args(["-in", deck::DECK_FILE, "-log", "log.lammps"])
+        .stdout(screen_file.try_clone().map_err(|source| CrosscheckError::Write { path: screen.clone(), source })?)
+        .stderr(screen_file)
+        .status()
+        .map_err(|source| CrosscheckError::Spawn { program: program.to_path_buf(), source })?;
+    if !status.success() {
+        let text = std::fs::read_to_string(&screen).unwrap_or_default();
+        let last: Vec<&str> = text.lines().rev().take(3).collect();
+        return Err(CrosscheckError::Liggghts {
+            scenario: s.name.clone(),
+            status: status.to_string(),
+            log,
+            last_lines: last.into_iter().rev().collect::<Vec<_>>().join(" | "),
+        });
+    }
+    dump::read(&dir.join(deck::DUMP_FILE))
+}

@@ -1,0 +1,67 @@
+//! Step-by-step comparison of two histories.
+
+use super::dump::Frame;
+use super::{CrosscheckError, Scenario};
+
+/// Differences between the native run and a reference.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Comparison {
+    /// max |ΔF| / max |F_ref| over the compared steps and particles.
+    pub max_rel_force_diff: f64,
+    /// max |ΔT| / max |T_ref| (0 if the reference has no torque).
+    pub max_rel_torque_diff: f64,
+    /// max |Δv| / max |v_ref|.
+    pub max_rel_velocity_diff: f64,
+    /// max |Δx| / smallest radius.
+    pub max_rel_position_diff: f64,
+    /// max |F_ref| [N].
+    pub peak_force_n: f64,
+}
+
+/// max |a - b| / max |b| over frames `0..=steps`; 0 when the reference is all zero.
+fn rel(native: &[Frame], reference: &[Frame], steps: usize, pick: impl Fn(&super::dump::AtomState) -> crate::dem::Vec3) -> (f64, f64) {
+    let mut peak: f64 = 0.0;
+    let mut diff: f64 = 0.0;
+    for (n, r) in native.iter().zip(reference).take(steps + 1) {
+        for (a, b) in n.atoms.iter().zip(&r.atoms) {
+            peak = peak.max(pick(b).norm());
+            diff = diff.max((pick(a) - pick(b)).norm());
+        }
+    }
+    (if peak > 0.0 { diff / peak } else { diff }, peak)
+}
+
+/// Compare the first `steps` steps (plus the set-up frame).
+pub fn frames(s: &Scenario, native: &[Frame], reference: &[Frame], steps: u64) -> Result<Comparison, CrosscheckError> {
+    let steps = steps as usize;
+    let n_atoms = native.first().map_or(0, |f| f.atoms.len());
+    let r_atoms = reference.first().map_or(0, |f| f.atoms.len());
+    let steps_ok = native.len() > steps && reference.len() > steps;
+    let steps_agree = native.iter().zip(reference).take(steps + 1).all(|(a, b)| a.step == b.step && a.atoms.len() == b.atoms.len());
+    if !steps_ok || !steps_agree || n_atoms != r_atoms {
+        return Err(CrosscheckError::Mismatch {
+            scenario: s.name.clone(),
+            liggghts: reference.len(),
+            native: native.len(),
+            atoms_l: r_atoms,
+            atoms_n: n_atoms,
+        });
+    }
+    let (force, peak_force_n) = rel(native, reference, steps, |a| a.f);
+    let (torque, _) = rel(native, reference, steps, |a| a.torque);
+    let (velocity, _) = rel(native, reference, steps, |a| a.v);
+    let rmin = s.particles.iter().map(|p| p.radius_m).fold(f64::INFINITY, f64::min);
+    let mut dx: f64 = 0.0;
+    for (n, r) in native.iter().zip(reference).take(steps + 1) {
+        for (a, b) in n.atoms.iter().zip(&r.atoms) {
+            dx = dx.max((a.x - b.x).norm());
+        }
+    }
+    Ok(Comparison {
+        max_rel_force_diff: force,
+        max_rel_torque_diff: torque,
+        max_rel_velocity_diff: velocity,
+        max_rel_position_diff: dx / rmin,
+        peak_force_n,
+    })
+}

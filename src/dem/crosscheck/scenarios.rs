@@ -1,0 +1,265 @@
+//! The scripted cross-check scenarios. Each name holds the model keyword
+//! and the kind (impact, oblique, wall, cluster). Time steps are chosen so
+//! that the first 1 000 steps contain the whole event (a contact lasts a
+//! few hundred steps).
+
+use super::{CohesionChoice, ContactMaterial, Scenario, WallSpec};
+use crate::dem::Vec3;
+use crate::dem::contact::sphere_cylinder::Cylinder;
+use crate::dem::contact::sphere_plane::Plane;
+use crate::dem::contact::sphere_triangle::Triangle;
+use crate::dem::model::cohesion::{Hsf, Hvdw, Sjkr2, Sjkr3, SjkrHys};
+use crate::dem::particles::ParticleInit;
+use crate::dem::system::AddedForce;
+
+/// Particle radius [m] and density [kg/m³] of most scenarios (200 µm lactose-like).
+const R: f64 = 1e-4;
+const RHO: f64 = 1540.0;
+const G: Vec3 = Vec3::new(0.0, 0.0, -9.81);
+
+fn material(restitution: f64, friction: f64) -> ContactMaterial {
+    ContactMaterial { young_pa: 2.5e7, poisson: 0.3, restitution, friction }
+}
+
+fn particle(x: Vec3, v: Vec3, omega: Vec3, radius_m: f64) -> ParticleInit {
+    ParticleInit { x, v, omega, radius_m, density_kg_m3: RHO }
+}
+
+fn unit(v: Vec3) -> Vec3 {
+    v * (1.0 / v.norm())
+}
+
+fn base(name: String, about: &'static str, cohesion: CohesionChoice, dt: f64) -> Scenario {
+    Scenario {
+        name,
+        about,
+        cohesion,
+        particle: material(0.5, 0.3),
+        wall: material(0.5, 0.3),
+        particles: Vec::new(),
+        walls: Vec::new(),
+        gravity: Vec3::ZERO,
+        forces: Vec::new(),
+        dt,
+        steps: 1000,
+    }
+}
+
+/// Two spheres (radii r1, r2) approaching head-on along a skew axis at
+/// relative normal speed `vn` and tangential speed `vt` [m/s], touching
+/// after about 20 steps.
+fn pair(s: &mut Scenario, r1: f64, r2: f64, vn: f64, vt: f64, spin: bool) {
+    let n = unit(Vec3::new(1.0, 2.0, 2.0));
+    let t = unit(Vec3::new(2.0, -1.0, 0.0));
+    let gap = vn * 20.0 * s.dt;
+    let x2 = n * (r1 + r2 + gap);
+    let (w1, w2) = if spin { (Vec3::new(0.0, 0.0, 300.0), Vec3::new(100.0, -50.0, 0.0)) } else { (Vec3::ZERO, Vec3::ZERO) };
+    s.particles.push(particle(Vec3::ZERO, n * (0.5 * vn) + t * (0.5 * vt), w1, r1));
+    s.particles.push(particle(x2, n * (-0.5 * vn) - t * (0.5 * vt), w2, r2));
+}
+
+fn impacts(cohesion: CohesionChoice, out: &mut Vec<Scenario>) {
+    let m = cohesion.name();
+    let speeds: &[(f64, f64, &str)] =
+        if cohesion == CohesionChoice::None { &[(0.1, 3e-8, "0.1"), (1.0, 2e-8, "1"), (3.0, 2e-8, "3")] } else { &[(0.3, 2e-8, "0.3")] };
+    for &(v, dt, label) in speeds {
+        let mut s = base(format!("{m}_impact_pair_{label}ms"), "normal impact of two spheres (radii 100 and 70 µm)", cohesion, dt);
+        pair(&mut s, R, 0.7 * R, v, 0.0, false);
+        out.push(s);
+    }
+}
+
+fn obliques(cohesion: CohesionChoice, out: &mut Vec<Scenario>) {
+    let m = cohesion.name();
+    let mut s = base(format!("{m}_oblique_pair_sliding"), "oblique impact, μ = 0.1, tangential 1 m/s: slides", cohesion, 2e-8);
+    s.particle.friction = 0.1;
+    pair(&mut s, R, 0.8 * R, 0.5, 1.0, true);
+    out.push(s);
+    if cohesion == CohesionChoice::None {
+        let mut s = base(format!("{m}_oblique_pair_sticking"), "oblique impact, μ = 0.5, tangential 0.02 m/s: sticks", cohesion, 2e-8);
+        s.particle.friction = 0.5;
+        pair(&mut s, R, 0.8 * R, 0.5, 0.02, true);
+        out.push(s);
+    }
+}
+
+fn plane_wall(cohesion: CohesionChoice, out: &mut Vec<Scenario>) {
+    let m = cohesion.name();
+    let dt = 2.5e-8;
+    let mut s = base(format!("{m}_wall_plane_impact"), "sphere hits the plane z = 0 obliquely with spin, under gravity", cohesion, dt);
+    s.gravity = G;
+    s.walls.push(WallSpec::Plane(Plane::new(2, 0.0)));
+    s.particles.push(particle(Vec3::new(1e-4, -2e-4, R + 0.5 * 20.0 * dt), Vec3::new(0.3, 0.1, -0.5), Vec3::new(0.0, 50.0, 20.0), R));
+    out.push(s);
+}
+
+fn cylinder_wall(cohesion: CohesionChoice, out: &mut Vec<Scenario>) {
+    let m = cohesion.name();
+    let dt = 2.5e-8;
+    let mut s = base(format!("{m}_wall_cylinder_impact"), "sphere hits the inside of a vessel wall (zcylinder R = 1 mm)", cohesion, dt);
+    s.gravity = G;
+    let radial = unit(Vec3::new(3f64.sqrt(), 1.0, 0.0));
+    let tangent = Vec3::new(-radial.y, radial.x, 0.0);
+    s.walls.push(WallSpec::Cylinder(Cylinder::new(2, 1e-3, [0.0, 0.0]).expect("valid cylinder")));
+    let x = radial * (1e-3 - R - 0.5 * 20.0 * dt);
+    s.particles.push(particle(x, radial * 0.5 + tangent * 0.3 + Vec3::new(0.0, 0.0, -0.1), Vec3::new(10.0, 0.0, 40.0), R));
+    out.push(s);
+}
+
+/// A particle resting on the plane z = 0 driven by F_z(n) = -F0 (offset + amplitude cos(2π cycles n / 1000)).
+fn loaded_on_plane(cohesion: CohesionChoice, kind: &str, about: &'static str, f0: f64, offset: f64, amplitude: f64, cycles: f64) -> Scenario {
+    let m = cohesion.name();
+    let mut s = base(format!("{m}_wall_plane_{kind}"), about, cohesion, 5e-7);
+    s.particle.restitution = 0.3;
+    s.wall.restitution = 0.3;
+    s.gravity = G;
+    s.walls.push(WallSpec::Plane(Plane::new(2, 0.0)));
+    s.particles.push(particle(Vec3::new(0.0, 0.0, R - 1e-8), Vec3::ZERO, Vec3::ZERO, R));
+    s.forces.push(AddedForce {
+        particle: 0,
+        base_n: Vec3::new(0.0, 0.0, -f0 * offset),
+        amplitude_n: Vec3::new(0.0, 0.0, -f0 * amplitude),
+        angular_per_step: 2.0 * std::f64::consts::PI * cycles / 1000.0,
+    });
+    s
+}
+
+fn load_cycles(cohesion: CohesionChoice, f0: f64, out: &mut Vec<Scenario>) {
+    out.push(loaded_on_plane(cohesion, "load_unload", "load → unload → reload twice on a plane, never detaching", f0, 0.6, 0.5, 2.0));
+    out.push(loaded_on_plane(cohesion, "pulloff", "press, pull off past the cohesion force, fall back and reload", f0, 0.6, 1.0, 1.0));
+}
+
+/// Nine spheres in a 3×3 square touching each other, the floor and a
+/// cylinder, and one on top in a hollow; radii and velocities slightly perturbed.
+fn cluster(cohesion: CohesionChoice, out: &mut Vec<Scenario>) {
+    let m = cohesion.name();
+    let mut s = base(format!("{m}_cluster_settle"), "10 touching spheres settling under gravity in a cylinder on a floor", cohesion, 5e-7);
+    s.gravity = G;
+    let overlap = 1e-7;
+    let spacing = 2.0 * R - overlap;
+    let mut k = 0.0f64;
+    let mut push = |s: &mut Scenario, x: Vec3| {
+        k += 1.0;
+        let r = R * (1.0 + 5e-4 * (k * 1.7).sin());
+        let v = Vec3::new((k * 2.3).sin(), (k * 3.1).cos(), (k * 0.7).sin()) * 0.02;
+        s.particles.push(particle(x, v, Vec3::new(0.0, 0.0, 10.0 * (k * 1.3).cos()), r));
+    };
+    for i in -1..=1 {
+        for j in -1..=1 {
+            push(&mut s, Vec3::new(i as f64 * spacing, j as f64 * spacing, R - 0.5 * overlap));
+        }
+    }
+    push(&mut s, Vec3::new(0.5 * spacing, 0.5 * spacing, R - 0.5 * overlap + spacing / 2f64.sqrt()));
+    s.walls.push(WallSpec::Plane(Plane::new(2, 0.0)));
+    let corner = (2.0f64).sqrt() * spacing + R;
+    s.walls.push(WallSpec::Cylinder(Cylinder::new(2, corner - 0.5 * overlap, [0.0, 0.0]).expect("valid cylinder")));
+    out.push(s);
+}
+
+/// A sphere falling onto one triangle (mesh) at its face, an edge or a corner.
+fn triangles(out: &mut Vec<Scenario>) {
+    let t = Triangle::new(Vec3::new(-1e-3, -1e-3, 0.0), Vec3::new(1e-3, -1e-3, 0.0), Vec3::new(0.0, 1e-3, 0.0)).expect("valid triangle");
+    let dt = 2.5e-8;
+    let cases = [
+        ("face", Vec3::new(1e-4, 0.0, 0.0), "sphere hits a mesh triangle on its face"),
+        ("edge", Vec3::new(0.0, -1e-3 - 0.5 * R, 0.0), "sphere hits a mesh triangle on an edge"),
+        ("vertex", Vec3::new(0.0, 1e-3 + 0.5 * R, 0.0), "sphere hits a mesh triangle on a corner"),
+    ];
+    for (kind, xy, about) in cases {
+        let mut s = base(format!("none_wall_triangle_{kind}"), about, CohesionChoice::None, dt);
+        s.gravity = G;
+        s.walls.push(WallSpec::Triangle(t));
+        // Start where the sphere is 10 steps of fall (0.5 m/s) from touching.
+        let d_lateral = (xy.y.abs() - 1e-3).max(0.0);
+        let touch_z = (R * R - d_lateral * d_lateral).sqrt();
+        s.particles.push(particle(Vec3::new(xy.x, xy.y, touch_z + 0.5 * 20.0 * dt), Vec3::new(0.1, 0.05, -0.5), Vec3::new(0.0, 30.0, 0.0), R));
+        out.push(s);
+    }
+}
+
+/// Every scenario, in a fixed order.
+pub fn all() -> Vec<Scenario> {
+    let mut out = Vec::new();
+    let none = CohesionChoice::None;
+    impacts(none, &mut out);
+    obliques(none, &mut out);
+    plane_wall(none, &mut out);
+    cylinder_wall(none, &mut out);
+    cluster(none, &mut out);
+    triangles(&mut out);
+
+    let sjkr2 = CohesionChoice::Sjkr2(Sjkr2::new(9e4).expect("valid"));
+    impacts(sjkr2, &mut out);
+    obliques(sjkr2, &mut out);
+    plane_wall(sjkr2, &mut out);
+    cylinder_wall(sjkr2, &mut out);
+    load_cycles(sjkr2, 1e-5, &mut out);
+    cluster(sjkr2, &mut out);
+
+    let plugins = [
+        (CohesionChoice::Sjkr3(Sjkr3::new(1e4, 100.0).expect("valid")), 5e-5),
+        (CohesionChoice::SjkrHys(SjkrHys::new(5e4, 100.0, 0.6).expect("valid")), 5e-5),
+        (CohesionChoice::Hvdw(Hvdw::new(100.0, 2e4).expect("valid")), 1e-4),
+        (CohesionChoice::Hsf(Hsf::new(100.0, 1000.0).expect("valid")), 2e-4),
+    ];
+    for (c, f0) in plugins {
+        impacts(c, &mut out);
+        load_cycles(c, f0, &mut out);
+        cluster(c, &mut out);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_carry_model_and_kind_and_are_unique() {
+        let all = all();
+        let mut names: Vec<&str> = all.iter().map(|s| s.name.as_str()).collect();
+        for s in &all {
+            assert!(s.name.starts_with(s.cohesion.name()), "{}", s.name);
+            assert!(["impact", "oblique", "wall", "cluster"].iter().any(|k| s.name.contains(k)), "{}", s.name);
+        }
+        names.sort();
+        let n = names.len();
+        names.dedup();
+        assert_eq!(names.len(), n);
+    }
+}
+
+#[cfg(test)]
+mod regime_tests {
+    use super::*;
+    use crate::dem::crosscheck::native;
+
+    /// Fraction of contact-steps at the Coulomb limit |F_t| = μ|F_n|.
+    fn sliding_fraction(name: &str, mu: f64) -> f64 {
+        let s = all().into_iter().find(|s| s.name == name).expect("scenario exists");
+        let run = native::run(&s).unwrap();
+        let samples: Vec<_> = run.contacts.iter().skip(1).flatten().filter(|c| c.force_n.abs() > 0.0).collect();
+        assert!(samples.len() > 100, "{name}: only {} contact steps", samples.len());
+        let at_limit = samples.iter().filter(|c| (c.tangential.norm() - mu * c.force_n.abs()).abs() <= 1e-12 * c.force_n.abs()).count();
+        at_limit as f64 / samples.len() as f64
+    }
+
+    #[test]
+    fn sliding_scenario_slides_and_sticking_scenario_sticks() {
+        let slide = sliding_fraction("none_oblique_pair_sliding", 0.1);
+        let stick = sliding_fraction("none_oblique_pair_sticking", 0.5);
+        assert!(slide > 0.9, "sliding fraction {slide}");
+        assert!(stick < 0.2, "sliding fraction {stick}");
+    }
+
+    #[test]
+    fn pulloff_scenarios_detach_and_reload() {
+        for s in all().into_iter().filter(|s| s.name.contains("pulloff")) {
+            let run = native::run(&s).unwrap();
+            let touching: Vec<bool> = run.contacts.iter().map(|c| !c.is_empty()).collect();
+            let opened = touching.windows(2).filter(|w| w[0] && !w[1]).count();
+            let closed = touching.windows(2).filter(|w| !w[0] && w[1]).count();
+            assert!(opened >= 1 && closed >= 1, "{}: opened {opened}, closed {closed}", s.name);
+        }
+    }
+}

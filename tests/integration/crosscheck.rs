@@ -1,0 +1,55 @@
+//! `ft4cal crosscheck` against the installed LIGGGHTS (issue 5).
+
+use crate::helpers::{ft4cal, have_program};
+
+#[test]
+fn crosscheck_json_passes_at_the_stated_tolerances() {
+    if !have_program("liggghts") {
+        eprintln!("skipped: `liggghts` is not on PATH (CI installs it with liggghts/install.sh)");
+        return;
+    }
+    let work = tempfile::tempdir().unwrap();
+    let out = ft4cal().args(["crosscheck", "--format", "json", "--work"]).arg(work.path()).output().unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {stdout}"));
+    let scenarios = doc["scenarios"].as_array().expect("scenarios array");
+    assert!(scenarios.len() >= 20, "{} scenarios", scenarios.len());
+    for kind in ["impact", "oblique", "wall", "cluster"] {
+        for model in ["none", "sjkr2"] {
+            assert!(
+                scenarios.iter().any(|s| {
+                    let n = s["name"].as_str().unwrap();
+                    n.contains(kind) && n.starts_with(model) && s["reference"] == "liggghts"
+                }),
+                "no {model} {kind} scenario against LIGGGHTS"
+            );
+        }
+    }
+    for model in ["sjkr3", "sjkr_hys", "hvdw", "hsf"] {
+        assert!(scenarios.iter().any(|s| s["name"].as_str().unwrap().starts_with(model)), "no {model} scenario");
+    }
+    for s in scenarios {
+        let d = s["max_rel_force_diff"].as_f64().unwrap();
+        let tol = s["tolerance"].as_f64().unwrap();
+        assert!(s["steps"].as_u64().unwrap() == 1000, "{s}");
+        assert!(s["models"].as_array().unwrap().iter().any(|m| m == "hertz"));
+        assert!(d <= tol, "{}: {d} > {tol}", s["name"]);
+        assert_eq!(s["passed"], true, "{s}");
+    }
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn unknown_filter_is_an_error_not_an_empty_table() {
+    let out = ft4cal().args(["crosscheck", "--filter", "no_such_scenario"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no scenario matches"));
+}
+
+#[test]
+fn missing_liggghts_is_reported_with_the_remedy() {
+    let out = ft4cal().args(["crosscheck", "--filter", "none_impact_pair_1ms", "--liggghts", "/nonexistent/liggghts"]).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/nonexistent/liggghts") && err.contains("install"), "{err}");
+}
