@@ -5,11 +5,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 #[derive(Debug, Parser)]
-#[command(
-    name = "ft4cal",
-    version,
-    about = "Calibrate DEM cohesion models against the FT4 powder rheometer"
-)]
+#[command(name = "ft4cal", version, about = "Calibrate DEM cohesion models against the FT4 powder rheometer")]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

@@ -47,11 +47,7 @@ impl ConfigError {
     }
 
     /// Shorthand for an [`ConfigError::Invalid`] error.
-    pub fn invalid(
-        path: &std::path::Path,
-        key: impl Into<String>,
-        message: impl Into<String>,
-    ) -> ConfigError {
+    pub fn invalid(path: &std::path::Path, key: impl Into<String>, message: impl Into<String>) -> ConfigError {
         ConfigError::Invalid {
             path: path.to_path_buf(),
             key: key.into(),
