@@ -28,6 +28,8 @@ pub mod integrate;
 pub mod material;
 pub mod model;
 pub mod particles;
+#[cfg(test)]
+mod physics_tests;
 pub mod system;
 pub mod vec3;
 pub mod walls;
