@@ -45,18 +45,19 @@ fn reference(r: &ScenarioResult) -> String {
 
 fn text_table(results: &[ScenarioResult]) -> String {
     let mut out = format!(
-        "{:<36} {:>5} {:>10} {:>10} {:>10} {:>10} {:>7}  {}\n",
-        "scenario", "steps", "rel dF", "rel dT", "rel dv", "dx/r", "tol", "reference"
+        "{:<36} {:>5} {:>10} {:>10} {:>10} {:>10} {:>10} {:>7}  {}\n",
+        "scenario", "steps", "rel dF", "rel dT", "rel dv", "dx/r", "spec dFc", "tol", "reference"
     );
     for r in results {
         out += &format!(
-            "{:<36} {:>5} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>7.0e}  {}{}\n",
+            "{:<36} {:>5} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>10} {:>7.0e}  {}{}\n",
             r.name,
             r.steps,
             r.max_rel_force_diff,
             r.max_rel_torque_diff,
             r.max_rel_velocity_diff,
             r.max_rel_position_diff,
+            r.max_rel_cohesion_spec_diff.map_or("-".to_string(), |d| format!("{d:.2e}")),
             r.tolerance,
             reference(r),
             if r.passed { "" } else { "  FAILED" }
@@ -75,6 +76,7 @@ fn csv_table(results: &[ScenarioResult]) -> anyhow::Result<String> {
         "max_rel_torque_diff",
         "max_rel_velocity_diff",
         "max_rel_position_diff",
+        "max_rel_cohesion_spec_diff",
         "tolerance",
         "reference",
         "passed",
@@ -88,6 +90,7 @@ fn csv_table(results: &[ScenarioResult]) -> anyhow::Result<String> {
             format!("{:e}", r.max_rel_torque_diff),
             format!("{:e}", r.max_rel_velocity_diff),
             format!("{:e}", r.max_rel_position_diff),
+            r.max_rel_cohesion_spec_diff.map_or(String::new(), |d| format!("{d:e}")),
             format!("{:e}", r.tolerance),
             reference(r),
             r.passed.to_string(),

@@ -1,6 +1,6 @@
 //! `ft4cal crosscheck` against the installed LIGGGHTS (issue 5).
 
-use crate::helpers::{ft4cal, have_program};
+use crate::helpers::{ft4cal, have_program, repo};
 
 #[test]
 fn crosscheck_json_passes_at_the_stated_tolerances() {
@@ -25,8 +25,18 @@ fn crosscheck_json_passes_at_the_stated_tolerances() {
             );
         }
     }
+    // With the plugin driver built (CI: liggghts/install.sh), the plugin
+    // models run in LIGGGHTS too; every cohesive scenario is also checked
+    // against the spec formulas.
+    let driver = repo("liggghts/build/liggghts-ft4").is_file();
     for model in ["sjkr3", "sjkr_hys", "hvdw", "hsf"] {
-        assert!(scenarios.iter().any(|s| s["name"].as_str().unwrap().starts_with(model)), "no {model} scenario");
+        let mine: Vec<_> = scenarios.iter().filter(|s| s["name"].as_str().unwrap().starts_with(model)).collect();
+        assert!(!mine.is_empty(), "no {model} scenario");
+        for s in mine {
+            let expected = if driver { "liggghts_plugins" } else { "spec_formulas" };
+            assert_eq!(s["reference"], expected, "{s}");
+            assert!(s["max_rel_cohesion_spec_diff"].as_f64().unwrap() <= s["tolerance"].as_f64().unwrap(), "{s}");
+        }
     }
     for s in scenarios {
         let d = s["max_rel_force_diff"].as_f64().unwrap();

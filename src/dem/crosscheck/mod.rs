@@ -209,6 +209,10 @@ pub struct ScenarioResult {
     pub max_rel_position_diff: f64,
     /// Peak force of the reference [N].
     pub peak_force_n: f64,
+    /// For cohesive scenarios: max |F_coh,native - F_coh,spec| / peak force
+    /// over every contact and step, the spec §4 formulas evaluated
+    /// independently (`null` for `none`).
+    pub max_rel_cohesion_spec_diff: Option<f64>,
 }
 
 /// Where and with what to run LIGGGHTS.
@@ -243,13 +247,18 @@ pub fn run_one(s: &Scenario, options: &Options) -> Result<ScenarioResult, Crossc
             let reference = if s.cohesion.is_stock() { Reference::Liggghts } else { Reference::LiggghtsPlugins };
             let frames = run_liggghts(s, program, &options.work_dir)?;
             let c = compare::frames(s, &native.frames, &frames, steps)?;
-            Ok(result(s, steps, reference, c, liggghts_note(reference)))
+            Ok(result(s, steps, reference, c, liggghts_note(reference), spec_diff(s, &native, steps)))
         }
         None => {
             let c = spec_check::check(s, &native, steps);
-            Ok(result(s, steps, Reference::SpecFormulas, c, SPEC_NOTE.to_string()))
+            let spec = Some(c.max_rel_force_diff);
+            Ok(result(s, steps, Reference::SpecFormulas, c, SPEC_NOTE.to_string(), spec))
         }
     }
+}
+
+fn spec_diff(s: &Scenario, native: &native::NativeRun, steps: u64) -> Option<f64> {
+    (s.cohesion != CohesionChoice::None).then(|| spec_check::check(s, native, steps).max_rel_force_diff)
 }
 
 const SPEC_NOTE: &str = "1e-9 of the peak force; reference: spec §4 formulas evaluated independently on every native \
@@ -267,8 +276,17 @@ fn liggghts_note(r: Reference) -> String {
     )
 }
 
-fn result(s: &Scenario, steps: u64, reference: Reference, c: compare::Comparison, note: String) -> ScenarioResult {
-    let passed = c.max_rel_force_diff <= FORCE_TOLERANCE && c.max_rel_torque_diff <= FORCE_TOLERANCE;
+fn result(
+    s: &Scenario,
+    steps: u64,
+    reference: Reference,
+    c: compare::Comparison,
+    note: String,
+    spec: Option<f64>,
+) -> ScenarioResult {
+    let passed = c.max_rel_force_diff <= FORCE_TOLERANCE
+        && c.max_rel_torque_diff <= FORCE_TOLERANCE
+        && spec.is_none_or(|d| d <= FORCE_TOLERANCE);
     ScenarioResult {
         name: s.name.clone(),
         models: s.models(),
@@ -282,6 +300,7 @@ fn result(s: &Scenario, steps: u64, reference: Reference, c: compare::Comparison
         max_rel_velocity_diff: c.max_rel_velocity_diff,
         max_rel_position_diff: c.max_rel_position_diff,
         peak_force_n: c.peak_force_n,
+        max_rel_cohesion_spec_diff: spec,
     }
 }
 
