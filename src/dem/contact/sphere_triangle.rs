@@ -16,7 +16,7 @@ impl Triangle {
     pub fn new(a: Vec3, b: Vec3, c: Vec3) -> Result<Triangle, DemError> {
         let area2 = (b - a).cross(c - a).norm();
         let scale = (b - a).norm().max((c - a).norm()).max((c - b).norm());
-        if !(area2 > 1e-12 * scale * scale) {
+        if area2.is_nan() || area2 <= 1e-12 * scale * scale {
             return Err(DemError::InvalidParameter {
                 what: "triangle area [m²]",
                 value: 0.5 * area2,

@@ -65,3 +65,31 @@ pub fn frames(s: &Scenario, native: &[Frame], reference: &[Frame], steps: u64) -
         peak_force_n,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::crosscheck::{native, scenarios};
+
+    /// The comparison must see a wrong law: the same scenario with μ = 0.31
+    /// instead of 0.3 differs by far more than the tolerance.
+    #[test]
+    fn a_slightly_different_friction_is_detected() {
+        let s = scenarios::all().into_iter().find(|s| s.name == "none_wall_plane_impact").unwrap();
+        let mut t = s.clone();
+        t.wall.friction = 0.31;
+        let a = native::run(&s).unwrap();
+        let b = native::run(&t).unwrap();
+        let c = frames(&s, &a.frames, &b.frames, 1000).unwrap();
+        assert!(c.max_rel_force_diff > 1e-3, "{c:?}");
+        let same = frames(&s, &a.frames, &a.frames, 1000).unwrap();
+        assert_eq!(same.max_rel_force_diff, 0.0);
+    }
+
+    #[test]
+    fn runs_of_different_length_are_a_mismatch() {
+        let s = scenarios::all().into_iter().find(|s| s.name == "none_impact_pair_1ms").unwrap();
+        let a = native::run(&s).unwrap();
+        assert!(frames(&s, &a.frames, &a.frames[..10], 1000).is_err());
+    }
+}

@@ -215,7 +215,7 @@ mod tests {
 
     #[test]
     fn numbers_round_trip() {
-        for v in [0.1, 1e-4, 6.4507369153710422e-9, -3.0, 0.0] {
+        for v in [0.1, 1e-4, 6.450736915371042e-9, 1.0 / 3.0, -3.0, 0.0] {
             assert_eq!(num(v).parse::<f64>().unwrap(), v);
         }
     }
