@@ -5,7 +5,7 @@
 
 use std::collections::BTreeMap;
 
-use super::contact::{ContactHistory, ContactLaw, Partner, sphere_sphere};
+use super::contact::{ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
 use super::integrate::NveSphere;
 use super::model::cohesion::Cohesion;
 use super::particles::{ParticleInit, Particles};
@@ -146,75 +146,48 @@ impl<C: Cohesion> System<C> {
         let dt = self.integrator.dt;
         self.particles.clear_forces();
         self.contacts.clear();
-        let n = self.particles.len();
-        // Particle pairs (all pairs; the bulk engine replaces this loop by a cell list).
-        for i in 0..n {
-            for j in (i + 1)..n {
-                let p = &self.particles;
-                let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j])
-                else {
-                    self.pair_history.remove(&(i, j));
-                    continue;
-                };
-                let (bi, bj) = (p.body(i), p.body(j));
-                let history = self.pair_history.entry((i, j)).or_default();
-                let c =
-                    self.pair_law
-                        .evaluate(&g, &bi, &Partner::Particle(bj), history, dt, update);
-                let p = &mut self.particles;
-                p.f[i] += c.force_i;
-                p.f[j] -= c.force_i;
-                p.torque[i] += c.torque_i;
-                p.torque[j] += c.torque_j;
-                if self.record_contacts {
-                    self.contacts.push(ContactSample {
-                        i,
-                        partner: ContactPartner::Particle(j),
-                        deltan: g.deltan,
-                        r: g.r,
-                        elastic_n: c.normal.elastic_n,
-                        cohesion_n: c.cohesion_n,
-                        force_n: c.force_n,
-                        tangential: c.tangential,
-                        force_i: c.force_i,
-                    });
-                }
+        let record = self.record_contacts;
+        // Particle pairs. A contact keeps its history only while it stays
+        // closed: the map is rebuilt every evaluation from the contacts found.
+        let mut old = std::mem::take(&mut self.pair_history);
+        for (i, j) in self.candidate_pairs() {
+            let p = &self.particles;
+            let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j]) else {
+                continue;
+            };
+            let (bi, bj) = (p.body(i), p.body(j));
+            let mut history = old.remove(&(i, j)).unwrap_or_default();
+            let c = self.pair_law.evaluate(&g, &bi, &Partner::Particle(bj), &mut history, dt, update);
+            self.pair_history.insert((i, j), history);
+            let p = &mut self.particles;
+            p.f[i] += c.force_i;
+            p.f[j] -= c.force_i;
+            p.torque[i] += c.torque_i;
+            p.torque[j] += c.torque_j;
+            if record {
+                self.contacts.push(ContactSample::new(i, ContactPartner::Particle(j), &g, &c));
             }
         }
-        // Walls.
+        // Walls, each with its own law and history.
+        let n = self.particles.len();
         for (w, wall) in self.walls.iter_mut().enumerate() {
+            let mut old = std::mem::take(&mut wall.history);
+            let mut new = BTreeMap::new();
+            let (law, velocity) = (wall.law, wall.velocity);
             for i in 0..n {
-                let p = &self.particles;
-                let (x, r) = (p.x[i], p.radius[i]);
-                let bi = p.body(i);
-                let mut touched: Vec<(usize, super::contact::ContactGeometry)> = Vec::new();
-                wall.for_each_contact(x, r, |e, g| touched.push((e, g)));
-                // Contacts that opened reset their history.
-                wall.history
-                    .retain(|&(pi, e), _| pi != i || touched.iter().any(|(te, _)| *te == e));
-                for (e, g) in touched {
-                    let law = wall.law;
-                    let velocity = wall.velocity;
-                    let history = wall.history.entry((i, e)).or_default();
-                    let c = law.evaluate(&g, &bi, &Partner::Wall { velocity }, history, dt, update);
-                    let p = &mut self.particles;
-                    p.f[i] += c.force_i;
-                    p.torque[i] += c.torque_i;
-                    if self.record_contacts {
-                        self.contacts.push(ContactSample {
-                            i,
-                            partner: ContactPartner::Wall(w, e),
-                            deltan: g.deltan,
-                            r: g.r,
-                            elastic_n: c.normal.elastic_n,
-                            cohesion_n: c.cohesion_n,
-                            force_n: c.force_n,
-                            tangential: c.tangential,
-                            force_i: c.force_i,
-                        });
+                let (x, r, bi) = (self.particles.x[i], self.particles.radius[i], self.particles.body(i));
+                wall.for_each_contact(x, r, |e, g| {
+                    let mut history = old.remove(&(i, e)).unwrap_or_default();
+                    let c = law.evaluate(&g, &bi, &Partner::Wall { velocity }, &mut history, dt, update);
+                    new.insert((i, e), history);
+                    self.particles.f[i] += c.force_i;
+                    self.particles.torque[i] += c.torque_i;
+                    if record {
+                        self.contacts.push(ContactSample::new(i, ContactPartner::Wall(w, e), &g, &c));
                     }
-                }
+                });
             }
+            wall.history = new;
         }
         // Gravity, then added forces (the order of the fixes in the decks).
         let p = &mut self.particles;
@@ -226,6 +199,29 @@ impl<C: Cohesion> System<C> {
         }
         for a in &self.added_forces {
             p.f[a.particle] += a.at(self.step);
+        }
+    }
+
+    /// Pairs (i, j), i < j, that may touch: all pairs here. The bulk engine
+    /// replaces this by a cell list; everything else stays as it is.
+    fn candidate_pairs(&self) -> Vec<(usize, usize)> {
+        let n = self.particles.len();
+        (0..n).flat_map(|i| ((i + 1)..n).map(move |j| (i, j))).collect()
+    }
+}
+
+impl ContactSample {
+    fn new(i: usize, partner: ContactPartner, g: &ContactGeometry, c: &ContactForces) -> ContactSample {
+        ContactSample {
+            i,
+            partner,
+            deltan: g.deltan,
+            r: g.r,
+            elastic_n: c.normal.elastic_n,
+            cohesion_n: c.cohesion_n,
+            force_n: c.force_n,
+            tangential: c.tangential,
+            force_i: c.force_i,
         }
     }
 }
