@@ -93,3 +93,27 @@ mod tests {
         assert!(frames(&s, &a.frames, &a.frames[..10], 1000).is_err());
     }
 }
+
+#[cfg(test)]
+mod setting_tests {
+    use super::*;
+    use crate::dem::crosscheck::{native, scenarios};
+
+    /// The `reduce_limit` scenarios are only a check of `tangential_reduce`
+    /// and `limitForce` if those settings change their forces.
+    #[test]
+    fn reduce_limit_scenarios_depend_on_both_settings() {
+        for s in scenarios::all().into_iter().filter(|s| s.name.contains("reduce_limit")) {
+            let a = native::run(&s).unwrap();
+            let mut no_reduce = s.clone();
+            no_reduce.cohesion = s.cohesion.with_tangential_reduce(false);
+            let mut no_limit = s.clone();
+            no_limit.limit_force = false;
+            for (what, t) in [("tangential_reduce", no_reduce), ("limitForce", no_limit)] {
+                let b = native::run(&t).unwrap();
+                let d = frames(&s, &a.frames, &b.frames, 1000).unwrap().max_rel_force_diff;
+                assert!(d > 1e-6, "{}: {what} changes forces by only {d:e}", s.name);
+            }
+        }
+    }
+}

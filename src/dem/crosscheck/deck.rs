@@ -86,6 +86,14 @@ pub fn render(s: &Scenario) -> Result<Vec<(String, String)>, CrosscheckError> {
         .collect();
     ctx.insert("properties", &props);
     ctx.insert("cohesion", &s.cohesion.keyword());
+    let mut settings = String::new();
+    if s.limit_force {
+        settings += " limitForce on";
+    }
+    if s.cohesion.tangential_reduce() {
+        settings += " tangential_reduce on";
+    }
+    ctx.insert("settings", &settings);
     ctx.insert("dt", &num(s.dt));
     let atoms: Vec<Atom> = s
         .particles

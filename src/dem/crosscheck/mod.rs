@@ -111,6 +111,30 @@ impl CohesionChoice {
         matches!(self, CohesionChoice::None | CohesionChoice::Sjkr2(_))
     }
 
+    /// LIGGGHTS `tangential_reduce on`.
+    pub fn tangential_reduce(&self) -> bool {
+        match self {
+            CohesionChoice::None => false,
+            CohesionChoice::Sjkr2(m) => m.tangential_reduce(),
+            CohesionChoice::Sjkr3(m) => m.tangential_reduce(),
+            CohesionChoice::SjkrHys(m) => m.tangential_reduce(),
+            CohesionChoice::Hvdw(m) => m.tangential_reduce(),
+            CohesionChoice::Hsf(m) => m.tangential_reduce(),
+        }
+    }
+
+    /// The same model with `tangential_reduce` set (no effect on `none`).
+    pub fn with_tangential_reduce(self, on: bool) -> CohesionChoice {
+        match self {
+            CohesionChoice::None => self,
+            CohesionChoice::Sjkr2(m) => CohesionChoice::Sjkr2(Sjkr2 { tangential_reduce: on, ..m }),
+            CohesionChoice::Sjkr3(m) => CohesionChoice::Sjkr3(Sjkr3 { tangential_reduce: on, ..m }),
+            CohesionChoice::SjkrHys(m) => CohesionChoice::SjkrHys(SjkrHys { tangential_reduce: on, ..m }),
+            CohesionChoice::Hvdw(m) => CohesionChoice::Hvdw(Hvdw { tangential_reduce: on, ..m }),
+            CohesionChoice::Hsf(m) => CohesionChoice::Hsf(Hsf { tangential_reduce: on, ..m }),
+        }
+    }
+
     /// The `fix property/global` values of the deck.
     pub fn properties(&self) -> Vec<Property> {
         match self {
@@ -162,6 +186,8 @@ pub struct Scenario {
     /// Time step [s] and number of steps.
     pub dt: f64,
     pub steps: u64,
+    /// LIGGGHTS `limitForce on` (clamp tensile normal force to 0).
+    pub limit_force: bool,
 }
 
 impl Scenario {

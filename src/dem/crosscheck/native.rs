@@ -35,8 +35,10 @@ pub fn build<C: Cohesion>(s: &Scenario, cohesion: C) -> Result<System<C>, DemErr
     let pe = Elastic::new(s.particle.young_pa, s.particle.poisson)?;
     let we = Elastic::new(s.wall.young_pa, s.wall.poisson)?;
     let coeff = |a: Elastic, b: Elastic, m: &ContactMaterial| PairCoefficients::new(a, b, m.restitution, m.friction);
-    let pair_law = ContactLaw::new(coeff(pe, pe, &s.particle)?, cohesion);
-    let wall_law = ContactLaw::new(coeff(pe, we, &s.wall)?, cohesion);
+    let mut pair_law = ContactLaw::new(coeff(pe, pe, &s.particle)?, cohesion);
+    pair_law.normal.limit_force = s.limit_force;
+    let mut wall_law = ContactLaw::new(coeff(pe, we, &s.wall)?, cohesion);
+    wall_law.normal.limit_force = s.limit_force;
     let mut sys = System::new(pair_law, s.dt)?;
     for p in &s.particles {
         sys.add_particle(*p)?;

@@ -42,6 +42,7 @@ fn base(name: String, about: &'static str, cohesion: CohesionChoice, dt: f64) ->
         forces: Vec::new(),
         dt,
         steps: 1000,
+        limit_force: false,
     }
 }
 
@@ -103,6 +104,25 @@ fn cylinder_wall(cohesion: CohesionChoice, out: &mut Vec<Scenario>) {
     s.walls.push(WallSpec::Cylinder(Cylinder::new(2, 1e-3, [0.0, 0.0]).expect("valid cylinder")));
     let x = radial * (1e-3 - R - 0.5 * 20.0 * dt);
     s.particles.push(particle(x, radial * 0.5 + tangent * 0.3 + Vec3::new(0.0, 0.0, -0.1), Vec3::new(10.0, 0.0, 40.0), R));
+    out.push(s);
+}
+
+/// Oblique pair impact and oblique plane impact with `tangential_reduce on`
+/// and `limitForce on`, so the cohesion force lowers the Coulomb limit and
+/// tensile normal forces are clamped.
+fn reduced(cohesion: CohesionChoice, out: &mut Vec<Scenario>) {
+    let m = cohesion.name();
+    let c = cohesion.with_tangential_reduce(true);
+    let mut s = base(format!("{m}_oblique_pair_reduce_limit"), "oblique impact, tangential_reduce on, limitForce on", c, 2e-8);
+    s.limit_force = true;
+    pair(&mut s, R, 0.8 * R, 0.3, 0.3, true);
+    out.push(s);
+    let dt = 2.5e-8;
+    let mut s = base(format!("{m}_wall_plane_reduce_limit"), "oblique plane impact, tangential_reduce on, limitForce on", c, dt);
+    s.limit_force = true;
+    s.gravity = G;
+    s.walls.push(WallSpec::Plane(Plane::new(2, 0.0)));
+    s.particles.push(particle(Vec3::new(0.0, 0.0, R + 0.3 * 20.0 * dt), Vec3::new(0.2, 0.0, -0.3), Vec3::new(0.0, -80.0, 0.0), R));
     out.push(s);
 }
 
@@ -195,6 +215,7 @@ pub fn all() -> Vec<Scenario> {
     cylinder_wall(sjkr2, &mut out);
     load_cycles(sjkr2, 1e-5, &mut out);
     cluster(sjkr2, &mut out);
+    reduced(sjkr2, &mut out);
 
     let plugins = [
         (CohesionChoice::Sjkr3(Sjkr3::new(1e4, 100.0).expect("valid")), 5e-5),
@@ -206,6 +227,7 @@ pub fn all() -> Vec<Scenario> {
         impacts(c, &mut out);
         load_cycles(c, f0, &mut out);
         cluster(c, &mut out);
+        reduced(c, &mut out);
     }
     out
 }
