@@ -8,7 +8,22 @@
 //! per-step `dump custom`; [`compare`] measures the differences. Scenarios
 //! of the plugin models run against LIGGGHTS only when the plugin driver is
 //! given; otherwise [`spec_check`] checks the native cohesion force of every
-//! contact and step against the spec §4 formulas.
+//! contact and step against the spec §4 formulas (the spec check also runs,
+//! as an extra column, when LIGGGHTS does).
+//!
+//! LIGGGHTS 3.8 behaviours the scenarios exposed (the native engine mirrors
+//! the second and the decks avoid the first):
+//! - With the default `contact_distance_factor 1.0` a particle pair that
+//!   separates is never passed to `surfacesClose`, so its tangential spring
+//!   (and a plugin's cohesion history) survives and is reused if the pair
+//!   touches again while still in the neighbour list. The decks set
+//!   `neigh_modify contact_distance_factor 1.01`; without it the cluster
+//!   scenario differed by 5 % of the peak force at step 21. Walls reset
+//!   their history on separation either way.
+//! - In the set-up force pass of a `run` the history is not advanced, so a
+//!   contact that exists at the start has ξ = 0 and takes the sticking
+//!   branch: the full damping force -γ_t v_t is applied without the Coulomb
+//!   cap for that one evaluation.
 
 pub mod compare;
 pub mod deck;
