@@ -251,3 +251,58 @@ fn physics_pull_off_force_of_each_cohesion_model() {
     assert!(fh / w < 3.0, "HSF test should not saturate");
     check("hsf", t, 1.5 * w * (1.0 - (-fh / w).exp()) + 0.5 * w);
 }
+
+#[test]
+fn physics_energy_does_not_drift_over_many_elastic_bounces() {
+    // A sphere dropped from 20 µm onto a plane with e = 1 (no damping, no
+    // friction work: it falls straight) bounces for ever. Energy
+    // E = ½ m v² + m g z + 8/15 E* √r δ^{5/2} is exact in flight (Verlet is
+    // exact for constant gravity), and the contact error of velocity Verlet
+    // is bounded and does not accumulate. Over 20 bounces at ~200 steps per
+    // contact (printed): after each bounce the error is what the contact
+    // left (it varies with the phase of the steps against the contact, 1e-9 …
+    // 1e-6) and must not grow: below 1e-5 after every one of the 20 bounces;
+    // inside a contact below 1e-4 (O((ω dt)²), measured 3.7e-5, consistent
+    // with 5.7e-6 at 500 steps per contact).
+    let c = coefficients(1.0, 0.3);
+    let h: f64 = 2e-5;
+    let g: f64 = 9.81;
+    let v = (2.0 * g * h).sqrt();
+    let m = sphere_mass(R, RHO);
+    let delta_max = (15.0 * m * v * v / (16.0 * c.young_eff_pa * R.sqrt())).powf(0.4);
+    let dt = HERTZ_DURATION * delta_max / v / 200.0;
+    let mut sys = System::new(ContactLaw::new(c, NoCohesion), dt).unwrap();
+    sys.add_particle(at(Vec3::new(0.0, 0.0, R + h), Vec3::ZERO)).unwrap();
+    sys.walls.push(Wall::new(WallShape::Plane(Plane::new(2, 0.0)), ContactLaw::new(c, NoCohesion)));
+    sys.gravity = Vec3::new(0.0, 0.0, -g);
+    sys.record_contacts = true;
+    let energy = |sys: &System<NoCohesion>| {
+        let p = &sys.particles;
+        let u: f64 = sys.contacts.iter().map(|k| super::model::hertz::elastic_energy(c.young_eff_pa, R, k.deltan)).sum();
+        0.5 * m * p.v[0].norm2() + m * g * (p.x[0].z - R) + u
+    };
+    sys.setup();
+    let e0 = energy(&sys);
+    let (mut bounces, mut was_touching, mut in_contact, mut in_flight) = (0, false, 0.0f64, 0.0f64);
+    while bounces < 20 {
+        sys.step();
+        let touching = !sys.contacts.is_empty();
+        if was_touching && !touching {
+            bounces += 1;
+        }
+        was_touching = touching;
+        let err = (energy(&sys) - e0).abs() / e0;
+        if touching {
+            in_contact = in_contact.max(err);
+        } else {
+            in_flight = in_flight.max(err);
+        }
+        assert!(sys.step < 5_000_000, "too few bounces");
+    }
+    eprintln!(
+        "elastic bouncing, 20 bounces, {} steps: max energy error in flight {in_flight:.2e}, in contact {in_contact:.2e}",
+        sys.step
+    );
+    assert!(in_flight < 1e-5, "{in_flight}");
+    assert!(in_contact < 1e-4, "{in_contact}");
+}
