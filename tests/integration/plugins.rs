@@ -2,14 +2,24 @@
 //! inside Debian's LIGGGHTS, through the driver `liggghts/build/liggghts-ft4`.
 //!
 //! Each case drives one contact (a particle pair, a particle on a primitive
-//! wall, a particle on a mesh wall) by prescribed motion (`fix move linear`, no integrator)
-//! through load → unload → separation → reload → unload, recording
-//! positions, velocities and forces every step (liggghts/verify/contact.in).
+//! wall, a particle on a mesh wall) by prescribed motion: the moving
+//! particle follows `fix move linear` / `fix move wiggle` and there is no
+//! integrator, so positions and velocities are exactly prescribed while
+//! LIGGGHTS computes the contact forces (liggghts/verify/contact.in). The
+//! path: load → unload (restart point) → separation → reload → unload, then
+//! a sine wiggle that separates and reloads inside one run (no neighbour
+//! rebuild in between). Before the unload, a `run 0` shows the set-up force
+//! pass a deeper overlap that must not enter the history. Positions,
+//! velocities and forces are dumped every step.
+//!
 //! The test recomputes the normal force of every recorded step from the
 //! recorded positions and velocities with the spec §3 Hertz + damping law and
 //! the spec §4 cohesion formulas, with its own history bookkeeping (maxima
 //! since the contact closed, this step included, forgotten when it opens),
-//! and requires agreement to 1e-9 relative.
+//! and requires agreement to 1e-9. It also requires that three faulty
+//! history rules (no memory, never reset, set-up pass updates) miss the
+//! recorded forces clearly, that a restart in mid-unload and a 2-rank run
+//! reproduce the forces, and that the reload follows the loading curve.
 //!
 //! Tolerance: 1e-9 of the force scale |k_n δn| + |γ_n v_n| + |F_coh| of the
 //! step (the net force crosses zero during unloading, so a relative error of
@@ -116,12 +126,20 @@ impl Case {
 /// The four plugin models with their (1,2) type-pair parameters.
 #[derive(Clone, Copy, Debug)]
 enum Model {
+    /// LIGGGHTS built-in: F = cohE·A
+    Sjkr2 { coh_e: f64 },
     /// F = cohE·A + Bo·W
     Sjkr3 { coh_e: f64, bo: f64 },
     /// F = cohE·(k·A + (1-k)·A_max) + Bo·W
     SjkrHys { coh_e: f64, bo: f64, k_hys: f64 },
-    /// F = Bo·W·(D_max/D)², D = (D_max - D_min)·exp(-k·F_h,max) + D_min
-    Hvdw { bo: f64, k: f64 },
+    /// F = Bo·W·(D_max/D)², D = (D_max - D_min)·exp(-k·F_h,max) + D_min;
+    /// `distances` = Some((D_max, D_min)) sets the scalars, None keeps the
+    /// shipped defaults.
+    Hvdw {
+        bo: f64,
+        k: f64,
+        distances: Option<(f64, f64)>,
+    },
     /// F = (Bo_max - Bo_i)·W·(1 - exp(-F_h,max/W)) + Bo_i·W, W with gravity g
     Hsf { bo_i: f64, bo_max: f64, g: f64 },
 }
@@ -134,6 +152,7 @@ const GRAVITY: f64 = 9.81;
 impl Model {
     fn keyword(self) -> &'static str {
         match self {
+            Model::Sjkr2 { .. } => "sjkr2",
             Model::Sjkr3 { .. } => "sjkr3",
             Model::SjkrHys { .. } => "sjkr_hys",
             Model::Hvdw { .. } => "hvdw",
@@ -144,17 +163,41 @@ impl Model {
     /// The `-var` values the model blocks liggghts/verify/model_*.in read.
     fn vars(self) -> Vec<(&'static str, f64)> {
         match self {
+            Model::Sjkr2 { coh_e } => vec![("cohE", coh_e)],
             Model::Sjkr3 { coh_e, bo } => vec![("cohE", coh_e), ("bo", bo)],
             Model::SjkrHys { coh_e, bo, k_hys } => {
                 vec![("cohE", coh_e), ("bo", bo), ("khys", k_hys)]
             }
-            Model::Hvdw { bo, k } => vec![("bo", bo), ("dfc", k)],
+            Model::Hvdw { bo, k, distances } => {
+                let mut v = vec![("bo", bo), ("dfc", k)];
+                if let Some((d_max, d_min)) = distances {
+                    v.extend([("dmax", d_max), ("dmin", d_min)]);
+                }
+                v
+            }
             Model::Hsf { bo_i, bo_max, g } => vec![("bo", bo_i), ("bomax", bo_max), ("g", g)],
         }
     }
 
+    /// Word-valued `-var` switches of the model blocks.
+    fn switches(self) -> Vec<(&'static str, &'static str)> {
+        match self {
+            Model::Hvdw { distances, .. } => {
+                vec![(
+                    "hvdwdist",
+                    if distances.is_some() {
+                        "set"
+                    } else {
+                        "default"
+                    },
+                )]
+            }
+            _ => Vec::new(),
+        }
+    }
+
     fn has_history(self) -> bool {
-        !matches!(self, Model::Sjkr3 { .. })
+        !matches!(self, Model::Sjkr2 { .. } | Model::Sjkr3 { .. })
     }
 
     fn gravity(self) -> f64 {
@@ -169,13 +212,15 @@ impl Model {
     /// the reference weight `w` [N].
     fn attraction(self, area: f64, area_max: f64, fh_max: f64, w: f64) -> f64 {
         match self {
+            Model::Sjkr2 { coh_e } => coh_e * area,
             Model::Sjkr3 { coh_e, bo } => coh_e * area + bo * w,
             Model::SjkrHys { coh_e, bo, k_hys } => {
                 coh_e * (k_hys * area + (1.0 - k_hys) * area_max) + bo * w
             }
-            Model::Hvdw { bo, k } => {
-                let d = (HVDW_D_MAX - HVDW_D_MIN) * (-k * fh_max).exp() + HVDW_D_MIN;
-                bo * w * (HVDW_D_MAX / d).powi(2)
+            Model::Hvdw { bo, k, distances } => {
+                let (d_max, d_min) = distances.unwrap_or((HVDW_D_MAX, HVDW_D_MIN));
+                let d = (d_max - d_min) * (-k * fh_max).exp() + d_min;
+                bo * w * (d_max / d).powi(2)
             }
             Model::Hsf { bo_i, bo_max, g: _ } => {
                 (bo_max - bo_i) * w * (1.0 - (-fh_max / w).exp()) + bo_i * w
@@ -198,7 +243,11 @@ const MODELS: [Model; 4] = [
         bo: 3000.0,
         k_hys: 0.6,
     },
-    Model::Hvdw { bo: 3000.0, k: 2e4 },
+    Model::Hvdw {
+        bo: 3000.0,
+        k: 2e4,
+        distances: None,
+    },
     Model::Hsf {
         bo_i: 1.0,
         bo_max: 3.0,
@@ -425,6 +474,9 @@ struct Run {
     model: Model,
     case: Case,
     dir: PathBuf,
+    /// Debian's stock `liggghts` instead of the driver (stock models only;
+    /// it runs them on its generic path).
+    stock: bool,
 }
 
 impl Run {
@@ -437,15 +489,20 @@ impl Run {
     ) -> (Command, PathBuf, PathBuf) {
         let out = self.dir.join(format!("{tag}.dump"));
         let log = self.dir.join(format!("{tag}.log"));
+        let program = if self.stock {
+            PathBuf::from("liggghts")
+        } else {
+            driver()
+        };
         let mut cmd = if ranks > 1 {
             let mut c = Command::new("mpirun");
-            c.args(["-np", &ranks.to_string()]).arg(driver());
+            c.args(["-np", &ranks.to_string()]).arg(&program);
             // OpenMPI refuses root without these (CI runs as root).
             c.env("OMPI_ALLOW_RUN_AS_ROOT", "1")
                 .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
             c
         } else {
-            Command::new(driver())
+            Command::new(&program)
         };
         let verify = repo("liggghts/verify");
         let s = SETUP;
@@ -489,13 +546,16 @@ impl Run {
         for (k, v) in self.model.vars() {
             var(k, format!("{v:e}"));
         }
+        for (k, w) in self.model.switches() {
+            var(k, w.to_owned());
+        }
         (cmd, out, log)
     }
 
     /// Runs `deck` on `ranks` MPI ranks and returns the recorded frames.
     fn run(&self, tag: &str, deck: &str, ranks: u32, part: &str) -> Vec<Frame> {
         let (mut cmd, out, log) = self.command(tag, deck, ranks, part);
-        let output = cmd.output().expect("start liggghts-ft4");
+        let output = cmd.output().expect("start LIGGGHTS");
         let log_text = std::fs::read_to_string(&log).unwrap_or_default();
         let screen = String::from_utf8_lossy(&output.stdout);
         assert!(
@@ -507,12 +567,16 @@ impl Run {
             tail(&log_text, 15),
             String::from_utf8_lossy(&output.stderr)
         );
-        // An unregistered combination would run LIGGGHTS's generic variant.
-        assert!(
-            !log_text.contains("whitelist") && !screen.contains("whitelist"),
-            "{} {}: the optimised plugin variant was not used:\n{}",
+        // An unregistered combination would run LIGGGHTS's generic variant;
+        // Debian's own sjkr2 runs only on it.
+        let generic = log_text.contains("whitelist") || screen.contains("whitelist");
+        assert_eq!(
+            generic,
+            self.stock,
+            "{} {} (stock {}): generic variant used = {generic}:\n{}",
             self.model.keyword(),
             self.case.name(),
+            self.stock,
             tail(&log_text, 30)
         );
         read_dump(&out)
@@ -533,6 +597,7 @@ fn verify_model_case(model: Model, case: Case) {
         model,
         case,
         dir: tmp.path().to_path_buf(),
+        stock: false,
     };
     let full = run.run("full", "contact.in", 1, "all");
     let total: u32 = SEGMENTS.iter().map(|s| s.1).sum();
@@ -751,6 +816,48 @@ fn reload_follows_loading(frames: &[Frame], case: Case, model: Model) {
     );
 }
 
+/// The plugin's optimised hertz/history/sjkr2 variant against Debian's own
+/// (generic-path) sjkr2 on the same decks, and both against F = cohE·A.
+#[test]
+fn plugin_sjkr2_optimised_variant_matches_stock() {
+    let model = Model::Sjkr2 { coh_e: 2e5 };
+    for case in [Case::Pair, Case::Wall, Case::Mesh] {
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let mut run = Run {
+            model,
+            case,
+            dir: tmp.path().to_path_buf(),
+            stock: true,
+        };
+        let stock = run.run("stock", "contact.in", 1, "all");
+        run.stock = false;
+        let plugin = run.run("plugin", "contact.in", 1, "all");
+        for (name, frames) in [("stock", &stock), ("plugin", &plugin)] {
+            let expected = expected_forces(frames, case, model, HistoryRule::Correct);
+            let (dev, step) = worst_deviation(frames, &expected, case);
+            println!(
+                "plugin-verify sjkr2 {} {name}: worst deviation {dev:.3e} (step {step})",
+                case.name()
+            );
+            assert!(
+                dev <= TOLERANCE,
+                "sjkr2 {} {name}: deviation {dev:e} at step {step}",
+                case.name()
+            );
+        }
+        let (dev, step) = same_forces(&stock, &plugin, mover(case));
+        println!(
+            "plugin-verify sjkr2 {}: plugin vs stock {dev:.3e}",
+            case.name()
+        );
+        assert!(
+            dev <= TOLERANCE,
+            "sjkr2 {}: plugin variant differs from stock by {dev:e} at step {step}",
+            case.name()
+        );
+    }
+}
+
 #[test]
 fn plugin_sjkr3_pair_wall_mesh() {
     verify_model_case(MODELS[0], Case::Pair);
@@ -770,6 +877,16 @@ fn plugin_hvdw_pair_wall_mesh() {
     verify_model_case(MODELS[2], Case::Pair);
     verify_model_case(MODELS[2], Case::Wall);
     verify_model_case(MODELS[2], Case::Mesh);
+    // The scalars maximumDistance / minimumDistance, when a deck sets them.
+    let Model::Hvdw { bo, k, .. } = MODELS[2] else {
+        unreachable!()
+    };
+    let custom = Model::Hvdw {
+        bo,
+        k,
+        distances: Some((12e-9, 3e-9)),
+    };
+    verify_model_case(custom, Case::Pair);
 }
 
 #[test]
