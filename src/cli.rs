@@ -205,4 +205,12 @@ pub struct CrosscheckArgs {
     pub work: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    /// Debian's LIGGGHTS executable, for the none/sjkr2 scenarios.
+    #[arg(long, default_value = "liggghts")]
+    pub liggghts: PathBuf,
+    /// The ft4cal plugin driver for the sjkr3/sjkr_hys/hvdw/hsf scenarios
+    /// (default: liggghts/build/liggghts-ft4 if it exists). Without it those
+    /// scenarios are checked against the spec §4 formulas.
+    #[arg(long)]
+    pub plugin_driver: Option<PathBuf>,
 }

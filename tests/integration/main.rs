@@ -1,5 +1,6 @@
 //! The one integration-test binary: real files, real processes.
 
+mod crosscheck;
 mod doe;
 mod helpers;
 mod parse;
