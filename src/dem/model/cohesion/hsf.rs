@@ -3,7 +3,7 @@
 
 use super::hvdw::LoadHistory;
 use super::{
-    Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property, PropertyKind, running_max,
+    Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property, running_max,
 };
 use crate::dem::{DemError, non_negative, positive};
 
@@ -63,21 +63,9 @@ impl Cohesion for Hsf {
 
     fn liggghts_properties(&self) -> Vec<Property> {
         vec![
-            Property {
-                name: "initialBondNumber",
-                kind: PropertyKind::PerTypePair,
-                value: self.initial_bond_number,
-            },
-            Property {
-                name: "maximumBondNumber",
-                kind: PropertyKind::PerTypePair,
-                value: self.max_bond_number,
-            },
-            Property {
-                name: "bondGravity",
-                kind: PropertyKind::Scalar,
-                value: self.bond_gravity_m_s2,
-            },
+            Property::pair("initialBondNumber", self.initial_bond_number),
+            Property::pair("maximumBondNumber", self.max_bond_number),
+            Property::scalar("bondGravity", self.bond_gravity_m_s2),
         ]
     }
 }

@@ -2,7 +2,7 @@
 //! that shrinks with the largest load the contact has carried.
 
 use super::{
-    Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property, PropertyKind, running_max,
+    Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property, running_max,
 };
 use crate::dem::{DemError, non_negative, positive};
 
@@ -113,31 +113,11 @@ impl Cohesion for Hvdw {
 
     fn liggghts_properties(&self) -> Vec<Property> {
         vec![
-            Property {
-                name: "initialBondNumber",
-                kind: PropertyKind::PerTypePair,
-                value: self.bond_number,
-            },
-            Property {
-                name: "distanceCoefficient",
-                kind: PropertyKind::PerTypePair,
-                value: self.distance_coefficient_per_n,
-            },
-            Property {
-                name: "maximumDistance",
-                kind: PropertyKind::Scalar,
-                value: self.max_distance_m,
-            },
-            Property {
-                name: "minimumDistance",
-                kind: PropertyKind::Scalar,
-                value: self.min_distance_m,
-            },
-            Property {
-                name: "bondGravity",
-                kind: PropertyKind::Scalar,
-                value: self.bond_gravity_m_s2,
-            },
+            Property::pair("initialBondNumber", self.bond_number),
+            Property::pair("distanceCoefficient", self.distance_coefficient_per_n),
+            Property::scalar("maximumDistance", self.max_distance_m),
+            Property::scalar("minimumDistance", self.min_distance_m),
+            Property::scalar("bondGravity", self.bond_gravity_m_s2),
         ]
     }
 }

@@ -90,6 +90,18 @@ pub struct Property {
     pub value: f64,
 }
 
+impl Property {
+    /// A `peratomtypepair` property (same value for every type pair).
+    pub fn pair(name: &'static str, value: f64) -> Property {
+        Property { name, kind: PropertyKind::PerTypePair, value }
+    }
+
+    /// A `scalar` property.
+    pub fn scalar(name: &'static str, value: f64) -> Property {
+        Property { name, kind: PropertyKind::Scalar, value }
+    }
+}
+
 /// A cohesion model: its parameters, its per-contact history and its force.
 pub trait Cohesion: Copy + Debug + Send + Sync + 'static {
     /// Per-contact history; `Default` is the state of a new contact.

@@ -1,6 +1,6 @@
 //! SJKR2, the LIGGGHTS built-in `cohesion sjkr2` (`cohesion_model_sjkr2.h`).
 
-use super::{Cohesion, CohesionInput, Property, PropertyKind};
+use super::{Cohesion, CohesionInput, Property};
 use crate::dem::{DemError, non_negative};
 
 /// Simplified JKR cohesion: F = cohE · A [N], attractive, with the contact
@@ -41,11 +41,7 @@ impl Cohesion for Sjkr2 {
     }
 
     fn liggghts_properties(&self) -> Vec<Property> {
-        vec![Property {
-            name: "cohesionEnergyDensity",
-            kind: PropertyKind::PerTypePair,
-            value: self.cohesion_energy_density_j_m3,
-        }]
+        vec![Property::pair("cohesionEnergyDensity", self.cohesion_energy_density_j_m3)]
     }
 }
 

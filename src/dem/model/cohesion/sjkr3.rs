@@ -1,6 +1,6 @@
 //! SJKR3 (ft4cal plugin `sjkr3`): SJKR2 plus a constant initial force.
 
-use super::{Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property, PropertyKind};
+use super::{Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property};
 use crate::dem::{DemError, non_negative, positive};
 
 /// F = cohE · A + F_i [N], attractive; F_i = Bo · W with the reference
@@ -59,21 +59,9 @@ impl Cohesion for Sjkr3 {
 
     fn liggghts_properties(&self) -> Vec<Property> {
         vec![
-            Property {
-                name: "cohesionEnergyDensity",
-                kind: PropertyKind::PerTypePair,
-                value: self.cohesion_energy_density_j_m3,
-            },
-            Property {
-                name: "initialBondNumber",
-                kind: PropertyKind::PerTypePair,
-                value: self.bond_number,
-            },
-            Property {
-                name: "bondGravity",
-                kind: PropertyKind::Scalar,
-                value: self.bond_gravity_m_s2,
-            },
+            Property::pair("cohesionEnergyDensity", self.cohesion_energy_density_j_m3),
+            Property::pair("initialBondNumber", self.bond_number),
+            Property::scalar("bondGravity", self.bond_gravity_m_s2),
         ]
     }
 }

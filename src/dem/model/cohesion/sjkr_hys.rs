@@ -1,7 +1,7 @@
 //! SJKR-HYS (ft4cal plugin `sjkr_hys`): SJKR3 with hysteresis on the contact area.
 
 use super::{
-    Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property, PropertyKind, running_max,
+    Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property, running_max,
 };
 use crate::dem::{DemError, non_negative, positive};
 
@@ -85,26 +85,10 @@ impl Cohesion for SjkrHys {
 
     fn liggghts_properties(&self) -> Vec<Property> {
         vec![
-            Property {
-                name: "cohesionEnergyDensity",
-                kind: PropertyKind::PerTypePair,
-                value: self.cohesion_energy_density_j_m3,
-            },
-            Property {
-                name: "initialBondNumber",
-                kind: PropertyKind::PerTypePair,
-                value: self.bond_number,
-            },
-            Property {
-                name: "hysteresisFactor",
-                kind: PropertyKind::PerTypePair,
-                value: self.hysteresis_factor,
-            },
-            Property {
-                name: "bondGravity",
-                kind: PropertyKind::Scalar,
-                value: self.bond_gravity_m_s2,
-            },
+            Property::pair("cohesionEnergyDensity", self.cohesion_energy_density_j_m3),
+            Property::pair("initialBondNumber", self.bond_number),
+            Property::pair("hysteresisFactor", self.hysteresis_factor),
+            Property::scalar("bondGravity", self.bond_gravity_m_s2),
         ]
     }
 }
