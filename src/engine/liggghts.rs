@@ -24,8 +24,9 @@ const DRIVER_IN_SOURCE_TREE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/ligggh
 
 /// The executable that runs the decks: stock `liggghts`, or the plugin
 /// driver when the cohesion model is a plugin model. Search order for the
-/// driver: `[engine] driver` of the scene, `$FT4CAL_DRIVER`, the source
-/// tree's `liggghts/build/liggghts-ft4`, `liggghts-ft4` on PATH.
+/// driver: `[engine] driver` of the scene (if given, nothing else is
+/// tried), else `$FT4CAL_DRIVER`, the source tree's
+/// `liggghts/build/liggghts-ft4`, `liggghts-ft4` on PATH.
 pub fn executable(scene: &Scene, needs_plugin: bool) -> Result<PathBuf, EngineError> {
     if !needs_plugin {
         let p = scene.resolve(&scene.engine.liggghts);
@@ -35,15 +36,16 @@ pub fn executable(scene: &Scene, needs_plugin: bool) -> Result<PathBuf, EngineEr
             hint: "install it with liggghts/install.sh or set [engine] liggghts in the scene".into(),
         });
     }
-    let mut candidates: Vec<PathBuf> = Vec::new();
-    if let Some(d) = &scene.engine.driver {
-        candidates.push(scene.resolve(d));
-    }
-    if let Some(d) = std::env::var_os("FT4CAL_DRIVER") {
-        candidates.push(PathBuf::from(d));
-    }
-    candidates.push(PathBuf::from(DRIVER_IN_SOURCE_TREE));
-    candidates.push(PathBuf::from("liggghts-ft4"));
+    // An explicit driver in the scene is the only candidate: no silent fallback.
+    let candidates: Vec<PathBuf> = match &scene.engine.driver {
+        Some(d) => vec![scene.resolve(d)],
+        None => {
+            let mut c: Vec<PathBuf> = std::env::var_os("FT4CAL_DRIVER").map(PathBuf::from).into_iter().collect();
+            c.push(PathBuf::from(DRIVER_IN_SOURCE_TREE));
+            c.push(PathBuf::from("liggghts-ft4"));
+            c
+        }
+    };
     for c in &candidates {
         if let Some(p) = find_program(c) {
             return Ok(p);
@@ -314,6 +316,9 @@ fn assemble(
                     details.set_points.push(summary("shear_pre", &t.pre_shear.set_point));
                     for y in &t.yield_stages {
                         details.set_points.push(summary(&y.stage, &y.set_point));
+                        if let Some(i) = inertial(scene.shear.tip_speed_m_s / pr, pr, y.point.normal_stress_pa) {
+                            details.inertial_numbers.insert(y.stage.clone(), i);
+                        }
                     }
                     if let Some(i) = inertial(scene.shear.tip_speed_m_s / pr, pr, t.pre_shear.normal_stress_pa) {
                         details.inertial_numbers.insert("shear_pre".into(), i);

@@ -1,0 +1,232 @@
+//! The LIGGGHTS pipeline: gen-deck, meshes LIGGGHTS accepts, failures
+//! reported with the deck line, and the smoke scene through all three tests
+//! with physical-sense assertions.
+
+use crate::helpers::{ft4cal, have_program, repo};
+use serde_json::Value;
+use std::path::Path;
+
+fn read_json(p: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))).unwrap()
+}
+
+/// A scene file written into `dir` (relative paths resolve against it).
+fn scene_file(dir: &Path, text: &str) -> std::path::PathBuf {
+    let p = dir.join("scene.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn gen_deck_writes_manifest_meshes_and_one_deck_per_stage() {
+    let out = tempfile::tempdir().unwrap();
+    ft4cal()
+        .args(["gen-deck", "--scene"])
+        .arg(repo("examples/scenes/smoke.toml"))
+        .arg("--out")
+        .arg(out.path())
+        .assert()
+        .success();
+    let m = read_json(&out.path().join("manifest.json"));
+    let names: Vec<&str> = m["stages"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["fill", "shear_pre", "shear_yield_1", "shear_yield_2", "shear_yield_3", "compress", "wallfric"]);
+    for n in &names {
+        let deck = std::fs::read_to_string(out.path().join(n).join("in.deck")).unwrap();
+        assert!(!deck.contains("{{") && !deck.contains("{%"), "{n}: unrendered template syntax");
+        assert!(!deck.contains("dump "), "{n}: dumps are off unless asked");
+    }
+    for mesh in ["head.stl", "disc.stl"] {
+        assert!(out.path().join("meshes").join(mesh).is_file());
+    }
+    // time step reported: 0.2 of the Rayleigh time of the smallest particle
+    let f = m["timestep"]["dt_s"].as_f64().unwrap() / m["timestep"]["rayleigh_s"].as_f64().unwrap();
+    assert!((f - 0.2).abs() < 1e-12);
+    assert_eq!(m["contact"], "model hertz tangential history cohesion sjkr2");
+    assert_eq!(m["deck_hash"].as_str().unwrap().len(), 64);
+}
+
+#[test]
+fn gen_deck_snapshot_of_the_compress_deck() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_file(
+        dir.path(),
+        "name = \"snap\"\ntests = [\"compress\"]\n[numerics]\nparticles = 500\n[compress]\nsteps_pa = [1000.0, 5000.0]\n",
+    );
+    let out = dir.path().join("decks");
+    ft4cal().args(["gen-deck", "--scene"]).arg(&scene).arg("--out").arg(&out).assert().success();
+    let deck = std::fs::read_to_string(out.join("compress/in.deck")).unwrap();
+    insta::assert_snapshot!("compress_deck", deck);
+}
+
+#[test]
+fn gen_deck_refuses_a_time_step_above_the_limit_with_the_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_file(dir.path(), "[numerics]\ndt_fraction = 0.5\n");
+    let a = ft4cal().args(["gen-deck", "--scene"]).arg(&scene).arg("--out").arg(dir.path().join("o")).assert().failure();
+    let err = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+    assert!(err.contains("numerics.dt_fraction") && err.contains("max_dt_fraction"), "{err}");
+}
+
+#[test]
+fn a_plugin_model_without_its_driver_is_refused_clearly() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_file(
+        dir.path(),
+        "[cohesion]\nmodel = \"sjkr3\"\ncohesion_energy_density = 5000\nbond_number = 2000\n[engine]\ndriver = \"no/such/liggghts-ft4\"\n",
+    );
+    let a = ft4cal()
+        .args(["run", "--runner", "liggghts", "--scene"])
+        .arg(&scene)
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .assert()
+        .failure();
+    let err = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+    assert!(err.contains("plugin driver") && err.contains("sjkr3") && err.contains("build-plugins.sh"), "{err}");
+}
+
+/// The generated shear head (18 blades stopping short of the axis) and
+/// disc load in LIGGGHTS: no "more than 5 neighbours" or other mesh error.
+#[test]
+fn liggghts_accepts_the_generated_meshes() {
+    if !have_program("liggghts") {
+        panic!("liggghts is not installed (CI installs it with liggghts/install.sh)");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("decks");
+    ft4cal()
+        .args(["gen-deck", "--scene"])
+        .arg(repo("examples/scenes/smoke.toml"))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    let m = read_json(&out.join("manifest.json"));
+    let h = m["geometry"]["box_half_width_m"].as_f64().unwrap();
+    let top = m["geometry"]["box_top_m"].as_f64().unwrap();
+    let deck = format!(
+        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n\
+         region d block -{h} {h} -{h} {h} -{h} {top} units box\ncreate_box 3 d\n\
+         fix m1 all property/global youngsModulus peratomtype 1e7 1e7 1e7\n\
+         fix m2 all property/global poissonsRatio peratomtype 0.3 0.3 0.3\n\
+         fix head all mesh/surface file meshes/head.stl type 3\n\
+         fix disc all mesh/surface file meshes/disc.stl type 2\nrun 0\n"
+    );
+    std::fs::write(out.join("mesh.in"), deck).unwrap();
+    let o = std::process::Command::new("liggghts").args(["-in", "mesh.in"]).current_dir(&out).output().unwrap();
+    let screen = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && !screen.contains("ERROR"), "{screen}");
+    let n_head = m["meshes"][0]["triangles"].as_u64().unwrap();
+    assert!(screen.contains(&format!("mesh head containing {n_head} triangle(s) successful")), "{screen}");
+}
+
+/// A stage that exceeds its time-out is reported as such; nothing is turned into a number.
+#[test]
+fn a_timed_out_stage_is_reported_and_yields_no_response() {
+    if !have_program("liggghts") {
+        panic!("liggghts is not installed (CI installs it with liggghts/install.sh)");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[numerics]\nparticles = 300\nstage_timeout_s = 1.0\n");
+    let out = dir.path().join("run");
+    ft4cal().args(["run", "--runner", "liggghts", "--scene"]).arg(&scene).arg("--out").arg(&out).assert().failure();
+    let r = read_json(&out.join("responses.json"));
+    assert_eq!(r["status"], "failed");
+    assert_eq!(r["failures"][0]["stage"], "fill");
+    assert_eq!(r["failures"][0]["kind"], "timeout");
+    assert!(r["responses"].as_object().unwrap().is_empty());
+    assert_eq!(r["stages"][1]["status"], "skipped");
+}
+
+/// A LIGGGHTS ERROR is reported with its message and the deck line.
+/// (E > 1e9 Pa needs `hard_particles yes`, which the scene does not ask for.)
+#[test]
+fn a_liggghts_error_is_reported_with_the_deck_line() {
+    if !have_program("liggghts") {
+        panic!("liggghts is not installed (CI installs it with liggghts/install.sh)");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[material]\nyoung_pa = 5e9\n[numerics]\nparticles = 300\n");
+    let out = dir.path().join("run");
+    ft4cal().args(["run", "--runner", "liggghts", "--scene"]).arg(&scene).arg("--out").arg(&out).assert().failure();
+    let r = read_json(&out.join("responses.json"));
+    let f = &r["failures"][0];
+    assert_eq!(f["stage"], "fill");
+    assert_eq!(f["kind"], "error");
+    assert!(f["message"].as_str().unwrap().contains("LIGGGHTS:"), "{f}");
+    let line = f["deck_line"].as_str().unwrap_or_else(|| panic!("no deck line: {f}"));
+    assert!(line.starts_with("in.deck:"), "{line}");
+    assert!(r["responses"].as_object().unwrap().is_empty());
+}
+
+/// The smoke scene end to end with real LIGGGHTS: fill, shear cell (pre-shear
+/// and three yield points), compressibility and wall friction. Physical
+/// sense, not exact numbers: every controlled stage held σ within 5 %;
+/// τ_pre/σ_pre in [0.2, 1.2]; yield τ increasing with σ; compressibility
+/// positive and increasing with stress; a wall friction angle between 0 and
+/// atan(μ_w) + 10° (the wall cannot carry more than sliding friction plus
+/// the scatter of a 1 200-particle bed).
+#[test]
+fn smoke_scene_runs_all_three_tests_with_physical_sense() {
+    if !have_program("liggghts") {
+        panic!("liggghts is not installed (CI installs it with liggghts/install.sh)");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("smoke");
+    let a = ft4cal()
+        .args(["run", "--runner", "liggghts", "--jobs", "2", "--scene"])
+        .arg(repo("examples/scenes/smoke.toml"))
+        .arg("--out")
+        .arg(&out)
+        .assert();
+    let o = a.get_output();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let r = read_json(&out.join("responses.json"));
+    assert_eq!(r["status"], "ok", "{stderr}");
+    let resp = &r["responses"];
+    for k in ["pre_shear_stress", "yield_slope", "yield_intercept", "compressibility", "wall_friction_angle"] {
+        assert!(resp[k].as_f64().is_some_and(f64::is_finite), "{k} missing: {resp}");
+    }
+    // σ held
+    let sp = r["details"]["set_points"].as_array().unwrap();
+    assert!(sp.len() >= 1 + 3 + 3 + 3, "{sp:?}");
+    for s in sp {
+        let dev = s["relative_deviation"].as_f64().unwrap();
+        assert!(dev.abs() < 0.05, "set point missed: {s}");
+    }
+    // pre-shear ratio
+    let shear = &r["details"]["shear"];
+    let sigma_pre = shear["pre_shear"]["normal_stress_pa"].as_f64().unwrap();
+    let tau_pre = shear["pre_shear"]["steady"]["mean"].as_f64().unwrap();
+    let ratio = tau_pre / sigma_pre;
+    assert!((0.2..=1.2).contains(&ratio), "τ_pre/σ_pre = {ratio}");
+    // yield points increase with σ
+    let mut pts: Vec<(f64, f64)> = shear["yield_stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|y| (y["point"]["normal_stress_pa"].as_f64().unwrap(), y["point"]["shear_stress_pa"].as_f64().unwrap()))
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert!(pts.windows(2).all(|w| w[1].1 > w[0].1), "yield τ not increasing with σ: {pts:?}");
+    // compressibility positive and increasing
+    let curve: Vec<f64> = r["details"]["compress"]["curve"]["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["percent"].as_f64().unwrap())
+        .collect();
+    assert_eq!(curve.len(), 3);
+    assert!(curve[0] > 0.0 && curve.windows(2).all(|w| w[1] > w[0]), "compressibility curve {curve:?}");
+    // wall friction angle
+    let phi = resp["wall_friction_angle"].as_f64().unwrap();
+    assert!(phi > 0.0 && phi < 0.25f64.atan().to_degrees() + 10.0, "wall friction angle {phi}");
+    // provenance
+    let p = &r["provenance"];
+    assert!(p["version"].as_str().unwrap().contains("3.8"), "{p}");
+    let n = p["particle_count"].as_u64().unwrap();
+    assert!((1000..=1450).contains(&n), "particles {n} vs target 1200");
+    assert!(p["atom_steps_per_s"].as_f64().unwrap() > 0.0);
+    assert_eq!(p["deck_hash"].as_str().unwrap().len(), 64);
+}
