@@ -11,6 +11,27 @@
 //! it are absent, never filled in. [`RunOutput::status`] is then
 //! [`RunStatus::Failed`]. `run_scene` returns `Err` only when nothing could
 //! be run (bad scene for decks, missing executable, I/O).
+//!
+//! Use from a sweep (one design point):
+//!
+//! ```no_run
+//! use ft4cal::config::scene::Scene;
+//! use ft4cal::engine::{RunOptions, run_scene};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let mut scene = Scene::load("examples/scenes/smoke.toml".as_ref())?;
+//! scene.set_parameter("young_pa", 30e6)?;      // names: config::scene::PARAMETERS
+//! scene.set_parameter("friction", 0.15)?;
+//! let out = run_scene(&scene, &RunOptions { jobs: 2, ..RunOptions::default() }, "out/run_001".as_ref())?;
+//! if out.is_complete() {
+//!     for (key, value) in &out.responses { println!("{key} = {value} {}", key.unit()); }
+//! } else {
+//!     for f in &out.failures { eprintln!("{}: {} {}", f.stage, f.kind, f.message); }
+//! }
+//! # Ok(()) }
+//! ```
+//!
+//! `out_dir/responses.json` is the serialized [`RunOutput`] (written
+//! atomically); its presence with `"status": "ok"` marks a finished point.
 
 pub mod extract;
 pub mod liggghts;

@@ -105,7 +105,7 @@ fn liggghts_accepts_the_generated_meshes() {
     let h = m["geometry"]["box_half_width_m"].as_f64().unwrap();
     let top = m["geometry"]["box_top_m"].as_f64().unwrap();
     let deck = format!(
-        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n\
+        "atom_style granular\natom_modify map array sort 0 0.0\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n\
          region d block -{h} {h} -{h} {h} -{h} {top} units box\ncreate_box 3 d\n\
          fix m1 all property/global youngsModulus peratomtype 1e7 1e7 1e7\n\
          fix m2 all property/global poissonsRatio peratomtype 0.3 0.3 0.3\n\
