@@ -107,12 +107,17 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &process::Outcome, rel: &str)
         let deck_line = log.as_ref().and_then(deck_line_of).or_else(|| deck_line_of(l));
         let kind = if l.lost_atoms.iter().any(|x| x.fatal) || e.message.contains("Lost atoms") { "lost_atoms" } else { "error" };
         failure = Some(fail(kind, format!("LIGGGHTS: {}", e.message), deck_line));
+    } else if best.is_some_and(|l| l.interrupted) {
+        failure = Some(fail("interrupted", "LIGGGHTS caught SIGINT/SIGTERM from outside ft4cal and stopped".into(), None));
     } else if let Some(l) = best.filter(|l| !l.lost_atoms.is_empty() || l.runs.iter().any(|r| !r.atom_drops().is_empty())) {
         failure = Some(fail("lost_atoms", l.problems().join("; "), None));
     } else if let Some(l) = best.filter(|l| !l.non_finite().is_empty()) {
         failure = Some(fail("nan", l.problems().join("; "), None));
     } else if !outcome.status.is_some_and(|s| s.success()) {
-        failure = Some(fail("crash", format!("LIGGGHTS exited with {:?} and no ERROR line", outcome.status), None));
+        let tail: Vec<&str> = screen_text.lines().filter(|l| !l.trim().is_empty()).collect();
+        let tail = tail[tail.len().saturating_sub(3)..].join(" | ");
+        let code = outcome.status.and_then(|s| s.code()).map_or("a signal".to_string(), |c| format!("code {c}"));
+        failure = Some(fail("crash", format!("LIGGGHTS exited with {code} and no ERROR line; screen ends: {tail}"), None));
     } else if print.as_ref().is_some_and(|p| !p.non_finite().is_empty()) {
         let n = &print.as_ref().unwrap().non_finite()[0];
         failure = Some(fail("nan", format!("series.txt line {}: {} in column `{}`", n.line, n.value, n.column), None));

@@ -113,7 +113,7 @@ pub struct StageReport {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Failure {
     pub stage: String,
-    /// `error`, `lost_atoms`, `nan`, `timeout`, `crash`, `no_output`, `extraction`.
+    /// `error`, `lost_atoms`, `nan`, `timeout`, `interrupted`, `crash`, `no_output`, `extraction`.
     pub kind: String,
     pub message: String,
     /// The deck line LIGGGHTS was executing, when known.

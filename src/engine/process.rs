@@ -87,10 +87,13 @@ pub fn spawn(launch: &Launch) -> std::io::Result<Running> {
     Ok(Running { child, started: Instant::now(), launch: launch.clone() })
 }
 
+/// Is the effective user root? (OpenMPI refuses root without a flag.) Read
+/// from `/proc/self/status` (`Uid: real effective …`).
 fn nix_is_root() -> bool {
-    // The effective uid is not in std; root's HOME/USER are a fair proxy and
-    // the flag is harmless for non-root users of OpenMPI.
-    std::env::var("USER").map(|u| u == "root").unwrap_or(false)
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| s.lines().find(|l| l.starts_with("Uid:")).map(|l| l.split_whitespace().nth(2) == Some("0")))
+        .unwrap_or(false)
 }
 
 impl Running {
