@@ -20,6 +20,13 @@ pub fn run(args: &GenDeckArgs) -> anyhow::Result<()> {
         manifest.timestep.dt_s,
         manifest.timestep.fraction
     );
+    let max_steps: u64 = manifest.stages.iter().map(|s| s.max_steps).sum();
+    eprintln!(
+        "cost bound: {} steps over all stages × ~{} particles = {:.2e} atom-steps (loops stop earlier when their criteria are met)",
+        max_steps,
+        g.insert_count,
+        max_steps as f64 * g.insert_count as f64
+    );
     println!("{}", args.out.join("manifest.json").display());
     Ok(())
 }
