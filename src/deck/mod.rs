@@ -16,7 +16,7 @@
 //! Every `series.txt` is a `fix print` file titled
 //! `# step time target_pa fz tz [z] omega phase`: set point [Pa], tool force F_z
 //! [N] and torque T_z [N·m], tool height [m] (stages that create the tool), head angular velocity [rad/s] and the phase
-//! flag (0 transient, 1 measurement window, 2 relaxation). Log lines
+//! flag (0 holds, 1 yield rotation, 2 relaxation after pre-shear). Log lines
 //! `FT4CAL capped <loop>` mark loops that hit their window cap.
 
 pub mod contact;
