@@ -89,6 +89,22 @@ pub fn spawn(launch: &Launch) -> std::io::Result<Running> {
 
 /// Is the effective user root? (OpenMPI refuses root without a flag.) Read
 /// from `/proc/self/status` (`Uid: real effective …`).
+/// Send `sig` to the process group led by `pid` if `pid` leads its own
+/// group, else to `pid` alone. `pid` must be positive.
+fn signal_own_group(pid: libc::pid_t, sig: libc::c_int) {
+    if pid <= 0 {
+        return;
+    }
+    // SAFETY: getpgid and kill take plain integers and have no memory effects.
+    unsafe {
+        if libc::getpgid(pid) == pid {
+            libc::kill(-pid, sig);
+        } else {
+            libc::kill(pid, sig);
+        }
+    }
+}
+
 fn nix_is_root() -> bool {
     std::fs::read_to_string("/proc/self/status")
         .ok()
@@ -112,10 +128,13 @@ impl Running {
         Ok(None)
     }
 
-    /// Terminate the whole process group (SIGTERM, then SIGKILL after 2 s).
+    /// Terminate the stage's process group (SIGTERM, then SIGKILL after
+    /// 2 s). The group is signalled only if it really is the child's own
+    /// group (pgid == pid, set at spawn); otherwise only the child is
+    /// signalled, so no other process can ever be hit.
     pub fn kill_group(&mut self) {
-        let pgid = self.child.id();
-        let _ = Command::new("kill").args(["-TERM", &format!("-{pgid}")]).status();
+        let pid = self.child.id() as libc::pid_t;
+        signal_own_group(pid, libc::SIGTERM);
         let deadline = Instant::now() + Duration::from_secs(2);
         while Instant::now() < deadline {
             if let Ok(Some(_)) = self.child.try_wait() {
@@ -123,7 +142,7 @@ impl Running {
             }
             std::thread::sleep(Duration::from_millis(50));
         }
-        let _ = Command::new("kill").args(["-KILL", &format!("-{pgid}")]).status();
+        signal_own_group(pid, libc::SIGKILL);
         let _ = self.child.kill();
     }
 
