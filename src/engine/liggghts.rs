@@ -24,8 +24,9 @@ const DRIVER_IN_SOURCE_TREE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/ligggh
 
 /// The executable that runs the decks: stock `liggghts`, or the plugin
 /// driver when the cohesion model is a plugin model. Search order for the
-/// driver: `[engine] driver` of the scene, `$FT4CAL_DRIVER`, the source
-/// tree's `liggghts/build/liggghts-ft4`, `liggghts-ft4` on PATH.
+/// driver: `[engine] driver` of the scene (if given, nothing else is
+/// tried), else `$FT4CAL_DRIVER`, the source tree's
+/// `liggghts/build/liggghts-ft4`, `liggghts-ft4` on PATH.
 pub fn executable(scene: &Scene, needs_plugin: bool) -> Result<PathBuf, EngineError> {
     if !needs_plugin {
         let p = scene.resolve(&scene.engine.liggghts);
@@ -35,15 +36,16 @@ pub fn executable(scene: &Scene, needs_plugin: bool) -> Result<PathBuf, EngineEr
             hint: "install it with liggghts/install.sh or set [engine] liggghts in the scene".into(),
         });
     }
-    let mut candidates: Vec<PathBuf> = Vec::new();
-    if let Some(d) = &scene.engine.driver {
-        candidates.push(scene.resolve(d));
-    }
-    if let Some(d) = std::env::var_os("FT4CAL_DRIVER") {
-        candidates.push(PathBuf::from(d));
-    }
-    candidates.push(PathBuf::from(DRIVER_IN_SOURCE_TREE));
-    candidates.push(PathBuf::from("liggghts-ft4"));
+    // An explicit driver in the scene is the only candidate: no silent fallback.
+    let candidates: Vec<PathBuf> = match &scene.engine.driver {
+        Some(d) => vec![scene.resolve(d)],
+        None => {
+            let mut c: Vec<PathBuf> = std::env::var_os("FT4CAL_DRIVER").map(PathBuf::from).into_iter().collect();
+            c.push(PathBuf::from(DRIVER_IN_SOURCE_TREE));
+            c.push(PathBuf::from("liggghts-ft4"));
+            c
+        }
+    };
     for c in &candidates {
         if let Some(p) = find_program(c) {
             return Ok(p);
@@ -105,12 +107,17 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &process::Outcome, rel: &str)
         let deck_line = log.as_ref().and_then(deck_line_of).or_else(|| deck_line_of(l));
         let kind = if l.lost_atoms.iter().any(|x| x.fatal) || e.message.contains("Lost atoms") { "lost_atoms" } else { "error" };
         failure = Some(fail(kind, format!("LIGGGHTS: {}", e.message), deck_line));
+    } else if best.is_some_and(|l| l.interrupted) {
+        failure = Some(fail("interrupted", "LIGGGHTS caught SIGINT/SIGTERM from outside ft4cal and stopped".into(), None));
     } else if let Some(l) = best.filter(|l| !l.lost_atoms.is_empty() || l.runs.iter().any(|r| !r.atom_drops().is_empty())) {
         failure = Some(fail("lost_atoms", l.problems().join("; "), None));
     } else if let Some(l) = best.filter(|l| !l.non_finite().is_empty()) {
         failure = Some(fail("nan", l.problems().join("; "), None));
     } else if !outcome.status.is_some_and(|s| s.success()) {
-        failure = Some(fail("crash", format!("LIGGGHTS exited with {:?} and no ERROR line", outcome.status), None));
+        let tail: Vec<&str> = screen_text.lines().filter(|l| !l.trim().is_empty()).collect();
+        let tail = tail[tail.len().saturating_sub(3)..].join(" | ");
+        let code = outcome.status.and_then(|s| s.code()).map_or("a signal".to_string(), |c| format!("code {c}"));
+        failure = Some(fail("crash", format!("LIGGGHTS exited with {code} and no ERROR line; screen ends: {tail}"), None));
     } else if print.as_ref().is_some_and(|p| !p.non_finite().is_empty()) {
         let n = &print.as_ref().unwrap().non_finite()[0];
         failure = Some(fail("nan", format!("series.txt line {}: {} in column `{}`", n.line, n.value, n.column), None));
@@ -314,6 +321,9 @@ fn assemble(
                     details.set_points.push(summary("shear_pre", &t.pre_shear.set_point));
                     for y in &t.yield_stages {
                         details.set_points.push(summary(&y.stage, &y.set_point));
+                        if let Some(i) = inertial(scene.shear.tip_speed_m_s / pr, pr, y.point.normal_stress_pa) {
+                            details.inertial_numbers.insert(y.stage.clone(), i);
+                        }
                     }
                     if let Some(i) = inertial(scene.shear.tip_speed_m_s / pr, pr, t.pre_shear.normal_stress_pa) {
                         details.inertial_numbers.insert("shear_pre".into(), i);

@@ -4,5 +4,6 @@ mod crosscheck;
 mod doe;
 mod helpers;
 mod parse;
+mod pipeline;
 mod plugins;
 mod sweep;
