@@ -495,7 +495,11 @@ pub struct ShearTest {
     pub tip_speed_m_s: f64,
     /// Yield: the tip speed ramps from 0 to `tip_speed_m_s` over this many windows.
     pub yield_ramp_windows: usize,
-    /// Yield is passed when τ has fallen by this fraction below its peak.
+    /// The yield deck stops once the window-mean τ has fallen by this
+    /// fraction below its peak. It must exceed the extraction's noise floor
+    /// (`responses::PeakCriterion`: 6·√2 × the pre-shear scatter, ~16 % of the
+    /// peak on the smoke scene), or the peak is not confirmed: 0.05 stopped
+    /// the smoke scene's first yield stage at a 14.6 % drop, short of it.
     pub peak_drop: f64,
     /// Relaxation after pre-shear, in windows at constant σ_pre without rotation.
     pub relax_windows: usize,
@@ -508,7 +512,7 @@ impl Default for ShearTest {
             yield_pa: vec![2000.0, 1750.0, 1500.0, 1250.0, 1000.0],
             tip_speed_m_s: 0.01,
             yield_ramp_windows: 3,
-            peak_drop: 0.05,
+            peak_drop: 0.25,
             relax_windows: 1,
         }
     }

@@ -83,6 +83,19 @@ pub fn spawn(launch: &Launch) -> std::io::Result<Running> {
         .stdout(Stdio::from(screen))
         .stderr(Stdio::from(screen_err))
         .process_group(0);
+    // The stage runs in its own process group (so a time-out can stop it and
+    // its MPI ranks), which a Ctrl-C or kill of ft4cal no longer reaches: ask
+    // the kernel to send SIGTERM when the spawning thread dies, so an
+    // interrupted ft4cal never leaves LIGGGHTS running in a sweep directory.
+    // SAFETY: `prctl` is async-signal-safe and touches no memory of ours.
+    unsafe {
+        cmd.pre_exec(|| {
+            if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM as libc::c_ulong, 0, 0, 0) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
     let child = cmd.spawn()?;
     Ok(Running { child, started: Instant::now(), launch: launch.clone() })
 }

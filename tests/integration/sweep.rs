@@ -11,7 +11,7 @@ fn mtime(p: &Path) -> SystemTime {
 }
 
 fn sweep_args(out: &Path) -> Vec<String> {
-    ["sweep", "--study", repo("examples/studies/smoke.toml").to_str().unwrap(), "--runner", "liggghts", "--out", out.to_str().unwrap(), "--quiet"]
+    ["sweep", "--study", repo("examples/studies/smoke.toml").to_str().unwrap(), "--runner", "liggghts", "--out", out.to_str().unwrap(), "--jobs", "2", "--quiet"]
         .map(String::from)
         .to_vec()
 }
@@ -40,14 +40,17 @@ fn smoke_study_sweep_survives_a_kill_resumes_and_fits() {
     assert!(killed.success());
     let _ = child.wait();
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    assert!(csv.lines().filter(|l| l.contains(",pending,")).count() >= 3, "unfinished points must be pending:\n{csv}");
+    let done: Vec<usize> = (1..=5).filter(|r| out.join(format!("runs/run-{r:03}/responses.json")).exists()).collect();
+    assert!(done.len() < 5, "the kill came too late to interrupt anything");
+    assert_eq!(csv.lines().filter(|l| l.contains(",pending,")).count(), 5 - done.len(), "unfinished points must be pending:\n{csv}");
     let first_written = mtime(&first);
 
     // 2. Resume: only unfinished points run; the finished one is untouched.
     let o = ft4cal().args(sweep_args(&out)).timeout(Duration::from_secs(2400)).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
-    assert!(err.contains("5 points, 1 already finished, 4 run now"), "{err}");
+    let expect = format!("5 points, {} already finished, {} run now", done.len(), 5 - done.len());
+    assert!(err.contains(&expect), "expected `{expect}` in:\n{err}");
     assert_eq!(mtime(&first), first_written, "the finished point was redone");
 
     // 3. Physical sense: all ok, the wall friction angle rises with the
