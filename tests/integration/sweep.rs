@@ -36,11 +36,16 @@ fn smoke_study_sweep_survives_a_kill_resumes_and_fits() {
         std::thread::sleep(Duration::from_millis(200));
     }
     std::thread::sleep(Duration::from_secs(2)); // let point 2 start, so the kill interrupts it
-    let killed = std::process::Command::new("kill").args(["-KILL", &format!("-{}", child.id())]).status().unwrap();
-    assert!(killed.success());
-    let _ = child.wait();
+    // SAFETY: the child leads its own process group (process_group(0)), so
+    // -pid names exactly ft4cal and what it started in that group.
+    let pgid = child.id() as libc::pid_t;
+    assert!(pgid > 0);
+    assert_eq!(unsafe { libc::kill(-pgid, libc::SIGKILL) }, 0, "kill failed");
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "the sweep was not killed: {status}");
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let done: Vec<usize> = (1..=5).filter(|r| out.join(format!("runs/run-{r:03}/responses.json")).exists()).collect();
+    eprintln!("killed after {:.0} s with points {done:?} finished", t0.elapsed().as_secs_f64());
     assert!(done.len() < 5, "the kill came too late to interrupt anything");
     assert_eq!(csv.lines().filter(|l| l.contains(",pending,")).count(), 5 - done.len(), "unfinished points must be pending:\n{csv}");
     let first_written = mtime(&first);
