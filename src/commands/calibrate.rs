@@ -104,6 +104,9 @@ fn report(material: &str, inv: &Value, val: &RunOutput) -> String {
     if !out_of_reach.is_empty() {
         s += &format!("\nOut of the model's reach within the bounds: {}.\n", out_of_reach.join(", "));
     }
+    for c in inv["fit_cautions"].as_array().into_iter().flatten().filter_map(Value::as_str) {
+        s += &format!("\nCaution: {c}.\n");
+    }
     for f in &val.failures {
         s += &format!("\nValidation stage `{}` failed ({}): {}\n", f.stage, f.kind, f.message);
     }

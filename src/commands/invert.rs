@@ -34,7 +34,12 @@ pub fn compute(a: &InvertArgs) -> anyhow::Result<(Value, String)> {
     let t0 = std::time::Instant::now();
     let inv = invert(&model, &chosen, &bounds, &InvertOptions { seed: a.seed, ..Default::default() })?;
     let seconds = t0.elapsed().as_secs_f64();
-    let doc = document(&a.material, &model, &chosen, &bounds, &inv, seconds);
+    let mut doc = document(&a.material, &model, &chosen, &bounds, &inv, seconds);
+    let cautions = fit_cautions(&a.model, &chosen);
+    for c in &cautions {
+        eprintln!("warning: {c}");
+    }
+    doc["fit_cautions"] = json!(cautions);
     Ok((doc, text(&a.material, &model, &chosen, &bounds, &inv)))
 }
 
@@ -108,6 +113,33 @@ fn choose_targets(a: &InvertArgs, model: &Model, material: &ft4cal::config::targ
         .iter()
         .map(|k| Target { response: k.clone(), value: material.values[&ResponseKey::parse(k).expect("checked")], weight: *weights.get(k).unwrap_or(&1.0) })
         .collect())
+}
+
+/// Warnings about the fits behind the matched responses, from the `fit`
+/// details that `ft4cal fit` writes into the model file (a hand-written model
+/// has none): an equation resting on aliased effects or without residual
+/// degrees of freedom predicts poorly away from its runs.
+fn fit_cautions(model: &std::path::Path, chosen: &[Target]) -> Vec<String> {
+    let Ok(raw) = ft4cal::config::load_json::<ft4cal::doe::model::ModelFile>(model) else { return Vec::new() };
+    let mut out = Vec::new();
+    for r in raw.responses.iter().filter(|r| chosen.iter().any(|t| t.response == r.name)) {
+        let Some(fit) = &r.fit else { continue };
+        let runs = fit["runs_used"].as_array().map_or(0, |a| a.len());
+        let terms = r.terms.len();
+        let aliased: Vec<String> = fit["aliases"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|g| format!("{} = {}", g["term"].as_str().unwrap_or("?"), g["aliases"].as_array().into_iter().flatten().filter_map(Value::as_str).collect::<Vec<_>>().join(" = ")))
+            .collect();
+        if runs <= terms {
+            out.push(format!("`{}` was fitted on {runs} run(s) for {terms} coefficient(s): no residual degrees of freedom, so its prediction cannot be checked", r.name));
+        }
+        if !aliased.is_empty() {
+            out.push(format!("`{}` has aliased effects ({}): its coefficients are confounded", r.name, aliased.join("; ")));
+        }
+    }
+    out
 }
 
 /// Widest extrapolation `--bound` accepts, in coded units.

@@ -231,3 +231,31 @@ fn bad_input_files_are_refused_with_their_messages() {
     }
     assert!(checked >= 8, "only {checked} bad files checked");
 }
+
+#[test]
+fn invert_warns_when_a_response_rests_on_too_few_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    synthetic_sweep(dir.path(), |x| 1.6 + 0.2 * x[2]);
+    // Keep pre_shear_stress in two runs only (1 and 16: all factors flip).
+    let csv = std::fs::read_to_string(dir.path().join("results.csv")).unwrap();
+    let mut lines: Vec<String> = csv.lines().map(String::from).collect();
+    for l in lines.iter_mut().skip(1) {
+        let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+        if !(cells[0] == "1" || cells[0] == "16") {
+            cells[5].clear();
+        }
+        *l = cells.join(",");
+    }
+    std::fs::write(dir.path().join("results.csv"), lines.join("\n") + "\n").unwrap();
+    let model = dir.path().join("m.json");
+    assert!(ft4cal().args(["fit", "--results", dir.path().to_str().unwrap(), "--out", model.to_str().unwrap()]).output().unwrap().status.success());
+    let targets = dir.path().join("t.toml");
+    std::fs::write(&targets, "[[material]]\nname = \"x\"\npre_shear_stress = 1.7\ncompressibility = 3.2\n").unwrap();
+    let out = ft4cal().args(["invert", "--model", model.to_str().unwrap(), "--targets", targets.to_str().unwrap(), "--material", "x", "--format", "json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let cautions: Vec<&str> = v["fit_cautions"].as_array().unwrap().iter().filter_map(Value::as_str).collect();
+    assert!(cautions.iter().any(|c| c.contains("`pre_shear_stress` was fitted on 2 run(s)")), "{cautions:?}");
+    assert!(cautions.iter().any(|c| c.contains("`pre_shear_stress` has aliased effects")), "{cautions:?}");
+    assert!(!cautions.iter().any(|c| c.contains("`compressibility`")), "compressibility is well fitted: {cautions:?}");
+}
