@@ -2,13 +2,13 @@
 //! Every step writes its files under `--out` and is resumable: rerunning the
 //! same command reuses finished sweep points and a finished validation run.
 
-use crate::cli::{CalibrateArgs, FitArgs, Format, InvertArgs, Runner};
+use crate::cli::{CalibrateArgs, FitArgs, Format, InvertArgs};
 use anyhow::Context;
 use ft4cal::config::scene::Scene;
 use ft4cal::config::{Study, Targets};
-use ft4cal::engine::{RunOptions, RunOutput};
+use ft4cal::engine::RunOutput;
 use ft4cal::responses::ResponseKey;
-use ft4cal::sweep::{run_sweep, study_scene, LiggghtsRunner, PointRunner, SweepOptions};
+use ft4cal::sweep::{run_sweep, study_scene, PointRunner, SweepOptions};
 use ft4cal::util::{sig, write_atomic};
 use serde_json::Value;
 
@@ -16,10 +16,7 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
     let study = Study::load(&a.study)?;
     let targets = Targets::load(&a.targets)?;
     targets.material(&a.targets, &a.material)?; // fail before the long part
-    let runner = match a.runner {
-        Runner::Liggghts => LiggghtsRunner { options: RunOptions { ranks: Some(a.ranks.max(1)), ..Default::default() } },
-        Runner::Native => anyhow::bail!("--runner native: the native engine cannot run whole FT4 scenes yet; use --runner liggghts"),
-    };
+    let runner = super::point_runner(a.runner, a.ranks)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
 
     eprintln!("[1/5] design: {} points", study.design.runs().len());

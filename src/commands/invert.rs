@@ -4,7 +4,7 @@ use crate::cli::{Format, InvertArgs};
 use ft4cal::config::Targets;
 use ft4cal::doe::factor::parse_range;
 use ft4cal::doe::invert::{invert, InvertOptions, Inversion, Target};
-use ft4cal::doe::model::Model;
+use ft4cal::doe::model::{Model, ModelFile};
 use ft4cal::responses::ResponseKey;
 use ft4cal::util::sig;
 use serde_json::{json, Map, Value};
@@ -26,7 +26,8 @@ pub fn run(a: &InvertArgs) -> anyhow::Result<()> {
 
 /// The inversion's JSON document and its text rendering.
 pub fn compute(a: &InvertArgs) -> anyhow::Result<(Value, String)> {
-    let model = Model::load(&a.model)?;
+    let raw: ModelFile = ft4cal::config::load_json(&a.model)?;
+    let model = Model::from_file(&a.model, &raw)?;
     let targets = Targets::load(&a.targets)?;
     let material = targets.material(&a.targets, &a.material)?;
     let chosen = choose_targets(a, &model, material)?;
@@ -35,7 +36,7 @@ pub fn compute(a: &InvertArgs) -> anyhow::Result<(Value, String)> {
     let inv = invert(&model, &chosen, &bounds, &InvertOptions { seed: a.seed, ..Default::default() })?;
     let seconds = t0.elapsed().as_secs_f64();
     let mut doc = document(&a.material, &model, &chosen, &bounds, &inv, seconds);
-    let cautions = fit_cautions(&a.model, &chosen);
+    let cautions = fit_cautions(&raw, &chosen);
     for c in &cautions {
         eprintln!("warning: {c}");
     }
@@ -119,8 +120,7 @@ fn choose_targets(a: &InvertArgs, model: &Model, material: &ft4cal::config::targ
 /// details that `ft4cal fit` writes into the model file (a hand-written model
 /// has none): an equation resting on aliased effects or without residual
 /// degrees of freedom predicts poorly away from its runs.
-fn fit_cautions(model: &std::path::Path, chosen: &[Target]) -> Vec<String> {
-    let Ok(raw) = ft4cal::config::load_json::<ft4cal::doe::model::ModelFile>(model) else { return Vec::new() };
+fn fit_cautions(raw: &ModelFile, chosen: &[Target]) -> Vec<String> {
     let mut out = Vec::new();
     for r in raw.responses.iter().filter(|r| chosen.iter().any(|t| t.response == r.name)) {
         let Some(fit) = &r.fit else { continue };

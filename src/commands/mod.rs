@@ -9,7 +9,20 @@ mod invert;
 mod run;
 mod sweep;
 
-use crate::cli::Command;
+use crate::cli::{Command, Runner};
+
+/// The LIGGGHTS runner for design points, or the one refusal of
+/// `--runner native` shared by `run`, `sweep` and `calibrate`.
+pub fn point_runner(runner: Runner, ranks: usize) -> anyhow::Result<ft4cal::sweep::LiggghtsRunner> {
+    match runner {
+        Runner::Liggghts => Ok(ft4cal::sweep::LiggghtsRunner {
+            options: ft4cal::engine::RunOptions { ranks: Some(ranks.max(1)), ..Default::default() },
+        }),
+        Runner::Native => anyhow::bail!(
+            "--runner native: the native engine cannot run whole FT4 scenes yet (it mirrors the contact laws only; see `ft4cal crosscheck`); use --runner liggghts"
+        ),
+    }
+}
 
 /// Run one command.
 pub fn dispatch(command: Command) -> anyhow::Result<()> {

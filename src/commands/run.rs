@@ -1,15 +1,13 @@
 //! `ft4cal run`.
 
-use crate::cli::{RunArgs, Runner};
+use crate::cli::RunArgs;
 use anyhow::{Context, bail};
 use ft4cal::config::scene::{Scene, TestKind};
 use ft4cal::engine::{RunOptions, RunStatus, run_scene};
 
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let scene = Scene::load(&args.scene)?;
-    if args.runner == Runner::Native {
-        bail!("the native runner is not part of this command yet; use --runner liggghts");
-    }
+    super::point_runner(args.runner, args.ranks)?; // refuses --runner native
     let tests = match &args.tests {
         None => None,
         Some(list) => Some(

@@ -1,16 +1,12 @@
 //! `ft4cal sweep`: run every design point of a study (resumable).
 
-use crate::cli::{Runner, SweepArgs};
+use crate::cli::SweepArgs;
 use ft4cal::config::Study;
-use ft4cal::engine::RunOptions;
-use ft4cal::sweep::{run_sweep, LiggghtsRunner, SweepOptions};
+use ft4cal::sweep::{run_sweep, SweepOptions};
 
 pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
     let study = Study::load(&a.study)?;
-    let runner = match a.runner {
-        Runner::Liggghts => LiggghtsRunner { options: RunOptions { ranks: Some(a.ranks.max(1)), jobs: 1, ..Default::default() } },
-        Runner::Native => anyhow::bail!("--runner native: the native engine cannot run whole FT4 scenes yet (it mirrors contact laws only; see `ft4cal crosscheck`); use --runner liggghts"),
-    };
+    let runner = super::point_runner(a.runner, a.ranks)?;
     let opts = SweepOptions { jobs: a.jobs.max(1), retry_failed: a.retry_failed, progress: !a.quiet };
     let s = run_sweep(&study, &runner, &a.out, &opts)?;
     eprintln!(

@@ -20,42 +20,43 @@ pub struct NveSphere {
 impl NveSphere {
     /// First half of a step: half kick, drift, half spin.
     pub fn initial(&self, p: &mut Particles) {
-        let dtf = 0.5 * self.dt;
-        let dtfrotate = dtf / INERTIA;
         for k in 0..p.len() {
-            let dtfm = dtf / p.mass[k];
-            let (v, f) = (&mut p.v[k], p.f[k]);
-            v.x += dtfm * f.x;
-            v.y += dtfm * f.y;
-            v.z += dtfm * f.z;
-            let x = &mut p.x[k];
+            self.half_kick(p, k);
+            let (x, v) = (&mut p.x[k], p.v[k]);
             x.x += self.dt * v.x;
             x.y += self.dt * v.y;
             x.z += self.dt * v.z;
-            let dtirotate = dtfrotate / (p.radius[k] * p.radius[k] * p.mass[k]);
-            let (w, t) = (&mut p.omega[k], p.torque[k]);
-            w.x += dtirotate * t.x;
-            w.y += dtirotate * t.y;
-            w.z += dtirotate * t.z;
+            self.half_spin(p, k);
         }
     }
 
     /// Second half of a step: half kick and half spin with the new forces.
     pub fn finish(&self, p: &mut Particles) {
-        let dtf = 0.5 * self.dt;
-        let dtfrotate = dtf / INERTIA;
         for k in 0..p.len() {
-            let dtfm = dtf / p.mass[k];
-            let (v, f) = (&mut p.v[k], p.f[k]);
-            v.x += dtfm * f.x;
-            v.y += dtfm * f.y;
-            v.z += dtfm * f.z;
-            let dtirotate = dtfrotate / (p.radius[k] * p.radius[k] * p.mass[k]);
-            let (w, t) = (&mut p.omega[k], p.torque[k]);
-            w.x += dtirotate * t.x;
-            w.y += dtirotate * t.y;
-            w.z += dtirotate * t.z;
+            self.half_kick(p, k);
+            self.half_spin(p, k);
         }
+    }
+
+    /// v += (dt/2)·f/m for particle `k`.
+    #[inline]
+    fn half_kick(&self, p: &mut Particles, k: usize) {
+        let dtfm = 0.5 * self.dt / p.mass[k];
+        let (v, f) = (&mut p.v[k], p.f[k]);
+        v.x += dtfm * f.x;
+        v.y += dtfm * f.y;
+        v.z += dtfm * f.z;
+    }
+
+    /// ω += (dt/2)·T/(I_factor·m·r²) for particle `k` (solid sphere, LIGGGHTS order of operations).
+    #[inline]
+    fn half_spin(&self, p: &mut Particles, k: usize) {
+        let dtfrotate = 0.5 * self.dt / INERTIA;
+        let dtirotate = dtfrotate / (p.radius[k] * p.radius[k] * p.mass[k]);
+        let (w, t) = (&mut p.omega[k], p.torque[k]);
+        w.x += dtirotate * t.x;
+        w.y += dtirotate * t.y;
+        w.z += dtirotate * t.z;
     }
 }
 
