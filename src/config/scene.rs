@@ -493,14 +493,24 @@ pub struct ShearTest {
     pub yield_pa: Vec<f64>,
     /// Blade-tip speed during pre-shear [m/s] (sets I, spec §5).
     pub tip_speed_m_s: f64,
-    /// Yield: the tip speed ramps from 0 to `tip_speed_m_s` over this many windows.
+    /// Yield: the tip speed ramps from 0 to `tip_speed_m_s` over this many
+    /// windows (of `numerics.window_steps`/2 steps, the yield deck's window).
     pub yield_ramp_windows: usize,
-    /// The yield deck stops once the window-mean τ has fallen by this
-    /// fraction below its peak. It must exceed the extraction's noise floor
-    /// (`responses::PeakCriterion`: 6·√2 × the pre-shear scatter, ~16 % of the
-    /// peak on the smoke scene), or the peak is not confirmed: 0.05 stopped
-    /// the smoke scene's first yield stage at a 14.6 % drop, short of it.
+    /// Yield rule (`responses::yield_rule`, shared by the yield deck's stop
+    /// and the extraction): a window-mean τ this fraction below the largest
+    /// one confirms a peak. Large enough that window-to-window scatter
+    /// (1–3 % in LIGGGHTS runs) never fakes one.
     pub peak_drop: f64,
+    /// `"peak_or_plateau"` (default) also accepts a plateau as the yield
+    /// point; `"peak"` insists on a drop **\[decision\]**. Weakly cohesive
+    /// beds sheared at σ_k < σ_pre often level off without a peak (every
+    /// yield stage of the first standard-preset run did), and waiting for
+    /// a drop then only hits the window cap.
+    pub yield_rule: YieldRuleKind,
+    /// Plateau: no window mean more than this fraction above the last step up …
+    pub plateau_rise: f64,
+    /// … for this many windows.
+    pub plateau_windows: usize,
     /// Relaxation after pre-shear, in windows at constant σ_pre without rotation.
     pub relax_windows: usize,
 }
@@ -513,9 +523,20 @@ impl Default for ShearTest {
             tip_speed_m_s: 0.01,
             yield_ramp_windows: 3,
             peak_drop: 0.25,
+            yield_rule: YieldRuleKind::PeakOrPlateau,
+            plateau_rise: 0.02,
+            plateau_windows: 5,
             relax_windows: 1,
         }
     }
+}
+
+/// Which yield points the yield rule accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum YieldRuleKind {
+    Peak,
+    PeakOrPlateau,
 }
 
 /// Compressibility test settings (spec §5.3).
@@ -896,6 +917,20 @@ impl Scene {
         }
         if !(s.peak_drop > 0.0 && s.peak_drop < 0.5) {
             return bad("shear.peak_drop", format!("{} must be in (0, 0.5)", s.peak_drop));
+        }
+        if !(s.plateau_rise >= 0.0 && s.plateau_rise < 0.5) {
+            return bad("shear.plateau_rise", format!("{} must be in [0, 0.5)", s.plateau_rise));
+        }
+        if s.plateau_windows < 2 || s.plateau_windows + s.yield_ramp_windows >= 2 * n.max_windows {
+            return bad(
+                "shear.plateau_windows",
+                format!(
+                    "{} must be ≥ 2 and leave room in the yield deck's {} windows after the {} ramp windows",
+                    s.plateau_windows,
+                    2 * n.max_windows,
+                    s.yield_ramp_windows
+                ),
+            );
         }
         if self.tests.contains(&TestKind::Compress) {
             let c = &self.compress.steps_pa;

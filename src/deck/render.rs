@@ -5,7 +5,8 @@ use super::geometry::{ScaledGeometry, processor_grid};
 use super::mesh;
 use super::timestep::TimeStep;
 use super::DeckError;
-use crate::config::scene::{GRAVITY_M_S2, Scene, TestKind};
+use crate::config::scene::{GRAVITY_M_S2, Scene, TestKind, YieldRuleKind};
+use crate::responses::{PlateauRule, YieldRule};
 use serde::Serialize;
 use serde_json::json;
 use sha2::{Digest, Sha256};
@@ -80,6 +81,9 @@ pub struct Manifest {
     pub ranks: usize,
     pub processors: [usize; 3],
     pub stages: Vec<Stage>,
+    /// The rule the yield decks stop on and the extraction applies
+    /// (present with the shear test).
+    pub yield_rule: Option<YieldRule>,
     pub meshes: Vec<MeshFile>,
     /// SHA-256 over all decks then all meshes, in manifest order.
     pub deck_hash: String,
@@ -165,7 +169,18 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
     let contact = contact_keywords(scene);
     let grid = processor_grid(ranks);
     let window = n.window_steps;
+    let print_every = window / 20;
     let peak_window = window / 2;
+    let yield_rule = tests.contains(&TestKind::Shear).then(|| {
+        let s = &scene.shear;
+        YieldRule {
+            samples_per_window: peak_window / print_every,
+            ramp_windows: s.yield_ramp_windows,
+            peak_drop: s.peak_drop,
+            plateau: (s.yield_rule == YieldRuleKind::PeakOrPlateau)
+                .then_some(PlateauRule { rise: s.plateau_rise, windows: s.plateau_windows }),
+        }
+    });
 
     // Common context of every stage.
     let mut base = tera::Context::new();
@@ -184,7 +199,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
     base.insert("window", &window);
     base.insert("sample_every", &SAMPLE_EVERY);
     base.insert("window_samples", &(window / SAMPLE_EVERY));
-    base.insert("print_every", &(window / 20));
+    base.insert("print_every", &print_every);
     base.insert("thermo_every", &window);
     base.insert("max_windows", &n.max_windows);
     base.insert("setpoint_tolerance", &n.setpoint_tolerance);
@@ -276,10 +291,9 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
             c.insert("yield_pa", sigma);
             c.insert("omega", &omega);
             c.insert("peak_window", &peak_window);
-            c.insert("peak_window_samples", &(peak_window / SAMPLE_EVERY));
-            c.insert("ramp_windows", &s.yield_ramp_windows);
             c.insert("ramp_steps", &(s.yield_ramp_windows * peak_window));
-            c.insert("peak_drop", &s.peak_drop);
+            c.insert("rule", &yield_rule);
+            c.insert("rise", &yield_rule.and_then(|r| r.plateau).map_or(0.0, |p| p.rise));
             let max_peak = 2 * n.max_windows;
             c.insert("max_peak_windows", &max_peak);
             let text = render("shear_yield.tera", &c)?;
@@ -357,6 +371,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
         ranks,
         processors: grid,
         stages: stages.iter().map(|(s, _)| s.clone()).collect(),
+        yield_rule,
         meshes: meshes
             .iter()
             .map(|(f, n, text)| MeshFile { file: f.clone(), triangles: *n, sha256: sha256_hex(text.as_bytes()) })

@@ -55,16 +55,20 @@ fn same(a: f64, b: f64) -> bool {
 
 /// Extraction options for the decks of `manifest`: the steady window is the
 /// last three deck windows of a hold (the two the deck judged steady plus
-/// the measurement window).
+/// the measurement window); the yield rule is the one the yield decks stop on.
 pub fn options(manifest: &Manifest, window_steps: usize, set_point_tolerance: f64) -> ExtractOptions {
     let mut o = ExtractOptions::default();
+    if let Some(rule) = manifest.yield_rule {
+        o.yield_rule = rule;
+    }
     o.steady.window = SteadyWindow::LastSeconds(3.0 * window_steps as f64 * manifest.timestep.dt_s);
     o.set_point_tolerance = set_point_tolerance;
     o
 }
 
 /// Shear test: pre-shear rows while rotating (relaxation excluded), yield
-/// rows while rotating.
+/// rows while rotating (from the first sample after the rotation starts,
+/// which the yield deck aligns with its windows).
 pub fn shear(pre: &ToolSeries, yields: &[(ToolSeries, f64)], sigma_pre_pa: f64, o: &ExtractOptions) -> Result<ShearTest, ResponseError> {
     let pre_s = pre.select("preshear", |_, w, p| w > 0.0 && p != 2.0)?;
     let ys = yields

@@ -321,6 +321,9 @@ fn assemble(
                     details.set_points.push(summary("shear_pre", &t.pre_shear.set_point));
                     for y in &t.yield_stages {
                         details.set_points.push(summary(&y.stage, &y.set_point));
+                        if let Some(w) = &y.detection.warning {
+                            warnings.push(format!("{}: yield point: {w}", y.stage));
+                        }
                         if let Some(i) = inertial(scene.shear.tip_speed_m_s / pr, pr, y.point.normal_stress_pa) {
                             details.inertial_numbers.insert(y.stage.clone(), i);
                         }

@@ -34,7 +34,7 @@ pub enum ResponseError {
         max_relative_drift: f64,
     },
     /// The series has no peak that passes the peak criterion.
-    #[error("no yield peak in {what}: {reason}")]
+    #[error("no yield point in {what}: {reason}")]
     NoPeak { what: String, reason: String },
     /// A fit is degenerate (e.g. all x equal).
     #[error("{what}: degenerate fit: {reason}")]

@@ -4,12 +4,12 @@
 use super::compress::{CompressibilityCurve, CompressionStep, compressibility_curve};
 use super::locus::{YieldLocus, YieldPoint, yield_locus};
 use super::mohr::{MohrAnalysis, mohr_analysis_on_locus};
-use super::peak::{PeakCriterion, YieldPeak, smoothed_relative_noise, yield_peak};
 use super::series::{StageSeries, columns};
 use super::setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 use super::stats::mean;
 use super::steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state};
 use super::wall::{WallFriction, wall_friction};
+use super::yield_rule::{YieldDetection, YieldRule, detect_yield};
 use super::{ResponseError, ResponseKey};
 use serde::Serialize;
 
@@ -22,7 +22,9 @@ pub struct ExtractOptions {
     /// always taken relative to the initial bed height (the `reference`
     /// given here is replaced).
     pub compress_steady: SteadyCriterion,
-    pub peak: PeakCriterion,
+    /// Yield-point rule; the engines set it to the one their yield decks
+    /// stop on.
+    pub yield_rule: YieldRule,
     /// Relative set-point tolerance (warning above it).
     pub set_point_tolerance: f64,
 }
@@ -39,7 +41,7 @@ impl Default for ExtractOptions {
                 min_samples: 20,
                 reference: DriftReference::Mean,
             },
-            peak: PeakCriterion::default(),
+            yield_rule: YieldRule::default(),
             set_point_tolerance: DEFAULT_SET_POINT_TOLERANCE,
         }
     }
@@ -88,37 +90,34 @@ fn steady_stage_with(
     })
 }
 
-/// One yield stage: the peak of τ and σ at it.
+/// One yield stage: its yield point (window rule of [`detect_yield`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct YieldStage {
     pub stage: String,
-    pub peak: YieldPeak,
-    /// (σ, τ) at the peak: σ is the mean over the smoothing window around
-    /// the peak, τ the smoothed peak value \[Pa\].
+    pub detection: YieldDetection,
+    /// (σ, τ) of the yield point: means over its window \[Pa\].
     pub point: YieldPoint,
-    /// Set-point check over the same smoothing window.
+    /// Set-point check over the same window.
     pub set_point: SetPointCheck,
 }
 
 /// Yield point of one stage series (columns `time_s`, `shear_stress_pa`,
-/// `normal_stress_pa`).
+/// `normal_stress_pa`), sampled from the start of rotation.
 pub fn yield_stage(series: &StageSeries, target_pa: f64, opts: &ExtractOptions) -> Result<YieldStage, ResponseError> {
     let t = series.column(columns::TIME_S)?;
     let tau = series.column(columns::SHEAR_STRESS_PA)?;
     let sigma = series.column(columns::NORMAL_STRESS_PA)?;
-    let peak = yield_peak(&format!("stage `{}` shear stress", series.stage), t, tau, &opts.peak)?;
-    let half = peak.smoothing_samples / 2;
-    let a = peak.index.saturating_sub(half);
-    let b = (peak.index + half).min(sigma.len() - 1);
-    let window = &sigma[a..=b];
+    let d = detect_yield(&format!("stage `{}` shear stress", series.stage), t, tau, sigma, &opts.yield_rule)?;
+    let spw = opts.yield_rule.samples_per_window;
+    let window = &sigma[(d.window - 1) * spw..d.window * spw];
     Ok(YieldStage {
         stage: series.stage.clone(),
         point: YieldPoint {
-            normal_stress_pa: mean(window),
-            shear_stress_pa: peak.value,
+            normal_stress_pa: d.normal_stress_pa,
+            shear_stress_pa: d.shear_stress_pa,
         },
-        peak,
         set_point: set_point_check(&series.stage, target_pa, window, opts.set_point_tolerance)?,
+        detection: d,
     })
 }
 
@@ -133,9 +132,6 @@ pub struct ShearTest {
     /// construction applies.
     pub mohr: Option<MohrAnalysis>,
     pub mohr_note: Option<String>,
-    /// The `relative_noise` the yield-peak criterion used: the caller's, or
-    /// that of the smoothed pre-shear τ in its steady window.
-    pub yield_relative_noise: Option<f64>,
 }
 
 impl ShearTest {
@@ -150,9 +146,8 @@ impl ShearTest {
 }
 
 /// Shear test: pre-shear stage (target σ_pre) and yield stages with their
-/// targets σ_k \[Pa\]. Unless `opts.peak.relative_noise` is set, the yield
-/// peaks are judged against the noise of the smoothed pre-shear τ in its
-/// steady window ([`smoothed_relative_noise`]). The Mohr analysis uses the through-pre-shear-point
+/// targets σ_k \[Pa\]; yield points by `opts.yield_rule`. The Mohr analysis
+/// uses the through-pre-shear-point
 /// construction and falls back to tangent-at-σ_pre (noted in `mohr_note`)
 /// when the pre-shear point lies above the locus.
 pub fn shear_test(
@@ -162,23 +157,9 @@ pub fn shear_test(
     opts: &ExtractOptions,
 ) -> Result<ShearTest, ResponseError> {
     let pre = steady_stage(pre_shear, columns::SHEAR_STRESS_PA, pre_shear_target_pa, opts)?;
-    // DEM τ noise is autocorrelated: take the peak criterion's noise level
-    // from the steady pre-shear window unless the caller gave one.
-    let tau_pre_window = &pre_shear.column(columns::SHEAR_STRESS_PA)?[pre.steady.start_index..=pre.steady.end_index];
-    let relative_noise = opts
-        .peak
-        .relative_noise
-        .or_else(|| smoothed_relative_noise(tau_pre_window, opts.peak.smoothing_samples));
-    let yield_opts = ExtractOptions {
-        peak: PeakCriterion {
-            relative_noise,
-            ..opts.peak
-        },
-        ..*opts
-    };
     let stages = yields
         .iter()
-        .map(|(s, target)| yield_stage(s, *target, &yield_opts))
+        .map(|(s, target)| yield_stage(s, *target, opts))
         .collect::<Result<Vec<_>, _>>()?;
     let points: Vec<YieldPoint> = stages.iter().map(|s| s.point).collect();
     let locus = yield_locus(&points)?;
@@ -199,7 +180,6 @@ pub fn shear_test(
         locus,
         mohr,
         mohr_note,
-        yield_relative_noise: relative_noise,
     })
 }
 
@@ -302,8 +282,10 @@ mod tests {
     /// A synthetic shear test on the locus τ = 0.6σ + 140 Pa: pre-shear at
     /// σ_pre = 3 kPa levelling off at τ_pre = 1840 Pa (100 Pa below the
     /// locus), five yield stages peaking at 0.6σ_k + 140. Noise 0.5 % on τ
-    /// and σ. Each peak is within 2.5·0.5/2 % ≈ 0.63 % of its τ (the peak
-    /// test's budget scaled to this noise), i.e. ≤ 13 Pa at τ = 1340 Pa;
+    /// and σ. Each yield value, the largest 10-sample window mean near the
+    /// flat top (curvature costs < 0.03 %, the maximum of ~10 window means
+    /// with SD 0.5 %/√10 = 0.16 % adds ≤ 3 SD = 0.5 %), is within 0.63 % of
+    /// its τ, i.e. ≤ 13 Pa at τ = 1340 Pa;
     /// propagated through the five-point fit in the worst case
     /// (Σ|σ_k − σ̄|/Sxx = 0.0024 /Pa; Σ|c_k| = 3.8 for τ0) that bounds the
     /// slope error by 0.031 and τ0 by 49 Pa.
@@ -353,9 +335,6 @@ mod tests {
         assert!((r.locus.intercept_pa() - 140.0).abs() < 49.0, "{:?}", r.locus.fit);
         let m = r.mohr.expect("pre-shear point below the locus");
         assert!(r.mohr_note.is_none());
-        // White 0.5 % noise smoothed over 11 samples: CV ≈ 0.5 %/√11 = 0.15 %.
-        let cv = r.yield_relative_noise.unwrap();
-        assert!(cv > 0.001 && cv < 0.0022, "{cv}");
         assert!(m.mps_pa > 3000.0 && m.uys_pa > 0.0 && m.ffc.unwrap() > 1.0);
         let keys: Vec<_> = r.responses().into_iter().map(|(k, _)| k).collect();
         assert_eq!(

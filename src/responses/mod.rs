@@ -15,7 +15,7 @@
 //! | `kinetic_energy_j`, `head_omega_rad_s`, `atoms`, `step` | diagnostics |
 //!
 //! Stages: `preshear` (held at σ_pre, rotating), `yield_k` (one per σ_k,
-//! from the pre-shear restart, rotating until τ peaks), one per compression
+//! from the pre-shear restart, rotating until τ peaks or levels off), one per compression
 //! hold, one per wall-friction σ. Engines should drop the first sample of
 //! every run (LIGGGHTS mesh forces of the set-up step are wrong) before
 //! building the series.
@@ -26,12 +26,11 @@
 //!   `preshear` stage ([`steady_state`], window and drift criterion in the
 //!   result; error when the stage never became steady), with batch-means
 //!   errors of the mean and of the drift that hold for correlated noise.
-//! * yield points: per `yield_k` stage, the smoothed τ peak ([`yield_peak`],
-//!   smoothing width and drop threshold in the result; "no peak" is an
-//!   error, never invented) and mean σ around it. DEM τ noise is strongly
-//!   autocorrelated, so [`shear_test`] judges the peaks against the noise of
-//!   the smoothed pre-shear τ in its steady window
-//!   ([`smoothed_relative_noise`]).
+//! * yield points: per `yield_k` stage, the largest window mean of τ once
+//!   a peak (a drop) or a plateau (no rise for several windows) confirms it
+//!   ([`detect_yield`]; the yield deck stops on the same rule and the same
+//!   window means; "no yield point" is an error, never invented), and the
+//!   mean σ of that window.
 //! * `yield_slope` \[-\], `yield_intercept` \[kPa\]: least-squares line through
 //!   the yield points ([`yield_locus`], R² and standard errors).
 //! * Mohr analysis from the locus and (σ_pre, τ_pre): MPS, UYS, ffc, angles,
@@ -55,13 +54,13 @@ pub mod extract;
 pub mod keys;
 pub mod locus;
 pub mod mohr;
-pub mod peak;
 pub mod series;
 pub mod setpoint;
 pub mod stats;
 pub mod steady;
 pub mod stress;
 pub mod wall;
+pub mod yield_rule;
 
 pub use compress::{
     CompressibilityCurve, CompressibilityPoint, CompressionStep, DEFAULT_TOP_STRESS_PA, compressibility_curve,
@@ -74,7 +73,6 @@ pub use extract::{
 pub use keys::ResponseKey;
 pub use locus::{YieldLocus, YieldPoint, yield_locus};
 pub use mohr::{MohrAnalysis, MohrCircle, MohrConstruction, mohr_analysis, mohr_analysis_on_locus};
-pub use peak::{PeakCriterion, YieldPeak, smoothed_relative_noise, yield_peak};
 pub use series::StageSeries;
 pub use setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 pub use stats::{LineFit, batch_means_se, fit_line, mean, moving_average, std_dev};
@@ -85,6 +83,7 @@ pub use stress::{
     shear_stress_from_torque_pa, shear_stress_series_pa,
 };
 pub use wall::{WallFriction, wall_friction};
+pub use yield_rule::{PlateauRule, YieldDetection, YieldKind, YieldRule, detect_yield, window_means};
 
 #[cfg(test)]
 mod testutil;

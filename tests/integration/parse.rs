@@ -405,7 +405,7 @@ fn run_without_setup_and_without_a_step_column() {
 /// `plate` capture: force-controlled plate rotating on a bed).
 #[test]
 fn real_plate_series_through_the_responses() {
-    use ft4cal::responses::{PeakCriterion, SteadyCriterion, set_point_check, steady_state, yield_peak};
+    use ft4cal::responses::{SteadyCriterion, set_point_check, steady_state};
     let l = log("plate.screen");
     assert!(l.is_complete() && l.runs.len() == 3);
     assert!(l.runs.iter().all(|r| r.atom_drops().is_empty()));
@@ -443,30 +443,15 @@ fn real_plate_series_through_the_responses() {
     assert!(s.relative_drift < 2.0 * s.relative_drift_se.unwrap(), "{s:?}");
     assert!(steady_state("torque", t, &torque, &SteadyCriterion::default()).is_err());
 
-    // Smoothing hardly reduces that noise: the robust estimate of the
-    // smoothed-series noise is well above the white-noise σ_noise/√w.
-    let c = PeakCriterion::default();
-    let smoothed_noise = match yield_peak("torque", t, &torque, &c) {
-        Ok(pk) => {
-            assert!(pk.drop_threshold > 0.05 * pk.value);
-            (pk.smoothed_noise_std, pk.noise_std)
-        }
-        Err(e) => panic!("threshold figures are only reported with a peak here: {e}"),
-    };
-    assert!(
-        smoothed_noise.0 > 2.0 * smoothed_noise.1 / (c.smoothing_samples as f64).sqrt(),
-        "{smoothed_noise:?}"
-    );
-    // Judged against the noise of its own steady window (what shear_test
-    // does with the pre-shear), the start-up bump of this small, noisy
-    // system is not a yield peak.
-    let cv = ft4cal::responses::smoothed_relative_noise(&torque[s.start_index..], c.smoothing_samples).unwrap();
-    assert!(cv > 0.1, "smoothed torque CV {cv}");
-    let informed = PeakCriterion {
-        relative_noise: Some(cv),
-        ..c
-    };
-    assert!(yield_peak("torque", t, &torque, &informed).is_err());
+    // The yield rule on this tiny, noisy system (10-sample window means
+    // scatter by ~37 %, `plate_figures`): a 25 % drop is found after the
+    // start-up bump, and it is flagged as within the noise, not passed off
+    // as a yield peak.
+    let rule = ft4cal::responses::YieldRule::default();
+    let d = ft4cal::responses::detect_yield("torque", t, &torque, &sigma, &rule).unwrap();
+    assert_eq!(d.kind, ft4cal::responses::YieldKind::Peak);
+    assert!(d.window_noise_pa > 0.1 * d.shear_stress_pa, "{d:?}");
+    assert!(d.warning.is_some(), "{d:?}");
 }
 
 /// Measurement, not a check: the figures of the `plate` capture quoted in
@@ -475,7 +460,7 @@ fn real_plate_series_through_the_responses() {
 #[test]
 #[ignore]
 fn plate_figures() {
-    use ft4cal::responses::{SteadyCriterion, mean, set_point_check, smoothed_relative_noise, steady_state};
+    use ft4cal::responses::{SteadyCriterion, mean, set_point_check, steady_state};
     let p = parse_print_file(&data("plate_print.txt")).unwrap();
     let t = p.column("time").unwrap();
     let torque: Vec<f64> = p.column("tz").unwrap().iter().map(|v| v.abs()).collect();
@@ -491,14 +476,14 @@ fn plate_figures() {
         let c0: f64 = w.iter().map(|x| (x - m).powi(2)).sum();
         let c1: f64 = w.windows(2).map(|p| (p[0] - m) * (p[1] - m)).sum();
         println!(
-            "{name}: window {} samples, CV {:.3}, lag-1 correlation {:.3}, batch SE / naive SE {:.2}, relative drift {:.3} ± {:.3}, smoothed (w = 11) CV {:.3}",
+            "{name}: window {} samples, CV {:.3}, lag-1 correlation {:.3}, batch SE / naive SE {:.2}, relative drift {:.3} ± {:.3}, 10-sample window-mean CV {:.3}",
             s.samples,
             s.std / s.mean,
             c1 / c0,
             s.mean_se.unwrap() / (s.std / (s.samples as f64).sqrt()),
             s.relative_drift,
             s.relative_drift_se.unwrap(),
-            smoothed_relative_noise(w, 11).unwrap()
+            { let wm = ft4cal::responses::window_means(w, 10); ft4cal::responses::std_dev(&wm) / mean(&wm) }
         );
         if name == "sigma" {
             let c = set_point_check("plate", 500.0, w, 0.05).unwrap();
