@@ -81,6 +81,10 @@ pub struct GenDeckArgs {
     /// Output directory for decks, meshes and manifest.json.
     #[arg(long)]
     pub out: PathBuf,
+    /// MPI ranks the decks' processor grid is fitted to (default: the
+    /// scene's `numerics.ranks`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub ranks: Option<u32>,
 }
 
 #[derive(Debug, Args)]

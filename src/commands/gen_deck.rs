@@ -6,7 +6,8 @@ use ft4cal::config::scene::Scene;
 
 pub fn run(args: &GenDeckArgs) -> anyhow::Result<()> {
     let scene = Scene::load(&args.scene)?;
-    let manifest = ft4cal::deck::generate(&scene, None, scene.numerics.ranks, &args.out)
+    let ranks = args.ranks.map_or(scene.numerics.ranks, |r| r as usize);
+    let manifest = ft4cal::deck::generate(&scene, None, ranks, &args.out)
         .with_context(|| format!("generating decks for {}", args.scene.display()))?;
     let g = &manifest.geometry;
     eprintln!(

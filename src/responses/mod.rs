@@ -75,7 +75,7 @@ pub use locus::{YieldLocus, YieldPoint, yield_locus};
 pub use mohr::{MohrAnalysis, MohrCircle, MohrConstruction, mohr_analysis, mohr_analysis_on_locus};
 pub use series::StageSeries;
 pub use setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
-pub use stats::{LineFit, batch_means_se, fit_line, mean, moving_average, std_dev};
+pub use stats::{LineFit, batch_means_se, fit_line, mean, std_dev};
 pub use steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state};
 pub use stress::{
     DEFAULT_SHEAR_BAND_DIAMETERS, QUASI_STATIC_INERTIAL_NUMBER, inertial_number, inertial_number_of_rotation,

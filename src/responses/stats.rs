@@ -134,24 +134,6 @@ pub fn fit_line(what: &str, x: &[f64], y: &[f64]) -> Result<LineFit, ResponseErr
     })
 }
 
-/// Centred moving average over `width` samples (odd; shrinks symmetrically
-/// at the ends so every output is a centred mean).
-pub fn moving_average(v: &[f64], width: usize) -> Vec<f64> {
-    let half = width / 2;
-    let n = v.len();
-    let mut prefix = Vec::with_capacity(n + 1);
-    prefix.push(0.0);
-    for x in v {
-        prefix.push(prefix.last().copied().unwrap_or(0.0) + x);
-    }
-    (0..n)
-        .map(|i| {
-            let h = half.min(i).min(n - 1 - i);
-            (prefix[i + h + 1] - prefix[i - h]) / (2 * h + 1) as f64
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -175,14 +157,5 @@ mod tests {
             epsilon = 1e-12
         );
         assert!(fit_line("t", &[1.0, 1.0], &[1.0, 2.0]).is_err());
-    }
-
-    #[test]
-    fn moving_average_is_centred() {
-        assert_eq!(
-            moving_average(&[1.0, 2.0, 3.0, 4.0, 5.0], 3),
-            vec![1.0, 2.0, 3.0, 4.0, 5.0]
-        );
-        assert_eq!(moving_average(&[0.0, 3.0, 0.0], 3), vec![0.0, 1.0, 0.0]);
     }
 }

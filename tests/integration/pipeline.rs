@@ -210,6 +210,19 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
         .collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     assert!(pts.windows(2).all(|w| w[1].1 > w[0].1), "yield τ not increasing with σ: {pts:?}");
+    // The deck stopped each yield stage on the rule the extraction applies:
+    // same kind, same value (the deck's window means average the same
+    // printed rows; 1e-9 allows for the printed digits).
+    for (k, y) in shear["yield_stages"].as_array().unwrap().iter().enumerate() {
+        let screen = std::fs::read_to_string(out.join(format!("shear_yield_{}/screen.txt", k + 1))).unwrap();
+        let line = screen.lines().find(|l| l.starts_with("FT4CAL measured yield")).expect("deck's yield line");
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let deck_tau: f64 = words[4].strip_prefix("tau_max=").unwrap().parse().unwrap();
+        let d = &y["detection"];
+        assert_eq!(d["kind"].as_str().unwrap(), words[3], "{line} vs {d}");
+        let tau = d["shear_stress_pa"].as_f64().unwrap();
+        assert!((tau - deck_tau).abs() <= 1e-9 * deck_tau, "deck {deck_tau} vs extraction {tau}");
+    }
     // compressibility positive and increasing
     let curve: Vec<f64> = r["details"]["compress"]["curve"]["points"]
         .as_array()
