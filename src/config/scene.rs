@@ -390,6 +390,11 @@ pub struct Numerics {
     pub window_steps: usize,
     /// Steady when consecutive window means differ by less than this fraction.
     pub steady_tolerance: f64,
+    /// Windows the steady test of pre-shear and wall-friction τ spans: their
+    /// least-squares drift must stay within `steady_tolerance` of the mean
+    /// **\[decision\]**. With 3 windows and two differences (session 1) a
+    /// noisy smoke pre-shear passed while τ still rose ~5 % per window.
+    pub steady_windows: usize,
     /// Set point reached when the window mean is within this fraction.
     pub setpoint_tolerance: f64,
     /// Largest number of windows in any one loop of a stage (cap; a capped
@@ -429,6 +434,7 @@ impl Default for Numerics {
             settle_ke_fraction: 1e-3,
             window_steps: 2000,
             steady_tolerance: 0.03,
+            steady_windows: 5,
             setpoint_tolerance: 0.02,
             max_windows: 30,
             max_settle_windows: 80,
@@ -899,6 +905,12 @@ impl Scene {
         }
         if n.max_windows < 3 || n.max_settle_windows < 1 {
             return bad("numerics.max_windows", "max_windows ≥ 3 and max_settle_windows ≥ 1".into());
+        }
+        if n.steady_windows < 3 || n.steady_windows > n.max_windows {
+            return bad(
+                "numerics.steady_windows",
+                format!("{} must be in [3, max_windows = {}]", n.steady_windows, n.max_windows),
+            );
         }
         if n.ranks == 0 {
             return bad("numerics.ranks", "at least 1".into());

@@ -204,6 +204,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
     base.insert("max_windows", &n.max_windows);
     base.insert("setpoint_tolerance", &n.setpoint_tolerance);
     base.insert("steady_tolerance", &n.steady_tolerance);
+    base.insert("steady_windows", &n.steady_windows);
     base.insert("gain", &n.controller_gain_m_s);
     base.insert("vmax", &n.approach_speed_m_s);
     base.insert("dumps", &n.dumps);

@@ -53,15 +53,16 @@ fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * b.abs().max(1.0)
 }
 
-/// Extraction options for the decks of `manifest`: the steady window is the
-/// last three deck windows of a hold (the two the deck judged steady plus
-/// the measurement window); the yield rule is the one the yield decks stop on.
-pub fn options(manifest: &Manifest, window_steps: usize, set_point_tolerance: f64) -> ExtractOptions {
+/// Extraction options for the decks of `manifest`: the steady window of τ
+/// is the last `steady_windows` deck windows of a hold (those the deck's
+/// drift test judged steady); the yield rule is the one the yield decks
+/// stop on.
+pub fn options(manifest: &Manifest, window_steps: usize, steady_windows: usize, set_point_tolerance: f64) -> ExtractOptions {
     let mut o = ExtractOptions::default();
     if let Some(rule) = manifest.yield_rule {
         o.yield_rule = rule;
     }
-    o.steady.window = SteadyWindow::LastSeconds(3.0 * window_steps as f64 * manifest.timestep.dt_s);
+    o.steady.window = SteadyWindow::LastSeconds(steady_windows as f64 * window_steps as f64 * manifest.timestep.dt_s);
     o.set_point_tolerance = set_point_tolerance;
     o
 }

@@ -274,7 +274,8 @@ fn assemble(
     let tool = |st: &Stage| -> Option<(&PrintFile, f64)> {
         ok(&st.name).and_then(|d| d.print.as_ref()).map(|p| (p, extract::tool_radius(manifest, &st.kind)))
     };
-    let opts = extract::options(manifest, scene.numerics.window_steps, crate::responses::DEFAULT_SET_POINT_TOLERANCE);
+    let n = &scene.numerics;
+    let opts = extract::options(manifest, n.window_steps, n.steady_windows, crate::responses::DEFAULT_SET_POINT_TOLERANCE);
     let mut responses = BTreeMap::new();
     let mut details = Details {
         geometry: serde_json::to_value(&manifest.geometry).ok(),
