@@ -283,7 +283,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
             StageKind::ShearPre { sigma_pa: s.pre_shear_pa },
             Some("fill"),
             text,
-            2 * cap + (1 + s.relax_windows as u64) * w,
+            3 * cap + (1 + s.relax_windows as u64) * w,
         );
         for (k, sigma) in s.yield_pa.iter().enumerate() {
             let mut c = base.clone();
