@@ -469,4 +469,30 @@ mod tests {
             assert!(d.contains("dump d all custom"));
         }
     }
+
+    /// The deck's steady drift `variable drift equal c0*v_q+c1*v_p1+…` is the
+    /// least-squares drift over the span: for window means m (oldest
+    /// first) it equals slope·(n−1) of the extraction's own line fit
+    /// (`responses::fit_line`), checked on arbitrary values for 3, 4 and 5
+    /// windows.
+    #[test]
+    fn the_decks_steady_drift_is_the_least_squares_drift() {
+        for n in [3usize, 4, 5] {
+            let p = plan(&scene(&format!("tests = [\"shear\"]\n[numerics]\nsteady_windows = {n}\n")), None, 1).unwrap();
+            let pre = &p.decks[p.manifest.stages.iter().position(|s| s.name == "shear_pre").unwrap()];
+            let line = pre.lines().find(|l| l.starts_with("variable drift equal ")).unwrap();
+            let expr = line.trim_start_matches("variable drift equal ").replace('-', "+-");
+            // Terms c*v_tauw (current, newest) and c*v_pj (j windows back).
+            let m: Vec<f64> = (0..n).map(|i| 1000.0 + 37.0 * (i as f64) + [5.0, -3.0, 8.0, 0.0, -6.0][i]).collect();
+            let mut drift = 0.0;
+            for term in expr.split('+').filter(|t| !t.is_empty()) {
+                let (c, var) = term.split_once('*').unwrap();
+                let back = if var == "v_tauw" { 0 } else { var.trim_start_matches("v_p").parse::<usize>().unwrap() };
+                drift += c.parse::<f64>().unwrap() * m[n - 1 - back];
+            }
+            let x: Vec<f64> = (0..n).map(|i| i as f64).collect();
+            let fit = crate::responses::fit_line("m", &x, &m).unwrap();
+            assert!((drift - fit.slope * (n - 1) as f64).abs() < 1e-9, "n = {n}: {line} gives {drift}, fit {fit:?}");
+        }
+    }
 }
