@@ -519,6 +519,24 @@ pub struct ShearTest {
     pub plateau_windows: usize,
     /// Relaxation after pre-shear, in windows at constant σ_pre without rotation.
     pub relax_windows: usize,
+    /// `true`: each yield stage rotates at `tip_speed_m_s`·√(σ_k/σ_pre),
+    /// which keeps its inertial number I ∝ v/√σ at the pre-shear value;
+    /// `false` (default, as the FT4 does): one tip speed, so I grows to
+    /// √(σ_pre/σ_k)·I_pre at the lowest σ_k **\[decision\]**.
+    pub scale_tip_speed: bool,
+}
+
+/// v·√(σ/σ_ref) when `scale`, else v: the speed that keeps the inertial
+/// number I = γ̇d/√(σ/ρ) ∝ v/√σ at its value at σ_ref [m/s].
+pub fn scaled_tip_speed_m_s(v_m_s: f64, sigma_pa: f64, reference_pa: f64, scale: bool) -> f64 {
+    if scale { v_m_s * (sigma_pa / reference_pa).sqrt() } else { v_m_s }
+}
+
+impl ShearTest {
+    /// Tip speed of the yield stage at σ_k [m/s].
+    pub fn yield_tip_speed_m_s(&self, sigma_pa: f64) -> f64 {
+        scaled_tip_speed_m_s(self.tip_speed_m_s, sigma_pa, self.pre_shear_pa, self.scale_tip_speed)
+    }
 }
 
 impl Default for ShearTest {
@@ -533,6 +551,7 @@ impl Default for ShearTest {
             plateau_rise: 0.02,
             plateau_windows: 5,
             relax_windows: 1,
+            scale_tip_speed: false,
         }
     }
 }
@@ -573,8 +592,19 @@ pub struct WallfricTest {
     pub consolidation_pa: f64,
     /// Normal stresses of the measurement, decreasing [Pa].
     pub steps_pa: Vec<f64>,
-    /// Disc rim speed while rotating [m/s].
+    /// Disc rim speed while rotating [m/s] (at the first step when scaled).
     pub tip_speed_m_s: f64,
+    /// `true`: each step rotates at `tip_speed_m_s`·√(σ/σ_first), keeping
+    /// the inertial number of the first step (see `ShearTest::scale_tip_speed`).
+    pub scale_tip_speed: bool,
+}
+
+impl WallfricTest {
+    /// Rim speed of the step at σ [m/s].
+    pub fn step_tip_speed_m_s(&self, sigma_pa: f64) -> f64 {
+        let first = self.steps_pa.first().copied().unwrap_or(sigma_pa);
+        scaled_tip_speed_m_s(self.tip_speed_m_s, sigma_pa, first, self.scale_tip_speed)
+    }
 }
 
 impl Default for WallfricTest {
@@ -583,6 +613,7 @@ impl Default for WallfricTest {
             consolidation_pa: 9000.0,
             steps_pa: vec![7000.0, 6000.0, 5000.0, 4000.0, 3000.0, 2000.0, 1000.0],
             tip_speed_m_s: 0.01,
+            scale_tip_speed: false,
         }
     }
 }

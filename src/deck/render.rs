@@ -290,7 +290,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
             c.insert("stage", &format!("shear_yield_{}", k + 1));
             c.insert("tool", &head(false));
             c.insert("yield_pa", sigma);
-            c.insert("omega", &omega);
+            c.insert("omega", &(s.yield_tip_speed_m_s(*sigma) / g.head_radius_m));
             c.insert("peak_window", &peak_window);
             c.insert("ramp_steps", &(s.yield_ramp_windows * peak_window));
             c.insert("rule", &yield_rule);
@@ -329,9 +329,13 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
         c.insert("stage", "wallfric");
         c.insert("tool", &disc_tool("disc"));
         c.insert("consolidation_pa", &wf.consolidation_pa);
-        c.insert("steps", &wf.steps_pa);
+        let steps: Vec<_> = wf
+            .steps_pa
+            .iter()
+            .map(|&p| json!({"pa": p, "omega": wf.step_tip_speed_m_s(p) / g.tool_radius_m}))
+            .collect();
+        c.insert("steps", &steps);
         c.insert("tip_speed", &wf.tip_speed_m_s);
-        c.insert("omega", &(wf.tip_speed_m_s / g.tool_radius_m));
         let text = render("wallfric.tera", &c)?;
         push(
             "wallfric".into(),
@@ -493,6 +497,43 @@ mod tests {
             let x: Vec<f64> = (0..n).map(|i| i as f64).collect();
             let fit = crate::responses::fit_line("m", &x, &m).unwrap();
             assert!((drift - fit.slope * (n - 1) as f64).abs() < 1e-9, "n = {n}: {line} gives {drift}, fit {fit:?}");
+        }
+    }
+
+    /// With `scale_tip_speed`, every yield stage and wall-friction step has
+    /// the inertial number of its reference (pre-shear, first wall step),
+    /// computed through the responses' own I = γ̇d/√(σ/ρ); without it the
+    /// speed is one value and I at 1 kPa is √3 times that at 3 kPa.
+    #[test]
+    fn scaled_tip_speeds_keep_the_inertial_number() {
+        use crate::responses::{inertial_number, shear_rate_from_tip_speed};
+        let leading = |deck: &str, prefix: &str| -> Vec<f64> {
+            deck.lines()
+                .filter_map(|l| l.strip_prefix(prefix))
+                .filter_map(|r| r.split(|c: char| c == '*' || c.is_whitespace()).next()?.parse::<f64>().ok())
+                .filter(|w| *w != 0.0) // the tool set-up's `omega = 0`
+                .collect()
+        };
+        for scale in [true, false] {
+            let text = format!("[shear]\nscale_tip_speed = {scale}\n[wallfric]\nscale_tip_speed = {scale}\n");
+            let p = plan(&scene(&text), None, 1).unwrap();
+            let i_of = |omega: f64, r: f64, sigma: f64| {
+                inertial_number(shear_rate_from_tip_speed(omega, r, 2e-3).unwrap(), 200e-6, sigma, 1500.0).unwrap()
+            };
+            let deck = |name: &str| &p.decks[p.manifest.stages.iter().position(|s| s.name == name).unwrap()];
+            let r = p.manifest.geometry.head_radius_m;
+            let pre = leading(deck("shear_pre"), "variable omega equal ")[0];
+            let i_pre = i_of(pre, r, 3000.0);
+            let i_low = i_of(leading(deck("shear_yield_5"), "variable omega equal ")[0], r, 1000.0);
+            let expect = if scale { 1.0 } else { 3f64.sqrt() };
+            assert!((i_low / i_pre - expect).abs() < 1e-12, "scale {scale}: {i_low} / {i_pre}");
+            // Wall friction: one `variable omega` before the loop, then one per step.
+            let w = leading(deck("wallfric"), "variable omega equal ");
+            let rt = p.manifest.geometry.tool_radius_m;
+            let i_first = i_of(w[1], rt, 7000.0);
+            let i_last = i_of(w[w.len() - 1], rt, 1000.0);
+            let expect = if scale { 1.0 } else { 7f64.sqrt() };
+            assert!((i_last / i_first - expect).abs() < 1e-12, "scale {scale}: wall {w:?}");
         }
     }
 }

@@ -325,7 +325,7 @@ fn assemble(
                         if let Some(w) = &y.detection.warning {
                             warnings.push(format!("{}: yield point: {w}", y.stage));
                         }
-                        if let Some(i) = inertial(scene.shear.tip_speed_m_s / pr, pr, y.point.normal_stress_pa) {
+                        if let Some(i) = inertial(scene.shear.yield_tip_speed_m_s(y.set_point.target_pa) / pr, pr, y.point.normal_stress_pa) {
                             details.inertial_numbers.insert(y.stage.clone(), i);
                         }
                     }
@@ -375,7 +375,7 @@ fn assemble(
                             details.set_points.push(summary(&h.stage, &h.set_point));
                         }
                         if let Some(last) = w.stages.last()
-                            && let Some(i) = inertial(scene.wallfric.tip_speed_m_s / r, r, last.normal_stress_pa)
+                            && let Some(i) = inertial(scene.wallfric.step_tip_speed_m_s(last.set_point.target_pa) / r, r, last.normal_stress_pa)
                         {
                             details.inertial_numbers.insert("wallfric".into(), i);
                         }
