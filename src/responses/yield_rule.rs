@@ -9,9 +9,10 @@
 //! the deck's window cap is reported as still rising, never as a number.
 //!
 //! With m_n the mean of window n (n = 1, 2, …), M_n = max_{i≤n} m_i, and a
-//! reference r that starts at 0:
+//! reference r that starts below any τ (window 1 is always a step up):
 //!
-//! * if m_n > (1 + `rise`)·r then r = m_n and the flat count c = 0, else c += 1;
+//! * if m_n > (1 + `rise`)·r then r = m_n and window n is the last step up u;
+//!   the flat count is c = n − u;
 //! * no stop is judged in windows n ≤ `ramp_windows` (the speed ramp);
 //!   their means still count for M and r;
 //! * **peak** at n: m_n < (1 − `peak_drop`)·M_n;
@@ -23,9 +24,9 @@
 //! level the bed yields and flows at; a slow creep above it (seen in
 //! LIGGGHTS as the head beds in) is left out by construction. The largest of
 //! K noisy window means is biased upwards by about one window-mean standard
-//! deviation for K ≈ 5; `scatter` reports that standard deviation.
+//! deviation for K ≈ 5; `window_noise_pa` reports that standard deviation.
 use super::ResponseError;
-use super::stats::{check_series, mean, std_dev};
+use super::stats::{check_series, mean};
 use serde::{Deserialize, Serialize};
 
 /// How a yield point is recognised (see the module doc).
@@ -87,9 +88,6 @@ pub struct YieldDetection {
     pub shear_stress_pa: f64,
     /// Mean σ over that window [Pa].
     pub normal_stress_pa: f64,
-    /// Standard deviation of the window means since the last step up (the
-    /// plateau's scatter; for a peak, the windows from the maximum on) [Pa].
-    pub scatter_pa: f64,
     /// Window-to-window noise of the means after the ramp, robust to a
     /// linear trend and to the peak (see `window_noise`) [Pa].
     pub window_noise_pa: f64,
@@ -98,7 +96,6 @@ pub struct YieldDetection {
     pub warning: Option<String>,
     /// All window means of τ up to the confirming one [Pa].
     pub window_means_pa: Vec<f64>,
-    pub rule: YieldRule,
 }
 
 /// Means of consecutive blocks of `n` values; a trailing partial block is
@@ -150,31 +147,27 @@ pub fn detect_yield(
         return Err(bad(format!("σ has {} samples, τ {}", sigma.len(), tau.len())));
     }
     let m = window_means(tau, spw);
-    let (mut best, mut reference, mut flat) = (0usize, 0.0f64, 0usize);
-    let mut since_step_up = 0usize;
+    let rise = rule.plateau.map_or(0.0, |p| p.rise);
+    let (mut best, mut reference, mut step_up) = (0usize, f64::NEG_INFINITY, 0usize);
     for n in 0..m.len() {
         if m[n] > m[best] {
             best = n;
         }
-        let rise = rule.plateau.map_or(0.0, |p| p.rise);
         if m[n] > (1.0 + rise) * reference {
             reference = m[n];
-            flat = 0;
-            since_step_up = n;
-        } else {
-            flat += 1;
+            step_up = n;
         }
         if n < rule.ramp_windows {
             continue;
         }
         let kind = if m[n] < (1.0 - rule.peak_drop) * m[best] {
-            Some((YieldKind::Peak, best))
-        } else if rule.plateau.is_some_and(|p| flat >= p.windows) {
-            Some((YieldKind::Plateau, since_step_up))
+            Some(YieldKind::Peak)
+        } else if rule.plateau.is_some_and(|p| n - step_up >= p.windows) {
+            Some(YieldKind::Plateau)
         } else {
             None
         };
-        if let Some((kind, from)) = kind {
+        if let Some(kind) = kind {
             let block = best * spw..(best + 1) * spw;
             let noise = window_noise(&m[rule.ramp_windows.min(n)..=n]);
             let warning = (rule.peak_drop * m[best] < 4.0 * noise).then(|| {
@@ -191,17 +184,15 @@ pub fn detect_yield(
                 time_s: time_s[block.end - 1],
                 shear_stress_pa: m[best],
                 normal_stress_pa: mean(&sigma[block]),
-                scatter_pa: std_dev(&m[from.min(best)..=n]),
                 window_noise_pa: noise,
                 warning,
                 window_means_pa: m[..=n].to_vec(),
-                rule: *rule,
             });
         }
     }
     let last = m.len().saturating_sub(1);
     let trend = if rule.plateau.is_some() {
-        format!("it last rose by more than {} at window {}", rule.plateau.map_or(0.0, |p| p.rise), since_step_up + 1)
+        format!("it last rose by more than {rise} at window {}", step_up + 1)
     } else {
         "plateaus are not accepted (yield_rule = \"peak\")".to_string()
     };
