@@ -10,11 +10,6 @@ use ft4cal::util::{sig, write_atomic};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 
-/// Unit of a factor that is a scene parameter (`young_pa` → Pa), if known.
-pub fn unit_from_name(name: &str) -> Option<String> {
-    ft4cal::config::scene::PARAMETERS.iter().find(|p| p.0 == name).map(|p| p.1.to_string())
-}
-
 pub fn run(a: &FitArgs) -> anyhow::Result<()> {
     if !(a.alpha > 0.0 && a.alpha < 1.0) {
         anyhow::bail!("--alpha {}: must lie strictly between 0 and 1", a.alpha);
@@ -43,7 +38,7 @@ pub fn run(a: &FitArgs) -> anyhow::Result<()> {
         anyhow::bail!("{}: no response has any usable run", a.results.display());
     }
     let model = ModelFile {
-        factors: res.factors.iter().map(|f| ModelFactor { name: f.name.clone(), low: f.low, high: f.high, unit: unit_from_name(&f.name) }).collect(),
+        factors: res.factors.iter().map(|f| ModelFactor { name: f.name.clone(), low: f.low, high: f.high, unit: ft4cal::config::scene::parameter_unit(&f.name).map(str::to_string) }).collect(),
         responses: fits.iter().map(|f| entry(f, &res)).collect(),
     };
     write_atomic(&a.out, serde_json::to_string_pretty(&model)?.as_bytes()).with_context(|| format!("writing {}", a.out.display()))?;

@@ -348,9 +348,11 @@ impl Cohesion {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Preset {
-    /// ~1 200 particles: CI and smoke runs (noisy: ~9 % on τ per seed).
+    /// ~1 200 particles: CI and smoke runs (noisy: window means of τ scatter
+    /// by ~1.5 %, 12–16 Pa at ~1 kPa, in the smoke run's yield stages).
     Smoke,
-    /// 12 000 particles: a real run (~3 % on τ per seed).
+    /// 12 000 particles: a real run (window means of τ scatter by 1–4 Pa at
+    /// 0.6–1 kPa in the standard run's yield stages).
     Standard,
 }
 
@@ -710,6 +712,12 @@ pub const PARAMETERS: &[(&str, &str, &str)] = &[
     ("particles", "-", "target particle count (rounded)"),
 ];
 
+/// Unit of a scene parameter or one of its aliases (`mu` → `-`, `Young` → `Pa`).
+pub fn parameter_unit(name: &str) -> Option<&'static str> {
+    let name = canonical_parameter(name);
+    PARAMETERS.iter().find(|p| p.0 == name).map(|p| p.1)
+}
+
 fn canonical_parameter(name: &str) -> &str {
     match name {
         "Young" | "young" | "E" => "young_pa",
@@ -1008,7 +1016,7 @@ impl Scene {
             }
         }
         let values = c.values().map_err(|m| ConfigError::invalid(&self.source, "cohesion", m))?;
-        for (p, v) in values {
+        for &(p, v) in &values {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(&format!("cohesion.{}", p.name), format!("{v} must be a non-negative number"));
             }
@@ -1017,9 +1025,11 @@ impl Scene {
             }
         }
         if c.model == CohesionModel::Hvdw {
-            let dmax = c.get("maximum_distance_m").unwrap_or(10e-9);
-            let dmin = c.get("minimum_distance_m").unwrap_or(4e-9);
-            if dmin >= dmax {
+            let value = |name: &str| values.iter().find(|(p, _)| p.name == name).map(|(_, v)| *v);
+            let (dmax, dmin) = (value("maximum_distance_m"), value("minimum_distance_m"));
+            if let (Some(dmax), Some(dmin)) = (dmax, dmin)
+                && dmin >= dmax
+            {
                 return bad("cohesion.minimum_distance_m", format!("D_min = {dmin} must be below D_max = {dmax}"));
             }
         }
@@ -1106,9 +1116,25 @@ mod tests {
         assert!(s.set_parameter("colour", 1.0).unwrap_err().to_string().contains("accepted"));
         // every documented name is accepted by some model
         for (name, _, _) in PARAMETERS {
-            let known = canonical_parameter(name) == *name;
-            assert!(known, "{name} is canonical");
+            // Known to a model = not refused as unknown or unused (the value
+            // itself may be out of range for some names).
+            let accepted = CohesionModel::ALL.iter().any(|m| {
+                let required: String = m
+                    .parameters()
+                    .iter()
+                    .filter(|p| p.default.is_none())
+                    .map(|p| format!("{} = 1.0\n", p.name))
+                    .collect();
+                let mut s = scene(&format!("[cohesion]\nmodel = \"{}\"\n{required}", m.as_str())).unwrap();
+                match s.set_parameter(name, 0.5) {
+                    Ok(()) => true,
+                    Err(e) => !(e.to_string().contains("unknown parameter") || e.to_string().contains("does not use")),
+                }
+            });
+            assert!(accepted, "{name} is accepted by no model");
         }
+        assert_eq!(parameter_unit("Young"), Some("Pa"));
+        assert_eq!(parameter_unit("young_pa"), Some("Pa"));
     }
 
     #[test]
