@@ -10,10 +10,10 @@ use super::process::{self, Launch, Running, find_program};
 use super::{EngineError, RunOptions};
 use crate::config::scene::{Scene, TestKind};
 use crate::deck::{self, Manifest, Stage, StageKind};
-use crate::parse::{LiggghtsLog, PrintFile, locate_command, parse_log_file, parse_print_file};
+use crate::parse::{LiggghtsLog, PrintFile, locate_command, markers, parse_log, parse_log_file, parse_print_file};
 use crate::responses::{
-    ResponseKey, SetPointCheck, inertial_number, shear_band_width_m, shear_rate_from_tip_speed,
-    DEFAULT_SHEAR_BAND_DIAMETERS, QUASI_STATIC_INERTIAL_NUMBER,
+    ResponseKey, SetPointCheck, inertial_number_of_rotation, DEFAULT_SHEAR_BAND_DIAMETERS,
+    QUASI_STATIC_INERTIAL_NUMBER,
 };
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -73,15 +73,15 @@ struct Done {
 /// Check a finished stage: exit status, ERROR lines (with the deck line),
 /// lost atoms, NaN, time-out, missing outputs.
 fn check_stage(stage: &Stage, dir: &Path, outcome: &process::Outcome, rel: &str) -> Done {
-    let screen = parse_log_file(&outcome.screen).ok();
+    let screen_text = std::fs::read_to_string(&outcome.screen).unwrap_or_default();
+    let screen = parse_log(&screen_text).ok();
     let log = parse_log_file(&outcome.log).ok();
     let deck_text = std::fs::read_to_string(dir.join(&stage.deck)).unwrap_or_default();
     let print = parse_print_file(&dir.join("series.txt")).ok();
-    let screen_text = std::fs::read_to_string(&outcome.screen).unwrap_or_default();
-    let capped: Vec<String> = screen_text
-        .lines()
-        .filter_map(|l| l.trim().strip_prefix("FT4CAL capped "))
-        .map(|s| format!("{}: loop `{s}` reached its window cap before its criterion", stage.name))
+    let capped: Vec<String> = markers(&screen_text, "FT4CAL")
+        .iter()
+        .filter(|m| m.words.first().is_some_and(|w| w == "capped"))
+        .map(|m| format!("{}: loop `{}` reached its window cap before its criterion", stage.name, m.words[1..].join(" ")))
         .collect();
     let fail = |kind: &str, message: String, deck_line: Option<String>| Failure {
         stage: stage.name.clone(),
@@ -292,9 +292,7 @@ fn assemble(
     let by_kind = |f: &dyn Fn(&StageKind) -> bool| manifest.stages.iter().filter(|s| f(&s.kind)).collect::<Vec<_>>();
     let d_mean = scene.material.diameter_m;
     let inertial = |omega: f64, r: f64, sigma: f64| -> Option<f64> {
-        let band = shear_band_width_m(d_mean, DEFAULT_SHEAR_BAND_DIAMETERS).ok()?;
-        let rate = shear_rate_from_tip_speed(omega, r, band).ok()?;
-        inertial_number(rate, d_mean, sigma, scene.material.density_kg_m3).ok()
+        inertial_number_of_rotation(omega, r, d_mean, DEFAULT_SHEAR_BAND_DIAMETERS, sigma, scene.material.density_kg_m3).ok()
     };
 
     if manifest.tests.contains(&TestKind::Shear) {
