@@ -431,8 +431,11 @@ mod tests {
         for seed in [0, 1, 42, u64::MAX] {
             let a = prime_seed(seed, 1);
             let b = prime_seed(seed, 2);
-            assert!(a > 10_000 && is_prime(a) && is_prime(b) && a != b);
+            assert!(a > 10_000 && b > 10_000 && is_prime(a) && is_prime(b) && a != b);
         }
+        // is_prime against known values: 10 001 = 73·137, 10 403 = 101·103.
+        assert!(is_prime(2) && is_prime(10_007) && is_prime(10_009));
+        assert!(!is_prime(0) && !is_prime(1) && !is_prime(10_001) && !is_prime(10_403));
     }
 
     #[test]

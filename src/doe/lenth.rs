@@ -58,9 +58,11 @@ mod tests {
         let e = [1.0, -2.0, 3.0, -4.0, 5.0, 6.0, -7.0, 100.0];
         let l = lenth(&e, 0.05).unwrap();
         assert!((l.pse - 6.0).abs() < 1e-12);
-        // t(0.975; 8/3) = 3.5046 (tables interpolate 3.18 at 3 df, 4.30 at 2 df).
+        // t(0.975; 8/3) = 3.4198 (Simpson integration of the t density,
+        // checked on t(0.975; 3) = 3.1824); between the tables' 3.18 at 3 df
+        // and 4.30 at 2 df.
         let t = l.margin_of_error / l.pse;
-        assert!((3.3..3.7).contains(&t), "t = {t}");
+        assert!((t - 3.4198).abs() < 1e-3, "t = {t}");
         assert_eq!(l.active, vec![false, false, false, false, false, false, false, true]);
     }
 

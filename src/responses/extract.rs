@@ -283,9 +283,10 @@ mod tests {
     /// σ_pre = 3 kPa levelling off at τ_pre = 1840 Pa (100 Pa below the
     /// locus), five yield stages peaking at 0.6σ_k + 140. Noise 0.5 % on τ
     /// and σ. Each yield value, the largest 10-sample window mean near the
-    /// flat top (curvature costs < 0.03 %, the maximum of ~10 window means
-    /// with SD 0.5 %/√10 = 0.16 % adds ≤ 3 SD = 0.5 %), is within 0.63 % of
-    /// its τ, i.e. ≤ 13 Pa at τ = 1340 Pa;
+    /// flat top (curvature costs ≤ 0.04 %, the maximum of ~10 window means
+    /// with SD 0.5 %/√10 = 0.16 % adds ≤ 3 SD = 0.5 %), is within 0.54 % of
+    /// its τ, 7.2 Pa at τ = 1340 Pa; its σ (a window mean, 3 SD = 0.5 %·σ_k
+    /// = 10 Pa at 2 kPa) moves the point by 0.6·10 = 6 Pa along τ: ≤ 13 Pa;
     /// propagated through the five-point fit in the worst case
     /// (Σ|σ_k − σ̄|/Sxx = 0.0024 /Pa; Σ|c_k| = 3.8 for τ0) that bounds the
     /// slope error by 0.031 and τ0 by 49 Pa.

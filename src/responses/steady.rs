@@ -231,7 +231,10 @@ mod tests {
     /// is 4.4× too small. Batch means (10 batches of 40 ≫ the correlation
     /// length 1/(1 − ρ) = 10) must estimate it: each estimate has ~24 %
     /// scatter (9 degrees of freedom), so the mean over 40 seeds is within
-    /// 20 % of the truth (short batches bias it low by ~ 2/(1 − ρ)/40 = 5 %).
+    /// 20 % of the truth (batches of 40 only 4 correlation lengths long bias
+    /// it low: for AR(1) with ρ = 0.9 a batch mean keeps 0.77 of its
+    /// long-run variance, and neighbouring batches correlate, so the expected
+    /// ratio is about 0.85).
     #[test]
     fn batch_means_see_autocorrelated_noise() {
         let t = times(1000, 1.0);

@@ -277,12 +277,13 @@ mod tests {
     #[test]
     fn window_means_and_rule_checks() {
         assert_eq!(window_means(&[1.0, 3.0, 5.0, 7.0, 100.0], 2), vec![2.0, 6.0]);
-        for bad in [
-            YieldRule { samples_per_window: 0, ..RULE },
-            YieldRule { peak_drop: 1.0, ..RULE },
-            YieldRule { plateau: Some(PlateauRule { rise: -0.1, windows: 5 }), ..RULE },
+        for (bad, says) in [
+            (YieldRule { samples_per_window: 0, ..RULE }, "samples_per_window"),
+            (YieldRule { peak_drop: 1.0, ..RULE }, "peak_drop"),
+            (YieldRule { plateau: Some(PlateauRule { rise: -0.1, windows: 5 }), ..RULE }, "plateau rise"),
         ] {
-            assert!(run(&blocks(&[1.0; 10]), &bad).is_err());
+            let e = run(&blocks(&[1.0; 10]), &bad).unwrap_err();
+            assert!(matches!(e, ResponseError::InvalidParameter { .. }) && e.to_string().contains(says), "{e}");
         }
     }
 
@@ -305,8 +306,8 @@ mod tests {
             noise_estimates.push(d.window_noise_pa);
         }
         // Window-mean SD 50/√10 = 15.8 Pa. Each estimate rests on a few
-        // second differences and the end of the rise inflates it: PROBE.
-        // Measured: 17.8 Pa (+12 %).
+        // second differences and the end of the rise inflates it.
+        // Measured: 17.8 Pa (+12 %); the bounds are set around that figure.
         let avg = crate::responses::mean(&noise_estimates);
         assert!(avg > 0.9 * 15.81 && avg < 1.3 * 15.81, "{avg}");
     }

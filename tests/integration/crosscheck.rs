@@ -1,13 +1,10 @@
 //! `ft4cal crosscheck` against the installed LIGGGHTS (issue 5).
 
-use crate::helpers::{ft4cal, have_program, repo};
+use crate::helpers::{ft4cal, repo, require_program};
 
 #[test]
 fn crosscheck_json_passes_at_the_stated_tolerances() {
-    if !have_program("liggghts") {
-        eprintln!("skipped: `liggghts` is not on PATH (CI installs it with liggghts/install.sh)");
-        return;
-    }
+    require_program("liggghts");
     let work = tempfile::tempdir().unwrap();
     let out = ft4cal().args(["crosscheck", "--format", "json", "--work"]).arg(work.path()).output().unwrap();
     let stdout = String::from_utf8(out.stdout).unwrap();

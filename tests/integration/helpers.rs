@@ -14,6 +14,11 @@ pub fn repo(path: &str) -> PathBuf {
 }
 
 /// Is a program on PATH (e.g. `liggghts`)?
+/// Fail (never skip) when `name` is missing: the LIGGGHTS tests must run.
+pub fn require_program(name: &str) {
+    assert!(have_program(name), "`{name}` is not on PATH: run liggghts/install.sh (CI does)");
+}
+
 pub fn have_program(name: &str) -> bool {
     std::env::var_os("PATH")
         .map(|p| std::env::split_paths(&p).any(|d| d.join(name).is_file()))

@@ -226,7 +226,8 @@ fn killed_run_leaves_a_truncated_block() {
     assert!(l.problems().iter().any(|p| p.contains("no `Loop time`")));
     // The -log file is block-buffered: killed, it stops after the first run.
     let buffered = log("killed.log");
-    assert!(buffered.runs.len() <= l.runs.len());
+    assert_eq!(buffered.runs.len(), 1, "the -log file keeps only the first, complete run");
+    assert!(!buffered.runs[0].is_truncated());
     // The print file is flushed per line.
     let p = parse_print_file(&data("killed_print.txt")).unwrap();
     assert!(p.table.column("step").unwrap().last().unwrap() >= l.runs[1].table.column("Step").unwrap().last().unwrap());
@@ -347,10 +348,7 @@ fn bad_output_files_are_refused_with_their_messages() {
 /// seeds on one rank; floats to 1e-6 relative, counts exactly).
 #[test]
 fn live_liggghts_output_parses_like_the_capture() {
-    assert!(
-        crate::helpers::have_program("liggghts"),
-        "liggghts not on PATH: run liggghts/install.sh"
-    );
+    crate::helpers::require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     std::fs::copy(data("settle.in"), dir.path().join("settle.in")).unwrap();
     let out = std::process::Command::new("liggghts")
@@ -416,7 +414,8 @@ fn real_plate_series_through_the_responses() {
         l.runs[2].table.column("fz").unwrap(),
     );
     let ratio = f3[0] / f2[f2.len() - 1];
-    assert!((ratio - 2.0).abs() < 1e-3, "set-up step ratio {ratio}");
+    // Measured 1.9999968 (3.2e-6 off 2: the two steps differ slightly).
+    assert!((ratio - 2.0).abs() < 1e-5, "set-up step ratio {ratio}");
 
     let p = parse_print_file(&data("plate_print.txt")).unwrap();
     let t = p.column("time").unwrap();

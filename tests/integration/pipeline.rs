@@ -2,7 +2,7 @@
 //! reported with the deck line, and the smoke scene through all three tests
 //! with physical-sense assertions.
 
-use crate::helpers::{ft4cal, have_program, repo};
+use crate::helpers::{ft4cal, repo, require_program};
 use serde_json::Value;
 use std::path::Path;
 
@@ -38,8 +38,13 @@ fn gen_deck_writes_manifest_meshes_and_one_deck_per_stage() {
     for mesh in ["head.stl", "disc.stl"] {
         assert!(out.path().join("meshes").join(mesh).is_file());
     }
-    // time step reported: 0.2 of the Rayleigh time of the smallest particle
-    let f = m["timestep"]["dt_s"].as_f64().unwrap() / m["timestep"]["rayleigh_s"].as_f64().unwrap();
+    // time step reported: 0.2 of the Rayleigh time of the smallest particle.
+    // By hand, r_min = 0.8·100 µm, ρ = 1540, E = 25 MPa, ν = 0.3:
+    // G = 9.6154e6 Pa, t_R = π·80e-6·√(1540/G)/0.92553 = 3.4366e-6 s (to
+    // 1e-4, the hand values' precision; the nominal 100 µm would give 4.296e-6).
+    let rayleigh = m["timestep"]["rayleigh_s"].as_f64().unwrap();
+    assert!((rayleigh / 3.4366e-6 - 1.0).abs() < 1e-4, "t_R = {rayleigh}");
+    let f = m["timestep"]["dt_s"].as_f64().unwrap() / rayleigh;
     assert!((f - 0.2).abs() < 1e-12);
     assert_eq!(m["contact"], "model hertz tangential history cohesion sjkr2");
     assert_eq!(m["deck_hash"].as_str().unwrap().len(), 64);
@@ -89,9 +94,7 @@ fn a_plugin_model_without_its_driver_is_refused_clearly() {
 /// disc load in LIGGGHTS: no "more than 5 neighbours" or other mesh error.
 #[test]
 fn liggghts_accepts_the_generated_meshes() {
-    if !have_program("liggghts") {
-        panic!("liggghts is not installed (CI installs it with liggghts/install.sh)");
-    }
+    require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("decks");
     ft4cal()
@@ -123,9 +126,7 @@ fn liggghts_accepts_the_generated_meshes() {
 /// A stage that exceeds its time-out is reported as such; nothing is turned into a number.
 #[test]
 fn a_timed_out_stage_is_reported_and_yields_no_response() {
-    if !have_program("liggghts") {
-        panic!("liggghts is not installed (CI installs it with liggghts/install.sh)");
-    }
+    require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[numerics]\nparticles = 300\nstage_timeout_s = 1.0\n");
     let out = dir.path().join("run");
@@ -142,9 +143,7 @@ fn a_timed_out_stage_is_reported_and_yields_no_response() {
 /// (E > 1e9 Pa needs `hard_particles yes`, which the scene does not ask for.)
 #[test]
 fn a_liggghts_error_is_reported_with_the_deck_line() {
-    if !have_program("liggghts") {
-        panic!("liggghts is not installed (CI installs it with liggghts/install.sh)");
-    }
+    require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[material]\nyoung_pa = 5e9\n[numerics]\nparticles = 300\n");
     let out = dir.path().join("run");
@@ -168,9 +167,7 @@ fn a_liggghts_error_is_reported_with_the_deck_line() {
 /// the scatter of a 1 200-particle bed).
 #[test]
 fn smoke_scene_runs_all_three_tests_with_physical_sense() {
-    if !have_program("liggghts") {
-        panic!("liggghts is not installed (CI installs it with liggghts/install.sh)");
-    }
+    require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("smoke");
     let a = ft4cal()

@@ -230,9 +230,11 @@ impl Model {
 }
 
 /// The parameter sets under test: chosen so that every term matters (the
-/// cohesion is 10–100 % of the elastic force and the history terms change
-/// the force by percent on unloading). HSF uses g = 1e4 m/s² so that
-/// F_h,max/W is of order one (with 9.81 it saturates at 1e-3 of the overlap).
+/// cohesion is of the order of the elastic force: sjkr3's Bo·W = 1.5e-4 N
+/// against F_el = 5.5e-5 N at the 600 nm pair overlap, and the history terms
+/// change the force by percent on unloading). HSF uses g = 1e4 m/s² so that
+/// F_h,max/W is of order one (with 9.81, F_h,max/W ≈ 1.1e3 and F_h reaches
+/// W at about 1 % of the overlap).
 const MODELS: [Model; 4] = [
     Model::Sjkr3 {
         coh_e: 1e5,
@@ -325,7 +327,7 @@ fn read_dump(path: &Path) -> Vec<Frame> {
 }
 
 /// How the independent model keeps its per-contact maxima. `Correct` is the
-/// spec; the two others are the classic faults, used to prove the test can
+/// spec; the three others are the classic faults, used to prove the test can
 /// tell them apart.
 #[derive(Clone, Copy, PartialEq, Debug)]
 enum HistoryRule {

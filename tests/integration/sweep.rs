@@ -1,7 +1,7 @@
 //! `ft4cal sweep` with real LIGGGHTS on the smoke study: killed mid-way,
 //! resumed, rerun when finished, then fitted.
 
-use crate::helpers::{ft4cal, have_program, repo};
+use crate::helpers::{ft4cal, repo, require_program};
 use std::os::unix::process::CommandExt;
 use std::path::Path;
 use std::time::{Duration, Instant, SystemTime};
@@ -18,7 +18,7 @@ fn sweep_args(out: &Path) -> Vec<String> {
 
 #[test]
 fn smoke_study_sweep_survives_a_kill_resumes_and_fits() {
-    assert!(have_program("liggghts"), "LIGGGHTS is not installed: run liggghts/install.sh (CI does)");
+    require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("sweep");
     let first = out.join("runs/run-001/responses.json");
