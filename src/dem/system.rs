@@ -117,11 +117,6 @@ impl<C: Cohesion> System<C> {
         Ok(())
     }
 
-    /// Number of open particle–particle contacts.
-    pub fn pair_contact_count(&self) -> usize {
-        self.pair_history.len()
-    }
-
     /// The set-up force pass of a LIGGGHTS `run`: forces of the initial
     /// state, without advancing any contact history. Called by the first
     /// [`System::step`] if not called before.

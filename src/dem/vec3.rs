@@ -67,14 +67,6 @@ impl Vec3 {
             _ => self.z = value,
         }
     }
-
-    /// Largest absolute component difference relative to nothing: `max |a_k - b_k|`.
-    pub fn max_abs_diff(self, b: Vec3) -> f64 {
-        (self.x - b.x)
-            .abs()
-            .max((self.y - b.y).abs())
-            .max((self.z - b.z).abs())
-    }
 }
 
 impl Add for Vec3 {

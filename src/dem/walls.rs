@@ -69,9 +69,4 @@ impl<C: Cohesion> Wall<C> {
             }
         }
     }
-
-    /// Number of open contacts.
-    pub fn contact_count(&self) -> usize {
-        self.history.len()
-    }
 }

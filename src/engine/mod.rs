@@ -79,9 +79,6 @@ pub enum EngineError {
         #[source]
         source: std::io::Error,
     },
-    /// The runner was asked for something it cannot do.
-    #[error("{0}")]
-    Unsupported(String),
 }
 
 impl EngineError {

@@ -20,7 +20,6 @@ pub mod store;
 use crate::config::scene::Scene;
 use crate::config::{ConfigError, Study};
 use crate::doe::design_file::DesignDoc;
-use crate::engine::RunOutput;
 pub use runner::{LiggghtsRunner, PointRunner};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -174,12 +173,4 @@ pub fn run_sweep(study: &Study, runner: &dyn PointRunner, out: &Path, opts: &Swe
     summary.failed = failed;
     summary.failed.sort();
     Ok(summary)
-}
-
-/// Read a finished point's output (for reports and tests).
-pub fn read_point(out: &Path, run: usize) -> Option<RunOutput> {
-    match Store::peek(out, run) {
-        PointState::Finished(o) => Some(*o),
-        _ => None,
-    }
 }

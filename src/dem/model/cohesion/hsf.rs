@@ -5,7 +5,7 @@ use super::hvdw::LoadHistory;
 use super::{
     Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property, running_max,
 };
-use crate::dem::{DemError, non_negative, positive};
+use crate::dem::{DemError, non_negative};
 
 /// F = (F_max - F_i) (1 - exp(-F_h,max / F_g)) + F_i [N], attractive, with
 /// F_max = Bo_max · W, F_i = Bo_i · W, F_g = W [N] (reference weight W of
@@ -31,15 +31,6 @@ impl Hsf {
             max_bond_number,
             bond_gravity_m_s2: DEFAULT_BOND_GRAVITY_M_S2,
             tangential_reduce: false,
-        })
-    }
-
-    /// Same model with another g in W [m/s²].
-    pub fn with_bond_gravity(self, g: f64) -> Result<Hsf, DemError> {
-        positive("bond gravity [m/s²]", g)?;
-        Ok(Hsf {
-            bond_gravity_m_s2: g,
-            ..self
         })
     }
 }

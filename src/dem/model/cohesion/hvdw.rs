@@ -78,15 +78,6 @@ impl Hvdw {
         })
     }
 
-    /// Same model with another g in W [m/s²].
-    pub fn with_bond_gravity(self, g: f64) -> Result<Hvdw, DemError> {
-        positive("bond gravity [m/s²]", g)?;
-        Ok(Hvdw {
-            bond_gravity_m_s2: g,
-            ..self
-        })
-    }
-
     /// The separation D [m] after a largest load F_h,max [N].
     pub fn separation(&self, max_elastic_force_n: f64) -> f64 {
         (self.max_distance_m - self.min_distance_m)

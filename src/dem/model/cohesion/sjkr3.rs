@@ -1,7 +1,7 @@
 //! SJKR3 (ft4cal plugin `sjkr3`): SJKR2 plus a constant initial force.
 
 use super::{Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property};
-use crate::dem::{DemError, non_negative, positive};
+use crate::dem::{DemError, non_negative};
 
 /// F = cohE · A + F_i [N], attractive; F_i = Bo · W with the reference
 /// weight W = ρ g π d³/6 [N] ([`CohesionInput::reference_weight`]), the
@@ -30,15 +30,6 @@ impl Sjkr3 {
             bond_number,
             bond_gravity_m_s2: DEFAULT_BOND_GRAVITY_M_S2,
             tangential_reduce: false,
-        })
-    }
-
-    /// Same model with another g in W [m/s²].
-    pub fn with_bond_gravity(self, g: f64) -> Result<Sjkr3, DemError> {
-        positive("bond gravity [m/s²]", g)?;
-        Ok(Sjkr3 {
-            bond_gravity_m_s2: g,
-            ..self
         })
     }
 }

@@ -3,7 +3,7 @@
 use super::{
     Cohesion, CohesionInput, DEFAULT_BOND_GRAVITY_M_S2, Property, running_max,
 };
-use crate::dem::{DemError, non_negative, positive};
+use crate::dem::{DemError, non_negative};
 
 /// F = cohE · (k_hys A + (1 - k_hys) A_max) + F_i [N], attractive, with
 /// F_i = Bo · W, the area A [m²] of [`CohesionInput::area`] and A_max [m²]
@@ -53,15 +53,6 @@ impl SjkrHys {
             hysteresis_factor,
             bond_gravity_m_s2: DEFAULT_BOND_GRAVITY_M_S2,
             tangential_reduce: false,
-        })
-    }
-
-    /// Same model with another g in W [m/s²].
-    pub fn with_bond_gravity(self, g: f64) -> Result<SjkrHys, DemError> {
-        positive("bond gravity [m/s²]", g)?;
-        Ok(SjkrHys {
-            bond_gravity_m_s2: g,
-            ..self
         })
     }
 }
