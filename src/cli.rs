@@ -100,9 +100,9 @@ pub struct RunArgs {
     /// Output directory; DIR/responses.json is written there.
     #[arg(long)]
     pub out: PathBuf,
-    /// MPI ranks per LIGGGHTS stage.
-    #[arg(long, default_value_t = 1)]
-    pub ranks: usize,
+    /// MPI ranks per LIGGGHTS stage (default: the scene's `numerics.ranks`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub ranks: Option<u32>,
     /// CPU cores available to independent stages run side by side.
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -121,9 +121,9 @@ pub struct SweepArgs {
     /// Design points run at once.
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    /// MPI ranks per LIGGGHTS stage.
-    #[arg(long, default_value_t = 1)]
-    pub ranks: usize,
+    /// MPI ranks per LIGGGHTS stage (default: the scene's `numerics.ranks`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub ranks: Option<u32>,
     /// Run again the points whose previous attempt failed.
     #[arg(long)]
     pub retry_failed: bool,
@@ -195,8 +195,9 @@ pub struct CalibrateArgs {
     pub out: PathBuf,
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    #[arg(long, default_value_t = 1)]
-    pub ranks: usize,
+    /// MPI ranks per LIGGGHTS stage (default: the scene's `numerics.ranks`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub ranks: Option<u32>,
 }
 
 #[derive(Debug, Args)]

@@ -13,10 +13,10 @@ use crate::cli::{Command, Runner};
 
 /// The LIGGGHTS runner for design points, or the one refusal of
 /// `--runner native` shared by `run`, `sweep` and `calibrate`.
-pub fn point_runner(runner: Runner, ranks: usize) -> anyhow::Result<ft4cal::sweep::LiggghtsRunner> {
+pub fn point_runner(runner: Runner, ranks: Option<u32>) -> anyhow::Result<ft4cal::sweep::LiggghtsRunner> {
     match runner {
         Runner::Liggghts => Ok(ft4cal::sweep::LiggghtsRunner {
-            options: ft4cal::engine::RunOptions { ranks: Some(ranks.max(1)), ..Default::default() },
+            options: ft4cal::engine::RunOptions { ranks: ranks.map(|r| r as usize), ..Default::default() },
         }),
         Runner::Native => anyhow::bail!(
             "--runner native: the native engine cannot run whole FT4 scenes yet (it mirrors the contact laws only; see `ft4cal crosscheck`); use --runner liggghts"

@@ -22,8 +22,8 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     };
     let opts = RunOptions {
         tests,
-        ranks: Some(args.ranks),
-        jobs: args.jobs.unwrap_or(args.ranks),
+        ranks: args.ranks.map(|r| r as usize),
+        jobs: args.jobs.unwrap_or(args.ranks.map_or(scene.numerics.ranks, |r| r as usize)),
         stage_timeout_s: None,
     };
     let out = run_scene(&scene, &opts, &args.out)

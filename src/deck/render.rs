@@ -294,7 +294,6 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
             c.insert("peak_window", &peak_window);
             c.insert("ramp_steps", &(s.yield_ramp_windows * peak_window));
             c.insert("rule", &yield_rule);
-            c.insert("rise", &yield_rule.and_then(|r| r.plateau).map_or(0.0, |p| p.rise));
             let max_peak = 2 * n.max_windows;
             c.insert("max_peak_windows", &max_peak);
             let text = render("shear_yield.tera", &c)?;
