@@ -214,8 +214,11 @@ pub fn fit_response(name: &str, factors: &[Factor], obs: &[Observation], opts: &
     }
 
     // 3. Effects on the factorial runs and term selection.
-    let fact: Vec<&Observation> = obs.iter().filter(|o| o.is_factorial()).collect();
-    let effects_fit = least_squares(&fact.iter().map(|o| (*o).clone()).collect::<Vec<_>>(), &estimable);
+    // Estimable over all runs is not enough here: centre runs only carry the
+    // intercept, so a term constant on the surviving factorial runs (after
+    // failures) looks estimable and would make this fit rank-deficient.
+    let fact: Vec<Observation> = obs.iter().filter(|o| o.is_factorial()).cloned().collect();
+    let effects_fit = if independent(&fact, &estimable) { least_squares(&fact, &estimable) } else { None };
     let effect_values: Vec<f64> = effects_fit.as_ref().map(|c| c[1..].iter().map(|b| 2.0 * b).collect()).unwrap_or_default();
     let full_df = obs.len() as isize - 1 - estimable.len() as isize;
     let lenth_result = if effect_values.len() == estimable.len() { lenth(&effect_values, opts.alpha) } else { None };
@@ -337,6 +340,16 @@ fn orthogonal_residual(v: &[f64], basis: &[Vec<f64>]) -> Option<Vec<f64>> {
     }
     let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
     (norm > 1e-8 * norm0).then(|| r.iter().map(|x| x / norm).collect())
+}
+
+/// Are the intercept and the columns of `terms` linearly independent on
+/// the runs `rows`?
+fn independent(rows: &[Observation], terms: &[Word]) -> bool {
+    let mut basis = vec![normalized(&vec![1.0; rows.len()])];
+    terms.iter().all(|w| {
+        let col: Vec<f64> = rows.iter().map(|o| w.sign(&o.coded)).collect();
+        orthogonal_residual(&col, &basis).map(|q| basis.push(q)).is_some()
+    })
 }
 
 /// Least squares `[c0, c(terms)…]` by Householder QR (faer); `None` with
@@ -461,6 +474,30 @@ mod tests {
         assert!(!fit.term_names.contains(&"x2*x3".to_string()));
         assert!((coef(&fit, "x0*x1") - 0.5).abs() < 1e-12);
         assert!(fit.terms.iter().all(|(_, c)| c.is_finite() && c.abs() < 10.0));
+    }
+
+    /// 2³ with every x0 = −1 run failed and two centre runs: over all runs
+    /// x0 is estimable (the centres separate it from the intercept), but on
+    /// the four factorial runs left it is constant. No effects are computed
+    /// from that rank-deficient set; the model still fits from all runs.
+    #[test]
+    fn effects_need_full_rank_on_the_factorial_runs() {
+        let d = Design::new(factors(3), &[], 2).unwrap();
+        let obs: Vec<Observation> = observe(&d, |x| 1.0 + 0.5 * x[0] - x[1])
+            .into_iter()
+            .filter(|o| !(o.is_factorial() && o.coded[0] < 0.0))
+            .collect();
+        let opts = FitOptions { terms: Some(vec![Word::factor(0), Word::factor(1)]), selection: Selection::All, ..Default::default() };
+        let fit = fit_response("y", &d.factors, &obs, &opts).unwrap();
+        assert!(fit.effects.is_empty(), "{:?}", fit.effects);
+        // The rank test itself: deficient on the factorial runs, full on all.
+        // (faer's QR on the deficient set returns non-finite values, which
+        // `least_squares` turns into None: the old path failed safe only by
+        // that accident.)
+        let terms = [Word::factor(0), Word::factor(1)];
+        let fact: Vec<Observation> = obs.iter().filter(|o| o.is_factorial()).cloned().collect();
+        assert!(!independent(&fact, &terms) && independent(&obs, &terms));
+        assert!((coef(&fit, "x0") - 0.5).abs() < 1e-12 && (coef(&fit, "x1") + 1.0).abs() < 1e-12);
     }
 
     #[test]
