@@ -1,27 +1,20 @@
 //! `ft4cal crosscheck`: the native DEM against LIGGGHTS, scenario by scenario.
 
-use std::path::PathBuf;
-
 use anyhow::Context;
 use ft4cal::dem::crosscheck::{self, Options, ScenarioResult};
 
 use crate::cli::{CrosscheckArgs, Format};
-
-/// Default location of the plugin driver built by `liggghts/build-plugins.sh`.
-const DEFAULT_PLUGIN_DRIVER: &str = "liggghts/build/liggghts-ft4";
 
 pub fn run(args: &CrosscheckArgs) -> anyhow::Result<()> {
     let (work_dir, temporary) = match &args.work {
         Some(w) => (w.clone(), false),
         None => (std::env::temp_dir().join(format!("ft4cal-crosscheck-{}", std::process::id())), true),
     };
-    let plugin_driver = args.plugin_driver.clone().or_else(|| {
-        let p = PathBuf::from(DEFAULT_PLUGIN_DRIVER);
-        p.is_file().then(|| std::fs::canonicalize(&p).unwrap_or(p))
-    });
-    if let Some(p) = &plugin_driver {
+    if let Some(p) = &args.plugin_driver {
         anyhow::ensure!(p.is_file(), "plugin driver {} does not exist (build it with liggghts/build-plugins.sh)", p.display());
     }
+    // Same search as `ft4cal run` ($FT4CAL_DRIVER, the source tree, PATH).
+    let plugin_driver = args.plugin_driver.clone().or_else(ft4cal::engine::liggghts::find_driver);
     let options = Options { liggghts: args.liggghts.clone(), plugin_driver, work_dir: work_dir.clone(), filter: args.filter.clone() };
     let results = crosscheck::run_all(&options).context("crosscheck");
     if temporary {

@@ -20,6 +20,8 @@ pub enum ResultsError {
     Io { path: PathBuf, source: std::io::Error },
     #[error("{}: {message}", path.display())]
     Format { path: PathBuf, message: String },
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
 }
 
 /// Observations per response, plus what was left out and why.
@@ -35,8 +37,7 @@ pub struct SweepResults {
 
 pub fn read_sweep_dir(dir: &Path) -> Result<SweepResults, ResultsError> {
     let dpath = dir.join("design.json");
-    let text = std::fs::read_to_string(&dpath).map_err(|e| ResultsError::Io { path: dpath.clone(), source: e })?;
-    let doc: DesignDoc = serde_json::from_str(&text).map_err(|e| ResultsError::Format { path: dpath.clone(), message: format!("line {} column {}: {e}", e.line(), e.column()) })?;
+    let doc: DesignDoc = crate::config::load_json(&dpath)?;
     let factors = doc.factors().map_err(|n| ResultsError::Format { path: dpath.clone(), message: format!("factor `{n}` has no valid range in `ranges`") })?;
 
     let rpath = dir.join("results.csv");

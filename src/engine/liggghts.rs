@@ -22,6 +22,21 @@ use std::time::{Duration, Instant};
 /// The plugin driver next to the ft4cal sources (`liggghts/build-plugins.sh` builds it).
 const DRIVER_IN_SOURCE_TREE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/liggghts/build/liggghts-ft4");
 
+/// Where the plugin driver is looked for when nothing names it:
+/// `$FT4CAL_DRIVER`, the source tree's `liggghts/build/liggghts-ft4`,
+/// `liggghts-ft4` on PATH.
+fn driver_candidates() -> Vec<PathBuf> {
+    let mut c: Vec<PathBuf> = std::env::var_os("FT4CAL_DRIVER").map(PathBuf::from).into_iter().collect();
+    c.push(PathBuf::from(DRIVER_IN_SOURCE_TREE));
+    c.push(PathBuf::from("liggghts-ft4"));
+    c
+}
+
+/// The first plugin driver found among [`driver_candidates`].
+pub fn find_driver() -> Option<PathBuf> {
+    driver_candidates().iter().find_map(|c| find_program(c))
+}
+
 /// The executable that runs the decks: stock `liggghts`, or the plugin
 /// driver when the cohesion model is a plugin model. Search order for the
 /// driver: `[engine] driver` of the scene (if given, nothing else is
@@ -39,12 +54,7 @@ pub fn executable(scene: &Scene, needs_plugin: bool) -> Result<PathBuf, EngineEr
     // An explicit driver in the scene is the only candidate: no silent fallback.
     let candidates: Vec<PathBuf> = match &scene.engine.driver {
         Some(d) => vec![scene.resolve(d)],
-        None => {
-            let mut c: Vec<PathBuf> = std::env::var_os("FT4CAL_DRIVER").map(PathBuf::from).into_iter().collect();
-            c.push(PathBuf::from(DRIVER_IN_SOURCE_TREE));
-            c.push(PathBuf::from("liggghts-ft4"));
-            c
-        }
+        None => driver_candidates(),
     };
     for c in &candidates {
         if let Some(p) = find_program(c) {
