@@ -8,18 +8,7 @@ use ft4cal::engine::{RunOptions, RunStatus, run_scene};
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let scene = Scene::load(&args.scene)?;
     super::point_runner(args.runner, args.ranks)?; // refuses --runner native
-    let tests = match &args.tests {
-        None => None,
-        Some(list) => Some(
-            list.iter()
-                .map(|t| {
-                    TestKind::parse(t).with_context(|| {
-                        format!("unknown test `{t}`; accepted: {}", TestKind::ALL.map(|t| t.as_str()).join(", "))
-                    })
-                })
-                .collect::<anyhow::Result<Vec<_>>>()?,
-        ),
-    };
+    let tests = args.tests.as_deref().map(TestKind::parse_list).transpose().map_err(anyhow::Error::msg)?;
     let opts = RunOptions {
         tests,
         ranks: args.ranks.map(|r| r as usize),

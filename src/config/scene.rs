@@ -60,6 +60,19 @@ impl TestKind {
     pub fn parse(s: &str) -> Option<TestKind> {
         TestKind::ALL.into_iter().find(|t| t.as_str() == s.trim())
     }
+
+    /// Every name parsed, or the message for the first unknown one.
+    pub fn parse_list<S: AsRef<str>>(names: &[S]) -> Result<Vec<TestKind>, String> {
+        names
+            .iter()
+            .map(|t| {
+                let t = t.as_ref();
+                TestKind::parse(t).ok_or_else(|| {
+                    format!("unknown test `{t}`; accepted: {}", TestKind::ALL.map(|k| k.as_str()).join(", "))
+                })
+            })
+            .collect()
+    }
 }
 
 /// Particle material and size distribution.

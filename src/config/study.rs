@@ -15,6 +15,7 @@
 //! ```
 
 use super::{load_toml, ConfigError};
+use super::scene::TestKind;
 use crate::doe::{Design, Factor};
 use serde::de::{Deserializer, MapAccess, Visitor};
 use serde::Deserialize;
@@ -82,7 +83,7 @@ pub struct Study {
     /// The base scene, resolved relative to the study file.
     pub scene: PathBuf,
     /// Tests run at every point; `None` = the scene's.
-    pub tests: Option<Vec<String>>,
+    pub tests: Option<Vec<TestKind>>,
     /// Scene parameters fixed for the whole study, applied before the factors.
     pub fixed: Vec<(String, f64)>,
     pub design: Design,
@@ -103,11 +104,12 @@ impl Study {
         if let Some((name, _)) = raw.fixed.0.iter().find(|(n, _)| factors.iter().any(|f| &f.name == n)) {
             return Err(ConfigError::invalid(path, format!("fixed.{name}"), "is also a factor; a parameter is either fixed or varied"));
         }
-        for t in raw.tests.iter().flatten() {
-            if !["shear", "compress", "wallfric"].contains(&t.as_str()) {
-                return Err(ConfigError::invalid(path, "tests", format!("unknown test `{t}`; accepted: shear, compress, wallfric")));
-            }
-        }
+        let tests = raw
+            .tests
+            .as_deref()
+            .map(TestKind::parse_list)
+            .transpose()
+            .map_err(|m| ConfigError::invalid(path, "tests", m))?;
         let d = &raw.design;
         let design = match (d.runs, d.generators.is_empty()) {
             (Some(runs), true) => Design::with_runs(factors, runs, d.center),
@@ -122,6 +124,6 @@ impl Study {
         }
         .map_err(|e| ConfigError::invalid(path, "design", e.to_string()))?;
         let base = path.parent().unwrap_or(Path::new("."));
-        Ok(Study { path: path.to_path_buf(), scene: base.join(&raw.scene), tests: raw.tests, fixed: raw.fixed.0, design })
+        Ok(Study { path: path.to_path_buf(), scene: base.join(&raw.scene), tests, fixed: raw.fixed.0, design })
     }
 }

@@ -70,12 +70,7 @@ pub fn study_scene(study: &Study, base: &Scene) -> Result<Scene, SweepError> {
         })?;
     }
     if let Some(tests) = &study.tests {
-        let mut kinds = Vec::new();
-        for t in tests {
-            let k = crate::config::scene::TestKind::parse(t).ok_or_else(|| ConfigError::invalid(&study.path, "tests", format!("unknown test `{t}`; accepted: shear, compress, wallfric")))?;
-            kinds.push(k);
-        }
-        base.tests = kinds;
+        base.tests = tests.clone();
     }
     Ok(base)
 }
