@@ -5,6 +5,7 @@ use std::path::Path;
 
 use super::CrosscheckError;
 use crate::dem::Vec3;
+use crate::parse::{ParseError, parse_dump};
 
 /// State of one particle at one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -33,54 +34,37 @@ pub fn read(path: &Path) -> Result<Vec<Frame>, CrosscheckError> {
     parse(&text).map_err(|(line, message)| CrosscheckError::Dump { path: path.to_path_buf(), line, message })
 }
 
-/// Parse dump text; errors carry the 1-based line number.
+/// Frames of dump text ([`crate::parse::parse_dump`]), checked for the
+/// crosscheck's columns and id order; errors carry the 1-based line.
 pub fn parse(text: &str) -> Result<Vec<Frame>, (usize, String)> {
-    let lines: Vec<&str> = text.lines().collect();
-    let mut frames = Vec::new();
-    let mut k = 0;
-    let err = |k: usize, m: &str| (k + 1, m.to_string());
-    while k < lines.len() {
-        if lines[k].trim().is_empty() {
-            k += 1;
-            continue;
-        }
-        if lines[k].trim() != "ITEM: TIMESTEP" {
-            return Err(err(k, "expected `ITEM: TIMESTEP`"));
-        }
-        let step: u64 = lines.get(k + 1).and_then(|l| l.trim().parse().ok()).ok_or_else(|| err(k + 1, "expected a step number"))?;
-        if lines.get(k + 2).map(|l| l.trim()) != Some("ITEM: NUMBER OF ATOMS") {
-            return Err(err(k + 2, "expected `ITEM: NUMBER OF ATOMS`"));
-        }
-        let n: usize = lines.get(k + 3).and_then(|l| l.trim().parse().ok()).ok_or_else(|| err(k + 3, "expected an atom count"))?;
-        // ITEM: BOX BOUNDS + 3 lines, then ITEM: ATOMS <columns>.
-        let header_line = k + 8;
-        let header = lines.get(header_line).ok_or_else(|| err(header_line, "expected `ITEM: ATOMS …`"))?;
-        let cols: Vec<&str> = header.split_whitespace().skip(2).collect();
-        if cols != COLUMNS {
-            return Err(err(header_line, &format!("expected columns {}", COLUMNS.join(" "))));
-        }
-        let mut atoms = Vec::with_capacity(n);
-        for a in 0..n {
-            let l = header_line + 1 + a;
-            let line = lines.get(l).ok_or_else(|| err(l, "dump ends inside a frame"))?;
-            let v: Vec<f64> = line
-                .split_whitespace()
-                .map(|t| t.parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|e| err(l, &format!("not a number: {e}")))?;
-            if v.len() != COLUMNS.len() {
-                return Err(err(l, &format!("expected {} values, found {}", COLUMNS.len(), v.len())));
-            }
-            if v[0] as usize != a + 1 {
-                return Err(err(l, "atoms must be sorted by id 1..N (dump_modify sort id)"));
-            }
-            let v3 = |i: usize| Vec3::new(v[i], v[i + 1], v[i + 2]);
-            atoms.push(AtomState { x: v3(1), v: v3(4), f: v3(7), omega: v3(10), torque: v3(13) });
-        }
-        frames.push(Frame { step, atoms });
-        k = header_line + 1 + n;
+    let dump = parse_dump(text).map_err(|e| match e {
+        ParseError::Syntax { line, message, .. } => (line, message),
+        other => (0, other.to_string()),
+    })?;
+    if dump.truncated {
+        return Err((text.lines().count(), "dump ends inside a frame".into()));
     }
-    Ok(frames)
+    dump.snapshots
+        .iter()
+        .map(|snap| {
+            let t = &snap.atoms;
+            if t.columns() != COLUMNS {
+                return Err((snap.line, format!("expected columns {}", COLUMNS.join(" "))));
+            }
+            (0..t.len())
+                .map(|a| {
+                    let v = t.row(a).expect("row within the table");
+                    if v[0] as usize != a + 1 {
+                        let line = t.source_line(a).unwrap_or(snap.line);
+                        return Err((line, "atoms must be sorted by id 1..N (dump_modify sort id)".to_string()));
+                    }
+                    let v3 = |i: usize| Vec3::new(v[i], v[i + 1], v[i + 2]);
+                    Ok(AtomState { x: v3(1), v: v3(4), f: v3(7), omega: v3(10), torque: v3(13) })
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map(|atoms| Frame { step: snap.timestep, atoms })
+        })
+        .collect()
 }
 
 #[cfg(test)]
