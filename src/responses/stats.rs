@@ -57,13 +57,21 @@ pub fn std_dev(v: &[f64]) -> f64 {
 /// than the correlation time. `None` with fewer than 2 batches or fewer
 /// than 2 samples per batch.
 pub fn batch_means_se(v: &[f64], batches: usize) -> Option<f64> {
-    if batches < 2 || v.len() < 2 * batches {
+    if batches < 2 {
+        return None;
+    }
+    batch_means(v, batches).map(|means| std_dev(&means) / (batches as f64).sqrt())
+}
+
+/// Means of `batches` consecutive equal batches of `v`, the remainder at
+/// the start dropped; `None` with fewer than 2 samples per batch.
+pub fn batch_means(v: &[f64], batches: usize) -> Option<Vec<f64>> {
+    if batches == 0 || v.len() < 2 * batches {
         return None;
     }
     let size = v.len() / batches;
     let skip = v.len() - size * batches;
-    let means: Vec<f64> = v[skip..].chunks(size).map(mean).collect();
-    Some(std_dev(&means) / (batches as f64).sqrt())
+    Some(v[skip..].chunks(size).map(mean).collect())
 }
 
 /// Ordinary least-squares line y = slope·x + intercept.

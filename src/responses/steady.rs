@@ -2,7 +2,7 @@
 //! τ, the piston height at the end of a compression hold).
 
 use super::ResponseError;
-use super::stats::{batch_means_se, check_series, fit_line, mean, std_dev};
+use super::stats::{batch_means, batch_means_se, check_series, fit_line, mean, std_dev};
 
 /// Which trailing part of the series is tested for steadiness.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -185,13 +185,10 @@ pub fn steady_state(
 /// Standard error of the slope of a line through `batches` batch means of
 /// (t, v); `None` when there are too few samples.
 fn batched_slope_se(t: &[f64], v: &[f64], batches: usize) -> Option<f64> {
-    if v.len() < 2 * batches || batches < 3 {
+    if batches < 3 {
         return None;
     }
-    let size = v.len() / batches;
-    let skip = v.len() - size * batches;
-    let tm: Vec<f64> = t[skip..].chunks(size).map(mean).collect();
-    let vm: Vec<f64> = v[skip..].chunks(size).map(mean).collect();
+    let (tm, vm) = (batch_means(t, batches)?, batch_means(v, batches)?);
     fit_line("batch means", &tm, &vm).ok().and_then(|f| f.slope_se)
 }
 
