@@ -83,7 +83,9 @@ struct Done {
 /// Check a finished stage: exit status, ERROR lines (with the deck line),
 /// lost atoms, NaN, time-out, missing outputs.
 fn check_stage(stage: &Stage, dir: &Path, outcome: &process::Outcome, rel: &str) -> Done {
-    let screen_text = std::fs::read_to_string(&outcome.screen).unwrap_or_default();
+    // Lossy: LIGGGHTS 3.8 prints an ERROR message a second time from freed
+    // memory, so the screen may hold bytes that are not UTF-8.
+    let screen_text = crate::parse::read_text(&outcome.screen).unwrap_or_default();
     let screen = parse_log(&screen_text).ok();
     let log = parse_log_file(&outcome.log).ok();
     let deck_text = std::fs::read_to_string(dir.join(&stage.deck)).unwrap_or_default();
@@ -112,7 +114,7 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &process::Outcome, rel: &str)
     let mut failure = None;
     if outcome.timed_out {
         failure = Some(fail("timeout", format!("killed after {:.0} s (stage time-out)", outcome.wall_s), None));
-    } else if let Some(l) = best.filter(|l| !l.errors.is_empty()) {
+    } else if let Some(l) = [screen.as_ref(), log.as_ref()].into_iter().flatten().find(|l| !l.errors.is_empty()) {
         let e = &l.errors[0];
         let deck_line = log.as_ref().and_then(deck_line_of).or_else(|| deck_line_of(l));
         let kind = if l.lost_atoms.iter().any(|x| x.fatal) || e.message.contains("Lost atoms") { "lost_atoms" } else { "error" };
@@ -453,4 +455,51 @@ fn assemble(
 /// Σ `Loop time` wall seconds of a stage.
 fn loop_wall(d: Option<&Done>) -> f64 {
     d.and_then(|d| d.log.as_ref()).and_then(|l| l.throughput()).map(|t| t.wall_s).unwrap_or(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn capture(name: &str) -> Vec<u8> {
+        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/liggghts").join(name)).unwrap()
+    }
+
+    /// LIGGGHTS 3.8 sometimes prints an ERROR a second time from freed
+    /// memory, so the screen capture holds bytes that are not UTF-8. The
+    /// stage must still fail as `error` with the message and deck line, as
+    /// it does on a clean capture (a CI run once reported it as `crash`).
+    #[test]
+    fn an_error_on_a_garbled_screen_is_still_an_error_with_its_deck_line() {
+        let status = std::process::Command::new("false").status().unwrap();
+        let stage = Stage {
+            name: "fill".into(),
+            kind: StageKind::Fill,
+            depends_on: None,
+            deck: "in.deck".into(),
+            sha256: String::new(),
+            max_steps: 0,
+        };
+        for garble in [&b""[..], &b" r\xfe,W (./src/modify.cpp:850)\n"[..]] {
+            let dir = tempfile::tempdir().unwrap();
+            let mut screen = capture("error.screen");
+            screen.extend_from_slice(garble);
+            std::fs::write(dir.path().join(process::SCREEN), &screen).unwrap();
+            std::fs::write(dir.path().join(process::LOG), capture("error.log")).unwrap();
+            std::fs::write(dir.path().join("in.deck"), capture("error.in")).unwrap();
+            let outcome = process::Outcome {
+                status: Some(status),
+                timed_out: false,
+                wall_s: 1.0,
+                screen: dir.path().join(process::SCREEN),
+                log: dir.path().join(process::LOG),
+            };
+            let done = check_stage(&stage, dir.path(), &outcome, "fill");
+            let f = done.failure.expect("a failed stage");
+            assert_eq!(f.kind, "error", "{f:?}");
+            assert_eq!(f.message, "LIGGGHTS: Invalid fix style: \"wall/granx\"");
+            let n = String::from_utf8(capture("error.in")).unwrap().lines().position(|l| l.starts_with("fix bad")).unwrap() + 1;
+            assert_eq!(f.deck_line.as_deref(), Some(format!("in.deck:{n}: fix bad all wall/granx model hertz").as_str()));
+        }
+    }
 }

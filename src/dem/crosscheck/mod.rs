@@ -366,7 +366,7 @@ pub fn run_liggghts(s: &Scenario, program: &Path, work: &Path) -> Result<Vec<dum
         .status()
         .map_err(|source| CrosscheckError::Spawn { program: program.to_path_buf(), source })?;
     if !status.success() {
-        let text = std::fs::read_to_string(&screen).unwrap_or_default();
+        let text = crate::parse::read_text(&screen).unwrap_or_default();
         let last: Vec<&str> = text.lines().rev().take(3).collect();
         return Err(CrosscheckError::Liggghts {
             scenario: s.name.clone(),
