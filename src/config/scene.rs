@@ -403,7 +403,8 @@ pub struct Numerics {
     pub settle_ke_fraction: f64,
     /// Steps between two steadiness checks (window length).
     pub window_steps: usize,
-    /// Steady when consecutive window means differ by less than this fraction.
+    /// Steady when the least-squares drift of the last `steady_windows`
+    /// window means of τ, across their span, is below this fraction of τ.
     pub steady_tolerance: f64,
     /// Windows the steady test of pre-shear and wall-friction τ spans: their
     /// least-squares drift must stay within `steady_tolerance` of the mean
@@ -539,6 +540,12 @@ pub struct ShearTest {
     /// `false` (default, as the FT4 does): one tip speed, so I grows to
     /// √(σ_pre/σ_k)·I_pre at the lowest σ_k **\[decision\]**.
     pub scale_tip_speed: bool,
+    /// Fewest yield points the locus is fitted from; unset (default) means
+    /// all of `yield_pa`, so a stage that fails or finds no yield point
+    /// leaves the shear responses out and every run of a sweep has its locus
+    /// through the same σ_k **\[decision\]**. With fewer, the locus comes
+    /// from the points found and the missing ones are warned and listed.
+    pub min_yield_points: Option<usize>,
 }
 
 /// v·√(σ/σ_ref) when `scale`, else v: the speed that keeps the inertial
@@ -551,6 +558,11 @@ impl ShearTest {
     /// Tip speed of the yield stage at σ_k [m/s].
     pub fn yield_tip_speed_m_s(&self, sigma_pa: f64) -> f64 {
         scaled_tip_speed_m_s(self.tip_speed_m_s, sigma_pa, self.pre_shear_pa, self.scale_tip_speed)
+    }
+
+    /// Yield points the locus needs (`min_yield_points`, default all).
+    pub fn required_yield_points(&self) -> usize {
+        self.min_yield_points.unwrap_or(self.yield_pa.len())
     }
 }
 
@@ -567,6 +579,7 @@ impl Default for ShearTest {
             plateau_windows: 5,
             relax_windows: 1,
             scale_tip_speed: false,
+            min_yield_points: None,
         }
     }
 }
@@ -585,9 +598,14 @@ pub enum YieldRuleKind {
 pub struct CompressTest {
     /// Normal stress steps [Pa], increasing; the response is the last one.
     pub steps_pa: Vec<f64>,
-    /// A step is held until the piston moves less than this fraction of the
-    /// bed height per window (and the stress is within tolerance).
+    /// A step is held until the least-squares drift of the piston height
+    /// over the last `creep_windows` window means, across their span, is
+    /// below this fraction of the vessel height (and σ is within tolerance in
+    /// each of those windows).
     pub creep_tolerance: f64,
+    /// Windows the creep test spans; they are also the steady window the
+    /// piston height and σ of a step are read from.
+    pub creep_windows: usize,
 }
 
 impl Default for CompressTest {
@@ -595,6 +613,7 @@ impl Default for CompressTest {
         CompressTest {
             steps_pa: vec![500.0, 1000.0, 2000.0, 4000.0, 6000.0, 8000.0, 10000.0, 12000.0, 15000.0],
             creep_tolerance: 1e-3,
+            creep_windows: 3,
         }
     }
 }
@@ -964,6 +983,13 @@ impl Scene {
                 format!("{} must be in [3, max_windows = {}]", n.steady_windows, n.max_windows),
             );
         }
+        let c = &self.compress;
+        if c.creep_windows < 2 || c.creep_windows > n.max_windows {
+            return bad(
+                "compress.creep_windows",
+                format!("{} must be in [2, max_windows = {}]", c.creep_windows, n.max_windows),
+            );
+        }
         if n.ranks == 0 {
             return bad("numerics.ranks", "at least 1".into());
         }
@@ -977,6 +1003,9 @@ impl Scene {
             }
             if s.yield_pa.iter().any(|v| !(*v > 0.0 && *v < s.pre_shear_pa)) {
                 return bad("shear.yield_pa", format!("every σ_k must be in (0, pre_shear_pa = {})", s.pre_shear_pa));
+            }
+            if let Some(m) = s.min_yield_points.filter(|m| !(2..=s.yield_pa.len()).contains(m)) {
+                return bad("shear.min_yield_points", format!("{m} must be in [2, {}] (the number of yield_pa)", s.yield_pa.len()));
             }
         }
         if !(s.peak_drop > 0.0 && s.peak_drop < 0.5) {
@@ -1154,6 +1183,25 @@ mod tests {
     fn dt_fraction_above_limit_is_refused_with_reason() {
         let e = scene("[numerics]\ndt_fraction = 0.5\n").unwrap_err().to_string();
         assert!(e.contains("max_dt_fraction"), "{e}");
+    }
+
+    #[test]
+    fn min_yield_points_must_leave_a_line_and_not_exceed_the_yield_stresses() {
+        for bad in ["1", "4"] {
+            let e = scene(&format!("[shear]\nyield_pa = [2000.0, 1500.0, 1000.0]\nmin_yield_points = {bad}\n")).unwrap_err().to_string();
+            assert!(e.contains("shear.min_yield_points") && e.contains("[2, 3]"), "{e}");
+        }
+        assert_eq!(scene("").unwrap().shear.required_yield_points(), 5);
+        assert_eq!(scene("[shear]\nmin_yield_points = 3\n").unwrap().shear.required_yield_points(), 3);
+    }
+
+    #[test]
+    fn creep_windows_outside_two_to_max_windows_is_refused() {
+        for bad in ["1", "61"] {
+            let e = scene(&format!("[numerics]\nmax_windows = 60\n[compress]\ncreep_windows = {bad}\n")).unwrap_err().to_string();
+            assert!(e.contains("compress.creep_windows") && e.contains("[2, max_windows = 60]"), "{e}");
+        }
+        assert_eq!(scene("[compress]\ncreep_windows = 2\n").unwrap().compress.creep_windows, 2);
     }
 
     /// Mean volume of a mass-based distribution, by hand: two classes d=1 and

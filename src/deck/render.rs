@@ -313,6 +313,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
         c.insert("tool", &disc_tool("piston"));
         c.insert("steps", &cs.steps_pa);
         c.insert("creep_tolerance", &cs.creep_tolerance);
+        c.insert("creep_windows", &cs.creep_windows);
         let text = render("compress.tera", &c)?;
         push(
             "compress".into(),

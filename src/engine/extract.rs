@@ -5,11 +5,12 @@
 //! tool radius ([`crate::responses::normal_stress_series_pa`],
 //! [`crate::responses::shear_stress_series_pa`]).
 
+use crate::config::scene::Scene;
 use crate::deck::{Manifest, StageKind};
 use crate::parse::PrintFile;
 use crate::responses::series::columns;
 use crate::responses::{
-    CompressTest, ExtractOptions, ResponseError, ShearTest, StageSeries, SteadyWindow, WallFrictionTest,
+    CompressTest, ExtractOptions, MissingYieldPoint, ResponseError, ShearTest, StageSeries, SteadyWindow, WallFrictionTest,
     compress_test, normal_stress_series_pa, shear_stress_series_pa, shear_test, wall_friction_test,
 };
 
@@ -53,30 +54,64 @@ fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * b.abs().max(1.0)
 }
 
-/// Extraction options for the decks of `manifest`: the steady window of τ
-/// is the last `steady_windows` deck windows of a hold (those the deck's
-/// drift test judged steady); the yield rule is the one the yield decks
+/// Factor by which the extraction's drift limit exceeds the deck's: the
+/// deck tests window means of a sample every 10 steps (200 in the default
+/// 2000-step window), the extraction a least-squares line through the 20
+/// printed rows per window, whose slope scatters more; a hold the deck accepted must not fail on that noise
+/// **\[decision\]**. With the default tolerances it gives the 5 % (τ) and
+/// 0.2 % (piston height) limits used before they were derived.
+pub const DRIFT_MARGIN: f64 = 4.0 / 3.0;
+
+/// The drift limit of the extraction for a deck test over `windows` window
+/// means with tolerance `deck_tolerance`: the deck's least-squares drift
+/// spans `windows − 1` window lengths, the extraction's `windows`
+/// (first to last sample), so the same trend reads windows/(windows − 1)
+/// times larger there; times [`DRIFT_MARGIN`].
+pub fn extraction_drift_limit(deck_tolerance: f64, windows: usize) -> f64 {
+    let n = windows.max(2) as f64;
+    deck_tolerance * n / (n - 1.0) * DRIFT_MARGIN
+}
+
+/// Extraction options for the decks of `manifest`, rendered from `scene`:
+/// the steady window of τ (pre-shear, wall friction) is the last
+/// `numerics.steady_windows` deck windows of a hold, that of a compression
+/// step the last `compress.creep_windows` (the windows the deck's drift
+/// test judged steady), with drift limits from the deck's tolerances
+/// ([`extraction_drift_limit`]); the yield rule is the one the yield decks
 /// stop on.
-pub fn options(manifest: &Manifest, window_steps: usize, steady_windows: usize, set_point_tolerance: f64) -> ExtractOptions {
+pub fn options(manifest: &Manifest, scene: &Scene) -> ExtractOptions {
+    let n = &scene.numerics;
+    let window_s = |windows: usize| SteadyWindow::LastSeconds(windows as f64 * n.window_steps as f64 * manifest.timestep.dt_s);
     let mut o = ExtractOptions::default();
     if let Some(rule) = manifest.yield_rule {
         o.yield_rule = rule;
     }
-    o.steady.window = SteadyWindow::LastSeconds(steady_windows as f64 * window_steps as f64 * manifest.timestep.dt_s);
-    o.set_point_tolerance = set_point_tolerance;
+    o.steady.window = window_s(n.steady_windows);
+    o.steady.max_relative_drift = extraction_drift_limit(n.steady_tolerance, n.steady_windows);
+    let c = &scene.compress;
+    o.compress_steady.window = window_s(c.creep_windows);
+    o.compress_steady.max_relative_drift = extraction_drift_limit(c.creep_tolerance, c.creep_windows);
+    o.min_yield_points = scene.shear.min_yield_points;
     o
 }
 
 /// Shear test: pre-shear rows while rotating (relaxation excluded), yield
 /// rows while rotating (from the first sample after the rotation starts,
 /// which the yield deck aligns with its windows).
-pub fn shear(pre: &ToolSeries, yields: &[(ToolSeries, f64)], sigma_pre_pa: f64, o: &ExtractOptions) -> Result<ShearTest, ResponseError> {
+/// `unavailable`: yield stages that left no series (failed or skipped runs).
+pub fn shear(
+    pre: &ToolSeries,
+    yields: &[(ToolSeries, f64)],
+    unavailable: Vec<MissingYieldPoint>,
+    sigma_pre_pa: f64,
+    o: &ExtractOptions,
+) -> Result<ShearTest, ResponseError> {
     let pre_s = pre.select("preshear", |_, w, p| w > 0.0 && p != 2.0)?;
     let ys = yields
         .iter()
         .map(|(s, sigma)| Ok((s.select("yield", |_, w, _| w > 0.0)?, *sigma)))
         .collect::<Result<Vec<_>, ResponseError>>()?;
-    shear_test(&pre_s, sigma_pre_pa, &ys, o)
+    shear_test(&pre_s, sigma_pre_pa, &ys, unavailable, o)
 }
 
 /// Compressibility: one hold per set point; the initial bed height is the
@@ -103,5 +138,43 @@ pub fn tool_radius(manifest: &Manifest, kind: &StageKind) -> f64 {
     match kind {
         StageKind::ShearPre { .. } | StageKind::ShearYield { .. } => manifest.geometry.head_radius_m,
         _ => manifest.geometry.tool_radius_m,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// Hand values: 3 % over 5 windows → 3 %·5/4·4/3 = 5 %; 1e-3 over 3
+    /// windows → 1e-3·3/2·4/3 = 0.2 %; 2 windows → 1e-3·2·4/3.
+    #[test]
+    fn drift_limits_follow_the_deck_tolerances() {
+        assert!((extraction_drift_limit(0.03, 5) - 0.05).abs() < 1e-15);
+        assert!((extraction_drift_limit(1e-3, 3) - 0.002).abs() < 1e-15);
+        assert!((extraction_drift_limit(1e-3, 2) - 8e-3 / 3.0).abs() < 1e-15);
+    }
+
+    /// The steady windows are the deck windows the holds test: 4 windows of
+    /// 2000 steps for τ and 2 for a compression step here, in seconds of the
+    /// manifest's time step; the limits come from the scene's tolerances.
+    #[test]
+    fn options_take_windows_and_limits_from_the_scene() {
+        let scene = Scene::parse(
+            Path::new("s.toml"),
+            "[numerics]\nparticles = 300\nwindow_steps = 2000\nsteady_windows = 4\nsteady_tolerance = 0.06\n\
+             [compress]\ncreep_windows = 2\ncreep_tolerance = 3e-3\n",
+        )
+        .unwrap();
+        let plan = crate::deck::plan(&scene, None, 1).unwrap();
+        let o = options(&plan.manifest, &scene);
+        let dt = plan.manifest.timestep.dt_s;
+        let SteadyWindow::LastSeconds(tau_s) = o.steady.window else { panic!("{:?}", o.steady.window) };
+        let SteadyWindow::LastSeconds(z_s) = o.compress_steady.window else { panic!("{:?}", o.compress_steady.window) };
+        assert!((tau_s / (8000.0 * dt) - 1.0).abs() < 1e-12, "{tau_s}");
+        assert!((z_s / (4000.0 * dt) - 1.0).abs() < 1e-12, "{z_s}");
+        assert!((o.steady.max_relative_drift - 0.06 * 4.0 / 3.0 * DRIFT_MARGIN).abs() < 1e-15);
+        assert!((o.compress_steady.max_relative_drift - 3e-3 * 2.0 * DRIFT_MARGIN).abs() < 1e-15);
+        assert_eq!(Some(o.yield_rule), plan.manifest.yield_rule);
     }
 }

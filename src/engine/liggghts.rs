@@ -12,7 +12,7 @@ use crate::config::scene::{Scene, TestKind};
 use crate::deck::{self, Manifest, Stage, StageKind};
 use crate::parse::{LiggghtsLog, PrintFile, locate_command, markers, parse_log, parse_log_file, parse_print_file};
 use crate::responses::{
-    ResponseKey, SetPointCheck, inertial_number_of_rotation, DEFAULT_SHEAR_BAND_DIAMETERS,
+    MissingYieldPoint, ResponseKey, SetPointCheck, inertial_number_of_rotation, DEFAULT_SHEAR_BAND_DIAMETERS,
     QUASI_STATIC_INERTIAL_NUMBER,
 };
 use std::collections::BTreeMap;
@@ -286,8 +286,7 @@ fn assemble(
     let tool = |st: &Stage| -> Option<(&PrintFile, f64)> {
         ok(&st.name).and_then(|d| d.print.as_ref()).map(|p| (p, extract::tool_radius(manifest, &st.kind)))
     };
-    let n = &scene.numerics;
-    let opts = extract::options(manifest, n.window_steps, n.steady_windows, crate::responses::DEFAULT_SET_POINT_TOLERANCE);
+    let opts = extract::options(manifest, scene);
     let mut responses = BTreeMap::new();
     let mut details = Details {
         geometry: serde_json::to_value(&manifest.geometry).ok(),
@@ -303,43 +302,60 @@ fn assemble(
     };
     let by_kind = |f: &dyn Fn(&StageKind) -> bool| manifest.stages.iter().filter(|s| f(&s.kind)).collect::<Vec<_>>();
     let d_mean = scene.material.diameter_m;
-    let inertial = |omega: f64, r: f64, sigma: f64| -> Option<f64> {
-        inertial_number_of_rotation(omega, r, d_mean, DEFAULT_SHEAR_BAND_DIAMETERS, sigma, scene.material.density_kg_m3).ok()
+    // I of a stage from the speed it ran at (the ω the deck printed over its
+    // measurement window) and its achieved σ.
+    let inertial = |omega: Option<f64>, r: f64, sigma: f64| -> Option<f64> {
+        inertial_number_of_rotation(omega?, r, d_mean, DEFAULT_SHEAR_BAND_DIAMETERS, sigma, scene.material.density_kg_m3).ok()
     };
 
     if manifest.tests.contains(&TestKind::Shear) {
         let pre = by_kind(&|k| matches!(k, StageKind::ShearPre { .. }));
         let ys = by_kind(&|k| matches!(k, StageKind::ShearYield { .. }));
         let pre_ok = pre.first().and_then(|s| tool(s).map(|t| (*s, t)));
-        let ys_ok: Vec<_> = ys.iter().filter_map(|s| tool(s).map(|t| (*s, t))).collect();
-        if let (Some((pst, (pp, pr))), true) = (pre_ok, ys_ok.len() == ys.len()) {
+        let sigma_of = |s: &Stage| match s.kind {
+            StageKind::ShearYield { sigma_pa } => sigma_pa,
+            _ => unreachable!("selected by kind"),
+        };
+        let (ys_ok, ys_gone): (Vec<_>, Vec<_>) = ys.iter().map(|s| (*s, tool(s))).partition(|(_, t)| t.is_some());
+        let unavailable: Vec<MissingYieldPoint> = ys_gone
+            .iter()
+            .map(|(s, _)| MissingYieldPoint {
+                stage: s.name.clone(),
+                target_pa: sigma_of(s),
+                reason: if skipped.contains(&s.name) { "skipped".into() } else { "the stage failed (see failures)".into() },
+            })
+            .collect();
+        if let (Some((pst, (pp, pr))), true) = (pre_ok, ys_ok.len() >= scene.shear.required_yield_points()) {
             let pre_t = ToolSeries { name: &pst.name, print: pp, radius_m: pr };
             let yts: Vec<(ToolSeries, f64)> = ys_ok
                 .iter()
-                .map(|(s, (p, r))| {
-                    let sigma = match s.kind {
-                        StageKind::ShearYield { sigma_pa } => sigma_pa,
-                        _ => unreachable!(),
-                    };
-                    (ToolSeries { name: &s.name, print: p, radius_m: *r }, sigma)
-                })
+                .filter_map(|(s, t)| t.map(|(p, r)| (ToolSeries { name: &s.name, print: p, radius_m: r }, sigma_of(s))))
                 .collect();
-            match extract::shear(&pre_t, &yts, scene.shear.pre_shear_pa, &opts) {
+            match extract::shear(&pre_t, &yts, unavailable, scene.shear.pre_shear_pa, &opts) {
                 Ok(t) => {
                     for (k, v) in t.responses() {
                         responses.insert(k, v);
                     }
                     details.set_points.push(summary("shear_pre", &t.pre_shear.set_point));
+                    for m in &t.missing_yield_points {
+                        warnings.push(format!(
+                            "{}: no yield point at σ = {:.3} kPa ({}); the locus uses the other {}",
+                            m.stage,
+                            m.target_pa / 1e3,
+                            m.reason,
+                            t.yield_stages.len()
+                        ));
+                    }
                     for y in &t.yield_stages {
                         details.set_points.push(summary(&y.stage, &y.set_point));
                         if let Some(w) = &y.detection.warning {
                             warnings.push(format!("{}: yield point: {w}", y.stage));
                         }
-                        if let Some(i) = inertial(scene.shear.yield_tip_speed_m_s(y.set_point.target_pa) / pr, pr, y.point.normal_stress_pa) {
+                        if let Some(i) = inertial(y.omega_rad_s, pr, y.point.normal_stress_pa) {
                             details.inertial_numbers.insert(y.stage.clone(), i);
                         }
                     }
-                    if let Some(i) = inertial(scene.shear.tip_speed_m_s / pr, pr, t.pre_shear.normal_stress_pa) {
+                    if let Some(i) = inertial(t.pre_shear.omega_rad_s, pr, t.pre_shear.normal_stress_pa) {
                         details.inertial_numbers.insert("shear_pre".into(), i);
                     }
                     if let Some(note) = &t.mohr_note {
@@ -384,9 +400,8 @@ fn assemble(
                         for h in &w.stages {
                             details.set_points.push(summary(&h.stage, &h.set_point));
                         }
-                        if let Some(last) = w.stages.last()
-                            && let Some(i) = inertial(scene.wallfric.step_tip_speed_m_s(last.set_point.target_pa) / r, r, last.normal_stress_pa)
-                        {
+                        // The largest I of the steps (the lowest σ at one speed).
+                        if let Some(i) = w.stages.iter().filter_map(|h| inertial(h.omega_rad_s, r, h.normal_stress_pa)).reduce(f64::max) {
                             details.inertial_numbers.insert("wallfric".into(), i);
                         }
                         details.wallfric = serde_json::to_value(&w).ok();

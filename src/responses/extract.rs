@@ -27,6 +27,8 @@ pub struct ExtractOptions {
     pub yield_rule: YieldRule,
     /// Relative set-point tolerance (warning above it).
     pub set_point_tolerance: f64,
+    /// Fewest yield points a locus is fitted from; `None`: all of them.
+    pub min_yield_points: Option<usize>,
 }
 
 impl Default for ExtractOptions {
@@ -43,6 +45,7 @@ impl Default for ExtractOptions {
             },
             yield_rule: YieldRule::default(),
             set_point_tolerance: DEFAULT_SET_POINT_TOLERANCE,
+            min_yield_points: None,
         }
     }
 }
@@ -57,6 +60,16 @@ pub struct SteadyStage {
     /// Mean σ over the steady window \[Pa\].
     pub normal_stress_pa: f64,
     pub set_point: SetPointCheck,
+    /// Mean |ω| of the tool over the steady window \[rad/s\], the speed it
+    /// ran at (from the series' `head_omega_rad_s` column; `None` without it).
+    pub omega_rad_s: Option<f64>,
+}
+
+/// Mean |ω| over rows `from..to` of `series` \[rad/s\], `None` when the
+/// series has no `head_omega_rad_s` column.
+fn mean_speed(series: &StageSeries, from: usize, to: usize) -> Option<f64> {
+    let w = series.column(columns::HEAD_OMEGA_RAD_S).ok()?;
+    Some(w[from..to].iter().map(|x| x.abs()).sum::<f64>() / (to - from).max(1) as f64)
 }
 
 /// Steady-state of column `column` of a held stage, with its σ set-point
@@ -87,6 +100,7 @@ fn steady_stage_with(
         steady,
         normal_stress_pa: mean(window),
         set_point: set_point_check(&series.stage, target_pa, window, set_point_tolerance)?,
+        omega_rad_s: mean_speed(series, steady.start_index, steady.end_index + 1),
     })
 }
 
@@ -99,6 +113,9 @@ pub struct YieldStage {
     pub point: YieldPoint,
     /// Set-point check over the same window.
     pub set_point: SetPointCheck,
+    /// Mean |ω| of the head over the same window \[rad/s\] (`None` without
+    /// a `head_omega_rad_s` column).
+    pub omega_rad_s: Option<f64>,
 }
 
 /// Yield point of one stage series (columns `time_s`, `shear_stress_pa`,
@@ -109,8 +126,10 @@ pub fn yield_stage(series: &StageSeries, target_pa: f64, opts: &ExtractOptions) 
     let sigma = series.column(columns::NORMAL_STRESS_PA)?;
     let d = detect_yield(&format!("stage `{}` shear stress", series.stage), t, tau, sigma, &opts.yield_rule)?;
     let spw = opts.yield_rule.samples_per_window;
-    let window = &sigma[(d.window - 1) * spw..d.window * spw];
+    let rows = (d.window - 1) * spw..d.window * spw;
+    let window = &sigma[rows.clone()];
     Ok(YieldStage {
+        omega_rad_s: mean_speed(series, rows.start, rows.end),
         stage: series.stage.clone(),
         point: YieldPoint {
             normal_stress_pa: d.normal_stress_pa,
@@ -121,12 +140,25 @@ pub fn yield_stage(series: &StageSeries, target_pa: f64, opts: &ExtractOptions) 
     })
 }
 
+/// A yield stage that gave no yield point, and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MissingYieldPoint {
+    pub stage: String,
+    /// Its normal stress set point σ_k \[Pa\].
+    pub target_pa: f64,
+    pub reason: String,
+}
+
 /// Result of a shear-cell test.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ShearTest {
     /// Pre-shear stage (steady τ).
     pub pre_shear: SteadyStage,
+    /// The yield stages with a yield point; the locus goes through these.
     pub yield_stages: Vec<YieldStage>,
+    /// The yield stages without one (only when
+    /// [`ExtractOptions::min_yield_points`] allows fewer than all).
+    pub missing_yield_points: Vec<MissingYieldPoint>,
     pub locus: YieldLocus,
     /// Mohr analysis; `None` with the reason in `mohr_note` when neither
     /// construction applies.
@@ -146,7 +178,10 @@ impl ShearTest {
 }
 
 /// Shear test: pre-shear stage (target σ_pre) and yield stages with their
-/// targets σ_k \[Pa\]; yield points by `opts.yield_rule`. The Mohr analysis
+/// targets σ_k \[Pa\]; yield points by `opts.yield_rule`. `unavailable`
+/// lists yield stages that produced no series (a failed run). The locus
+/// needs [`ExtractOptions::min_yield_points`] points (default: every stage,
+/// and the first stage's error is returned as it is). The Mohr analysis
 /// uses the through-pre-shear-point
 /// construction and falls back to tangent-at-σ_pre (noted in `mohr_note`)
 /// when the pre-shear point lies above the locus.
@@ -154,13 +189,27 @@ pub fn shear_test(
     pre_shear: &StageSeries,
     pre_shear_target_pa: f64,
     yields: &[(StageSeries, f64)],
+    unavailable: Vec<MissingYieldPoint>,
     opts: &ExtractOptions,
 ) -> Result<ShearTest, ResponseError> {
     let pre = steady_stage(pre_shear, columns::SHEAR_STRESS_PA, pre_shear_target_pa, opts)?;
-    let stages = yields
-        .iter()
-        .map(|(s, target)| yield_stage(s, *target, opts))
-        .collect::<Result<Vec<_>, _>>()?;
+    let required = opts.min_yield_points.unwrap_or(yields.len() + unavailable.len());
+    let (mut stages, mut missing) = (Vec::new(), unavailable);
+    for (s, target) in yields {
+        match yield_stage(s, *target, opts) {
+            Ok(y) => stages.push(y),
+            Err(e) if opts.min_yield_points.is_none() => return Err(e),
+            Err(e) => missing.push(MissingYieldPoint { stage: s.stage.clone(), target_pa: *target, reason: e.to_string() }),
+        }
+    }
+    if stages.len() < required {
+        let why: Vec<String> = missing.iter().map(|m| format!("{}: {}", m.stage, m.reason)).collect();
+        return Err(ResponseError::TooFewPoints {
+            what: format!("yield locus (missing yield points: {})", why.join("; ")),
+            needed: required,
+            got: stages.len(),
+        });
+    }
     let points: Vec<YieldPoint> = stages.iter().map(|s| s.point).collect();
     let locus = yield_locus(&points)?;
     let (sigma_pre, tau_pre) = (pre.normal_stress_pa, pre.steady.mean);
@@ -177,6 +226,7 @@ pub fn shear_test(
     Ok(ShearTest {
         pre_shear: pre,
         yield_stages: stages,
+        missing_yield_points: missing,
         locus,
         mohr,
         mohr_note,
@@ -325,7 +375,7 @@ mod tests {
                 (st, s)
             })
             .collect();
-        let r = shear_test(&pre, 3000.0, &yields, &ExtractOptions::default()).unwrap();
+        let r = shear_test(&pre, 3000.0, &yields, Vec::new(), &ExtractOptions::default()).unwrap();
         assert!(
             (r.pre_shear.steady.mean - 1840.0).abs() < 4.0 * 9.2 / 20.0,
             "{:?}",
@@ -347,6 +397,34 @@ mod tests {
             ]
         );
         assert!((r.responses()[0].1 - 1.840).abs() < 0.002);
+        assert!(r.missing_yield_points.is_empty());
+
+        // The 1.5 kPa stage rises without a peak or plateau (τ grows 10 % per
+        // window to the end), and the 1 kPa stage never ran.
+        let mut some = yields.clone();
+        let (tt, n_rows) = (times(600, 0.3), 600);
+        let creep: Vec<f64> = (0..n_rows).map(|i| 500.0 * 1.1f64.powi(i as i32 / 10)).collect();
+        some[2].0 = stage("yield_1500", vec![("time_s", tt), ("normal_stress_pa", vec![1500.0; n_rows]), ("shear_stress_pa", creep)]);
+        let gone = || vec![MissingYieldPoint { stage: "yield_1000".into(), target_pa: 1000.0, reason: "the stage failed".into() }];
+        let four = &some[..4];
+        // Default (all points required): the stage's own error.
+        let e = shear_test(&pre, 3000.0, four, gone(), &ExtractOptions::default()).unwrap_err();
+        assert!(matches!(e, ResponseError::NoPeak { .. }), "{e}");
+        // Three required: the locus through the three found points. Worst
+        // case as above with σ_k = 2000, 1750, 1250: Σ|σ_k − σ̄|/Sxx =
+        // 833/291 667 = 0.00286 /Pa, times 13 Pa → slope within 0.037.
+        let three = ExtractOptions { min_yield_points: Some(3), ..ExtractOptions::default() };
+        let r3 = shear_test(&pre, 3000.0, four, gone(), &three).unwrap();
+        let found: Vec<&str> = r3.yield_stages.iter().map(|y| y.stage.as_str()).collect();
+        assert_eq!(found, ["yield_2000", "yield_1750", "yield_1250"]);
+        let miss: Vec<&str> = r3.missing_yield_points.iter().map(|m| m.stage.as_str()).collect();
+        assert_eq!(miss, ["yield_1000", "yield_1500"]);
+        assert!(r3.missing_yield_points[1].reason.contains("no yield point"), "{:?}", r3.missing_yield_points[1]);
+        assert!((r3.locus.slope() - 0.6).abs() < 0.037, "{:?}", r3.locus.fit);
+        // Four required, three found: refused with every missing stage named.
+        let four_req = ExtractOptions { min_yield_points: Some(4), ..ExtractOptions::default() };
+        let e = shear_test(&pre, 3000.0, four, gone(), &four_req).unwrap_err().to_string();
+        assert!(e.contains("needs at least 4 points, got 3") && e.contains("yield_1000: the stage failed") && e.contains("yield_1500:"), "{e}");
     }
 
     /// Holds at 1, 2, …, 15 kPa with the piston settling exponentially to
@@ -415,6 +493,23 @@ mod tests {
             .collect();
         let w = wall_friction_test(&stages, &ExtractOptions::default()).unwrap();
         assert!((w.wall.angle_deg - 10.0).abs() < 1e-9);
+        assert!(w.stages.iter().all(|s| s.omega_rad_s.is_none()), "no ω column, no speed");
+        // The speed a stage ran at is the mean |ω| over its steady window
+        // (the last 40 % = samples 120…199 of t = 0…1 s): ω = −0.5 before,
+        // −0.8 inside (a clockwise head) → 0.8 rad/s.
+        let omega: Vec<f64> = (0..200).map(|i| if i < 120 { -0.5 } else { -0.8 }).collect();
+        let spun = stage(
+            "wall",
+            vec![
+                ("time_s", t.clone()),
+                ("normal_stress_pa", vec![1e3; 200]),
+                ("shear_stress_pa", vec![tan * 1e3; 200]),
+                ("head_omega_rad_s", omega),
+            ],
+        );
+        let h = steady_stage(&spun, "shear_stress_pa", 1e3, &ExtractOptions::default()).unwrap();
+        assert_eq!(h.steady.start_index, 120, "{:?}", h.steady);
+        assert!((h.omega_rad_s.unwrap() - 0.8).abs() < 1e-12, "{:?}", h.omega_rad_s);
         let bare = stage("bare", vec![("time_s", t.clone())]);
         let e = wall_friction_test(&[(bare, 1e3)], &ExtractOptions::default())
             .unwrap_err()

@@ -67,7 +67,8 @@ pub use compress::{
 };
 pub use error::ResponseError;
 pub use extract::{
-    CompressTest, ExtractOptions, ShearTest, SteadyStage, WallFrictionTest, YieldStage, compress_test, shear_test,
+    CompressTest, ExtractOptions, MissingYieldPoint, ShearTest, SteadyStage, WallFrictionTest, YieldStage, compress_test,
+    shear_test,
     steady_stage, wall_friction_test, yield_stage,
 };
 pub use keys::ResponseKey;
