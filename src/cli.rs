@@ -106,6 +106,11 @@ pub struct RunArgs {
     /// CPU cores available to independent stages run side by side.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Run every stage again. Without it, a stage that finished in an
+    /// earlier run into DIR with the same deck (and the stage it starts
+    /// from) is reused, so an interrupted run resumes where it stopped.
+    #[arg(long)]
+    pub fresh: bool,
 }
 
 #[derive(Debug, Args)]

@@ -1,7 +1,13 @@
-//! Small helpers shared by every module: atomic file writes.
+//! Small helpers shared by every module: atomic file writes, SHA-256.
 
 use std::io::Write;
 use std::path::Path;
+
+/// Lower-case hex SHA-256 of `bytes`.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
 
 /// Write `bytes` to `path` atomically: the data goes to a temporary file in
 /// the same directory, is flushed to disk, and is then renamed over `path`.

@@ -14,11 +14,14 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         ranks: args.ranks.map(|r| r as usize),
         jobs: args.jobs.unwrap_or(args.ranks.map_or(scene.numerics.ranks, |r| r as usize)),
         stage_timeout_s: None,
+        reuse_stages: !args.fresh,
+        progress: true,
     };
     let out = run_scene(&scene, &opts, &args.out)
         .with_context(|| format!("running {} with LIGGGHTS", args.scene.display()))?;
     for s in &out.stages {
-        eprintln!("{:<16} {:<7} {:>7.1} s {:>9} steps {:>6} atoms {:>6.2} M atom-steps/s", s.name, s.status, s.wall_time_s, s.steps, s.atoms, s.atom_steps_per_s / 1e6);
+        let status = if s.reused { format!("{} (reused)", s.status) } else { s.status.clone() };
+        eprintln!("{:<16} {:<12} {:>7.1} s {:>9} steps {:>6} atoms {:>6.2} M atom-steps/s", s.name, status, s.wall_time_s, s.steps, s.atoms, s.atom_steps_per_s / 1e6);
     }
     for (k, v) in &out.responses {
         eprintln!("{k} = {v:.4} {}", k.unit());

@@ -99,10 +99,6 @@ pub struct Plan {
     pub meshes: Vec<String>,
 }
 
-fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
-}
-
 fn is_prime(n: u64) -> bool {
     if n < 2 {
         return false;
@@ -235,7 +231,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
                 kind,
                 depends_on: depends.map(str::to_string),
                 deck: "in.deck".into(),
-                sha256: sha256_hex(text.as_bytes()),
+                sha256: crate::util::sha256_hex(text.as_bytes()),
                 max_steps,
             },
             text,
@@ -379,7 +375,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
         yield_rule,
         meshes: meshes
             .iter()
-            .map(|(f, n, text)| MeshFile { file: f.clone(), triangles: *n, sha256: sha256_hex(text.as_bytes()) })
+            .map(|(f, n, text)| MeshFile { file: f.clone(), triangles: *n, sha256: crate::util::sha256_hex(text.as_bytes()) })
             .collect(),
         deck_hash,
     };

@@ -136,12 +136,7 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &process::Outcome, rel: &str)
     } else if print.is_none() {
         failure = Some(fail("no_output", "series.txt missing or unreadable".into(), None));
     } else {
-        let restart = match stage.kind {
-            StageKind::Fill => Some("fill.restart"),
-            StageKind::ShearPre { .. } => Some("preshear.restart"),
-            _ => None,
-        };
-        if let Some(r) = restart.filter(|r| !dir.join(r).is_file()) {
+        if let Some(r) = restart_file(&stage.kind).filter(|r| !dir.join(r).is_file()) {
             failure = Some(fail("no_output", format!("{r} was not written"), None));
         }
     }
@@ -155,8 +150,74 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &process::Outcome, rel: &str)
         atoms: best.and_then(|l| l.atom_count()).unwrap_or(0),
         atom_steps_per_s: thr.map(|t| t.atom_steps_per_s()).unwrap_or(0.0),
         dir: rel.to_string(),
+        reused: false,
     };
     Done { report, failure, log: best.cloned(), print, capped }
+}
+
+/// The restart file a stage writes for the stages that start from it.
+fn restart_file(kind: &StageKind) -> Option<&'static str> {
+    match kind {
+        StageKind::Fill => Some("fill.restart"),
+        StageKind::ShearPre { .. } => Some("preshear.restart"),
+        _ => None,
+    }
+}
+
+/// SHA-256 of the files of a finished stage that later work reads: its
+/// series and its restart; `None` when one cannot be read.
+fn output_hashes(stage: &Stage, dir: &Path) -> Option<BTreeMap<String, String>> {
+    ["series.txt"]
+        .into_iter()
+        .chain(restart_file(&stage.kind))
+        .map(|f| Some((f.to_string(), crate::util::sha256_hex(&std::fs::read(dir.join(f)).ok()?))))
+        .collect()
+}
+
+/// `stage.json`: what a finished stage that passed its checks was run
+/// with; a run that would start the same stage the same way reuses it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+struct StageStamp {
+    deck_sha256: String,
+    /// SHA-256 of every mesh of the plan (a deck names its mesh files only).
+    meshes_sha256: Vec<String>,
+    program: PathBuf,
+    ranks: usize,
+    wall_s: f64,
+    /// [`output_hashes`] when it finished; a reuse checks them again.
+    outputs: BTreeMap<String, String>,
+}
+
+/// File name of a stage's [`StageStamp`].
+pub const STAGE_STAMP: &str = "stage.json";
+
+impl StageStamp {
+    fn same_run(&self, other: &StageStamp) -> bool {
+        (&self.deck_sha256, &self.meshes_sha256, &self.program, self.ranks)
+            == (&other.deck_sha256, &other.meshes_sha256, &other.program, other.ranks)
+    }
+}
+
+/// The earlier run of `stage` in `dir`, if its stamp matches `want` and its
+/// outputs still pass [`check_stage`] (a stamp over damaged outputs is
+/// not trusted: the stage runs again).
+fn reuse_stage(stage: &Stage, dir: &Path, want: &StageStamp) -> Option<Done> {
+    let text = std::fs::read_to_string(dir.join(STAGE_STAMP)).ok()?;
+    let old: StageStamp = serde_json::from_str(&text).ok()?;
+    if !old.same_run(want) || output_hashes(stage, dir).as_ref() != Some(&old.outputs) {
+        return None;
+    }
+    use std::os::unix::process::ExitStatusExt;
+    let outcome = process::Outcome {
+        status: Some(std::process::ExitStatus::from_raw(0)),
+        timed_out: false,
+        wall_s: old.wall_s,
+        screen: dir.join(process::SCREEN),
+        log: dir.join(process::LOG),
+    };
+    let mut d = check_stage(stage, dir, &outcome, &stage.name);
+    d.report.reused = true;
+    d.failure.is_none().then_some(d)
 }
 
 /// Run every requested stage of `scene` with LIGGGHTS in `out_dir` (one
@@ -183,6 +244,21 @@ pub fn run_scene(scene: &Scene, opts: &RunOptions, out_dir: &Path) -> Result<Run
 
     let mut done: BTreeMap<String, Done> = BTreeMap::new();
     let mut skipped: Vec<String> = Vec::new();
+    let mut reused: Vec<String> = Vec::new();
+    let meshes_sha256: Vec<String> = manifest.meshes.iter().map(|m| m.sha256.clone()).collect();
+    let stamp_of = |st: &Stage, wall_s: f64, outputs: BTreeMap<String, String>| StageStamp {
+        deck_sha256: st.sha256.clone(),
+        meshes_sha256: meshes_sha256.clone(),
+        program: program.clone(),
+        ranks,
+        wall_s,
+        outputs,
+    };
+    let say = |line: String| {
+        if opts.progress {
+            eprintln!("[{:>6.0} s] {line}", started.elapsed().as_secs_f64());
+        }
+    };
     let mut running: Vec<(usize, Running)> = Vec::new();
     let mut pending: Vec<usize> = (0..manifest.stages.len()).collect();
     while !pending.is_empty() || !running.is_empty() {
@@ -207,15 +283,31 @@ pub fn run_scene(scene: &Scene, opts: &RunOptions, out_dir: &Path) -> Result<Run
                 }
                 Some(true) => {}
             }
+            let dir = out_dir.join(&st.name);
+            let stamp = stamp_of(st, 0.0, BTreeMap::new());
+            let input_reused = st.depends_on.as_ref().is_none_or(|d| reused.contains(d));
+            if let Some(d) = (opts.reuse_stages && input_reused).then(|| reuse_stage(st, &dir, &stamp)).flatten() {
+                say(format!("{}: reused (finished earlier with this deck)", st.name));
+                reused.push(st.name.clone());
+                done.insert(st.name.clone(), d);
+                pending.remove(i);
+                continue;
+            }
+            // A stale stamp must not vouch for outputs this run overwrites.
+            match std::fs::remove_file(dir.join(STAGE_STAMP)) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(EngineError::io(&dir, e)),
+                _ => {}
+            }
             let launch = Launch {
                 program: program.clone(),
                 mpirun: scene.resolve(&scene.engine.mpirun),
                 ranks,
-                dir: out_dir.join(&st.name),
+                dir,
                 deck: st.deck.clone(),
                 timeout,
             };
             let r = process::spawn(&launch).map_err(|e| EngineError::io(&launch.dir, e))?;
+            say(format!("{}: started (at most {} steps)", st.name, st.max_steps));
             running.push((pending.remove(i), r));
         }
         // Collect what finished.
@@ -225,7 +317,20 @@ pub fn run_scene(scene: &Scene, opts: &RunOptions, out_dir: &Path) -> Result<Run
             if let Some(outcome) = outcome {
                 let (idx, _) = running.remove(k);
                 let st = &manifest.stages[idx];
-                let d = check_stage(st, &out_dir.join(&st.name), &outcome, &st.name);
+                let dir = out_dir.join(&st.name);
+                let d = check_stage(st, &dir, &outcome, &st.name);
+                match &d.failure {
+                    None => {
+                        let outputs = output_hashes(st, &dir).unwrap_or_default();
+                        let stamp = stamp_of(st, outcome.wall_s, outputs);
+                        let p = dir.join(STAGE_STAMP);
+                        let json = serde_json::to_string_pretty(&stamp).expect("stamp serializes");
+                        crate::util::write_atomic(&p, json.as_bytes()).map_err(|e| EngineError::io(&p, e))?;
+                        let r = &d.report;
+                        say(format!("{}: ok in {:.0} s ({} steps, {:.2} M atom-steps/s)", st.name, r.wall_time_s, r.steps, r.atom_steps_per_s / 1e6));
+                    }
+                    Some(f) => say(format!("{}: failed ({}) after {:.0} s: {}", st.name, f.kind, outcome.wall_s, f.message)),
+                }
                 done.insert(st.name.clone(), d);
             } else {
                 k += 1;
@@ -279,6 +384,7 @@ fn assemble(
                 atoms: 0,
                 atom_steps_per_s: 0.0,
                 dir: st.name.clone(),
+                reused: false,
             });
         }
     }

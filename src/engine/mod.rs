@@ -32,6 +32,13 @@
 //!
 //! `out_dir/responses.json` is the serialized [`RunOutput`] (written
 //! atomically); its presence with `"status": "ok"` marks a finished point.
+//!
+//! Each stage that finishes and passes its checks leaves `stage.json`
+//! (written atomically: deck hash, program, ranks, wall time). A later run
+//! into the same directory reuses such a stage, instead of running it again,
+//! when its deck, program and ranks are unchanged and the stage it starts
+//! from was reused too ([`RunOptions::reuse_stages`]); an interrupted run
+//! therefore resumes at the first unfinished stage.
 
 pub mod extract;
 pub mod liggghts;
@@ -55,11 +62,17 @@ pub struct RunOptions {
     pub jobs: usize,
     /// Wall-clock limit per stage [s]; `None` = the scene's `numerics.stage_timeout_s`.
     pub stage_timeout_s: Option<f64>,
+    /// Reuse a stage that finished and passed its checks in an earlier run
+    /// into the same directory with the same deck, program and ranks (and
+    /// whose input stage was reused too); `false` runs every stage again.
+    pub reuse_stages: bool,
+    /// Print a line on stderr as each stage starts and ends.
+    pub progress: bool,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { tests: None, ranks: None, jobs: 1, stage_timeout_s: None }
+        RunOptions { tests: None, ranks: None, jobs: 1, stage_timeout_s: None, reuse_stages: true, progress: false }
     }
 }
 

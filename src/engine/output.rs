@@ -107,6 +107,10 @@ pub struct StageReport {
     pub atom_steps_per_s: f64,
     /// Working directory (relative to the output directory).
     pub dir: String,
+    /// Taken from an earlier run's finished stage (its `stage.json` matched);
+    /// the wall time and throughput are that run's.
+    #[serde(default)]
+    pub reused: bool,
 }
 
 /// A failed stage: what LIGGGHTS said and where.

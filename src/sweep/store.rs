@@ -66,13 +66,13 @@ impl Store {
         Store::peek(&self.dir, run)
     }
 
-    /// An empty working directory for point `run` (an interrupted attempt's
-    /// scratch files are removed: they are not results).
+    /// The working directory for point `run`. An interrupted attempt's
+    /// files stay: the stages it finished carry a `stage.json` that the run
+    /// checks against their decks and reuses
+    /// ([`crate::engine::RunOptions::reuse_stages`]); everything else is run
+    /// again and overwritten.
     pub fn prepare(&self, run: usize) -> Result<PathBuf, SweepError> {
         let d = Store::run_dir(&self.dir, run);
-        if d.exists() {
-            std::fs::remove_dir_all(&d).map_err(|e| SweepError::Io { path: d.clone(), source: e })?;
-        }
         std::fs::create_dir_all(&d).map_err(|e| SweepError::Io { path: d.clone(), source: e })?;
         Ok(d)
     }

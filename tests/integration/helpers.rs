@@ -24,3 +24,8 @@ pub fn have_program(name: &str) -> bool {
         .map(|p| std::env::split_paths(&p).any(|d| d.join(name).is_file()))
         .unwrap_or(false)
 }
+
+/// Modification time of `p` (panics with the path when it cannot be read).
+pub fn mtime(p: &std::path::Path) -> std::time::SystemTime {
+    std::fs::metadata(p).and_then(|m| m.modified()).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}

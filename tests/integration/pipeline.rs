@@ -2,7 +2,7 @@
 //! reported with the deck line, and the smoke scene through all three tests
 //! with physical-sense assertions.
 
-use crate::helpers::{ft4cal, repo, require_program};
+use crate::helpers::{ft4cal, mtime, repo, require_program};
 use serde_json::Value;
 use std::path::Path;
 
@@ -137,6 +137,55 @@ fn a_timed_out_stage_is_reported_and_yields_no_response() {
     assert_eq!(r["failures"][0]["kind"], "timeout");
     assert!(r["responses"].as_object().unwrap().is_empty());
     assert_eq!(r["stages"][1]["status"], "skipped");
+}
+
+/// A rerun into the same directory reuses each stage that finished with the
+/// same deck, meshes, program and ranks and whose outputs are unchanged,
+/// starting from a reused stage only; whatever changed runs again.
+#[test]
+fn a_rerun_reuses_finished_stages_and_runs_again_what_changed() {
+    require_program("liggghts");
+    let dir = tempfile::tempdir().unwrap();
+    let scene_with = |top: &str| scene_file(dir.path(), &format!("tests = [\"compress\"]\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, {top}]\n"));
+    let out = dir.path().join("run");
+    let run = |scene: &Path, extra: &[&str]| -> String {
+        let o = ft4cal().args(["run", "--runner", "liggghts", "--scene"]).arg(scene).arg("--out").arg(&out).args(extra).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(o.status.success(), "{err}");
+        err
+    };
+    let (fill_series, compress_series) = (out.join("fill/series.txt"), out.join("compress/series.txt"));
+    let scene = scene_with("4000.0");
+    let first = run(&scene, &[]);
+    assert!(first.contains("fill: started") && first.contains("compress: started"), "{first}");
+    let r1 = read_json(&out.join("responses.json"));
+    let (t_fill, t_compress) = (mtime(&fill_series), mtime(&compress_series));
+
+    // 1. Same command: nothing runs, the responses are the same numbers.
+    let again = run(&scene, &[]);
+    assert!(again.contains("fill: reused") && again.contains("compress: reused") && !again.contains("started"), "{again}");
+    let r2 = read_json(&out.join("responses.json"));
+    assert_eq!(r2["responses"], r1["responses"]);
+    assert!(r2["stages"].as_array().unwrap().iter().all(|s| s["reused"] == true), "{}", r2["stages"]);
+    assert_eq!((mtime(&fill_series), mtime(&compress_series)), (t_fill, t_compress));
+
+    // 2. A damaged output is not trusted: that stage runs again.
+    let mut text = std::fs::read_to_string(&compress_series).unwrap();
+    text.push_str("999999 1 4000 0 0 0.001 0 0\n");
+    std::fs::write(&compress_series, text).unwrap();
+    let damaged = run(&scene, &[]);
+    assert!(damaged.contains("fill: reused") && damaged.contains("compress: started"), "{damaged}");
+    assert_eq!(read_json(&out.join("responses.json"))["responses"], r1["responses"], "LIGGGHTS reran the same deck");
+
+    // 3. A changed compression deck reruns the compression only.
+    let changed = run(&scene_with("5000.0"), &[]);
+    assert!(changed.contains("fill: reused") && changed.contains("compress: started"), "{changed}");
+    assert_eq!(mtime(&fill_series), t_fill);
+
+    // 4. --fresh runs everything.
+    let fresh = run(&scene_with("5000.0"), &["--fresh"]);
+    assert!(fresh.contains("fill: started") && fresh.contains("compress: started"), "{fresh}");
+    assert_ne!(mtime(&fill_series), t_fill);
 }
 
 /// A LIGGGHTS ERROR is reported with its message and the deck line.

@@ -1,14 +1,10 @@
 //! `ft4cal sweep` with real LIGGGHTS on the smoke study: killed mid-way,
 //! resumed, rerun when finished, then fitted.
 
-use crate::helpers::{ft4cal, repo, require_program};
+use crate::helpers::{ft4cal, mtime, repo, require_program};
 use std::os::unix::process::CommandExt;
 use std::path::Path;
-use std::time::{Duration, Instant, SystemTime};
-
-fn mtime(p: &Path) -> SystemTime {
-    std::fs::metadata(p).and_then(|m| m.modified()).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
+use std::time::{Duration, Instant};
 
 fn sweep_args(out: &Path) -> Vec<String> {
     ["sweep", "--study", repo("examples/studies/smoke.toml").to_str().unwrap(), "--runner", "liggghts", "--out", out.to_str().unwrap(), "--jobs", "2", "--quiet"]
