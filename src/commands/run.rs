@@ -26,6 +26,9 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     for (k, v) in &out.responses {
         eprintln!("{k} = {v:.4} {}", k.unit());
     }
+    for f in &out.details.figures {
+        eprintln!("figure: {}", args.out.join(f).display());
+    }
     for w in &out.warnings {
         eprintln!("warning: {w}");
     }

@@ -339,7 +339,7 @@ pub fn run_scene(scene: &Scene, opts: &RunOptions, out_dir: &Path) -> Result<Run
         std::thread::sleep(Duration::from_millis(100));
     }
 
-    let output = assemble(scene, manifest, &done, &skipped, started.elapsed().as_secs_f64(), &program, ranks);
+    let output = assemble(scene, manifest, &done, &skipped, started.elapsed().as_secs_f64(), &program, ranks, out_dir);
     let json = serde_json::to_string_pretty(&output).expect("responses serialize");
     let p = out_dir.join("responses.json");
     crate::util::write_atomic(&p, json.as_bytes()).map_err(|e| EngineError::io(&p, e))?;
@@ -366,7 +366,12 @@ fn assemble(
     wall_s: f64,
     program: &Path,
     ranks: usize,
+    out_dir: &Path,
 ) -> RunOutput {
+    use crate::report::run_figures;
+    // Figures (relative path, outcome); a figure that fails is a warning.
+    let mut figures: Vec<(&str, Result<(), crate::report::figures::FigureError>)> = Vec::new();
+    let figure_path = |name: &str| out_dir.join(name);
     let mut failures: Vec<Failure> = Vec::new();
     let mut warnings: Vec<String> = Vec::new();
     let mut stages: Vec<StageReport> = Vec::new();
@@ -467,6 +472,8 @@ fn assemble(
                     if let Some(note) = &t.mohr_note {
                         warnings.push(format!("shear: Mohr analysis: {note}"));
                     }
+                    figures.push(("figures/yield-locus.svg", run_figures::shear_locus(&figure_path("figures/yield-locus.svg"), &t)));
+                    figures.push(("figures/yield-windows.svg", run_figures::yield_windows(&figure_path("figures/yield-windows.svg"), &t)));
                     details.shear = serde_json::to_value(&t).ok();
                 }
                 Err(e) => failures.push(extraction_failure("shear", e.to_string())),
@@ -486,6 +493,7 @@ fn assemble(
                         for h in &c.holds {
                             details.set_points.push(summary(&h.stage, &h.set_point));
                         }
+                        figures.push(("figures/compressibility.svg", run_figures::compressibility(&figure_path("figures/compressibility.svg"), &c)));
                         details.compress = serde_json::to_value(&c).ok();
                     }
                     Err(e) => failures.push(extraction_failure(&st.name, e.to_string())),
@@ -510,11 +518,18 @@ fn assemble(
                         if let Some(i) = w.stages.iter().filter_map(|h| inertial(h.omega_rad_s, r, h.normal_stress_pa)).reduce(f64::max) {
                             details.inertial_numbers.insert("wallfric".into(), i);
                         }
+                        figures.push(("figures/wall-locus.svg", run_figures::wall_locus(&figure_path("figures/wall-locus.svg"), &w)));
                         details.wallfric = serde_json::to_value(&w).ok();
                     }
                     Err(e) => failures.push(extraction_failure(&st.name, e.to_string())),
                 }
             }
+        }
+    }
+    for (name, r) in figures {
+        match r {
+            Ok(()) => details.figures.push(name.to_string()),
+            Err(e) => warnings.push(e.to_string()),
         }
     }
     for s in &details.set_points {

@@ -69,6 +69,9 @@ pub struct Details {
     pub geometry: Option<serde_json::Value>,
     /// Time step [s], Rayleigh time [s] and their ratio.
     pub timestep: Option<serde_json::Value>,
+    /// SVG figures written beside `responses.json` (relative paths).
+    #[serde(default)]
+    pub figures: Vec<String>,
 }
 
 /// Where the numbers come from (spec §9).

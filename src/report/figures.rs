@@ -18,7 +18,7 @@ fn err(path: &Path, e: impl std::fmt::Display) -> FigureError {
 }
 
 /// Render into an SVG string, then write it atomically.
-fn write_svg(path: &Path, size: (u32, u32), draw: impl FnOnce(DrawingArea<SVGBackend, plotters::coord::Shift>) -> Result<(), String>) -> Result<(), FigureError> {
+pub(crate) fn write_svg(path: &Path, size: (u32, u32), draw: impl FnOnce(DrawingArea<SVGBackend, plotters::coord::Shift>) -> Result<(), String>) -> Result<(), FigureError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -29,7 +29,7 @@ fn write_svg(path: &Path, size: (u32, u32), draw: impl FnOnce(DrawingArea<SVGBac
     crate::util::write_atomic(path, svg.as_bytes()).map_err(|e| err(path, e))
 }
 
-fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
+pub(crate) fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
     let span = (hi - lo).abs().max(1e-12 * hi.abs().max(1.0));
     (lo - 0.1 * span)..(hi + 0.1 * span)
 }

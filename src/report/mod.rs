@@ -1,3 +1,4 @@
 //! Tables and SVG figures.
 
 pub mod figures;
+pub mod run_figures;

@@ -288,4 +288,14 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     assert!((1000..=1450).contains(&n), "particles {n} vs target 1200");
     assert!(p["atom_steps_per_s"].as_f64().unwrap() > 0.0);
     assert_eq!(p["deck_hash"].as_str().unwrap().len(), 64);
+    // Figures of this run's numbers: each listed one is an SVG beside
+    // responses.json, and the titles carry the responses.
+    let figs: Vec<&str> = r["details"]["figures"].as_array().unwrap().iter().map(|f| f.as_str().unwrap()).collect();
+    assert_eq!(figs, ["figures/yield-locus.svg", "figures/yield-windows.svg", "figures/compressibility.svg", "figures/wall-locus.svg"]);
+    let svg = |f: &str| std::fs::read_to_string(out.join(f)).unwrap();
+    assert!(figs.iter().all(|f| svg(f).starts_with("<svg")));
+    let slope = resp["yield_slope"].as_f64().unwrap();
+    assert!(svg(figs[0]).contains(&format!("τ = {slope:.3}·σ")), "yield-locus title lacks the slope {slope:.3}");
+    assert!(svg(figs[2]).contains(&format!("{:.2} %", resp["compressibility"].as_f64().unwrap())));
+    assert!(svg(figs[3]).contains(&format!("{phi:.2}°")));
 }

@@ -1,0 +1,146 @@
+//! SVG figures of one run, written beside `responses.json`: the yield locus
+//! with its Mohr circles, the τ window means of every yield stage, the
+//! compressibility curve and the wall yield locus. Stresses in kPa.
+
+use super::figures::{FigureError, padded, write_svg};
+use crate::responses::{CompressTest, MohrCircle, ShearTest, WallFrictionTest};
+use plotters::prelude::*;
+use std::path::Path;
+
+const KPA: f64 = 1e3;
+
+/// Upper half of a Mohr circle as a polyline in kPa.
+fn semicircle(c: &MohrCircle) -> Vec<(f64, f64)> {
+    (0..=90)
+        .map(|i| {
+            let a = std::f64::consts::PI * i as f64 / 90.0;
+            ((c.center_pa + c.radius_pa * a.cos()) / KPA, c.radius_pa * a.sin() / KPA)
+        })
+        .collect()
+}
+
+/// σ–τ plane: yield points, the fitted locus, the pre-shear point and, when
+/// the Mohr analysis succeeded, the consolidation and UYS circles.
+pub fn shear_locus(path: &Path, t: &ShearTest) -> Result<(), FigureError> {
+    let pts: Vec<(f64, f64)> =
+        t.locus.points.iter().map(|p| (p.normal_stress_pa / KPA, p.shear_stress_pa / KPA)).collect();
+    let pre = (t.pre_shear.normal_stress_pa / KPA, t.pre_shear.steady.mean / KPA);
+    let circles: Vec<Vec<(f64, f64)>> =
+        t.mohr.iter().flat_map(|m| [semicircle(&m.consolidation_circle), semicircle(&m.uys_circle)]).collect();
+    let (slope, tau0) = (t.locus.slope(), t.locus.intercept_pa() / KPA);
+    // The locus is drawn from σ = 0 to the MPS (or the largest σ shown);
+    // its end is inside the ranges, since plotters clamps points outside
+    // the chart to its border, which would bend the line.
+    let all = || pts.iter().chain(std::iter::once(&pre)).chain(circles.iter().flatten());
+    let x_end = t.mohr.as_ref().map_or_else(|| all().map(|p| p.0).fold(0.0, f64::max), |m| m.mps_pa / KPA);
+    let line = [(0.0, tau0), (x_end, tau0 + slope * x_end)];
+    let xmax = all().chain(&line).map(|p| p.0).fold(0.0, f64::max) * 1.08;
+    let ymax = all().chain(&line).map(|p| p.1).fold(0.0, f64::max) * 1.1;
+    let title = match &t.mohr {
+        Some(m) => format!(
+            "Yield locus: τ = {slope:.3}·σ + {tau0:.3} kPa, ffc = {}",
+            m.ffc.map_or("∞".to_string(), |f| format!("{f:.2}"))
+        ),
+        None => format!("Yield locus: τ = {slope:.3}·σ + {tau0:.3} kPa"),
+    };
+    write_svg(path, (720, 480), |root| {
+        let mut c = ChartBuilder::on(&root)
+            .margin(12)
+            .caption(title, ("sans-serif", 18))
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(0f64..xmax.max(1e-9), 0f64..ymax.max(1e-9))
+            .map_err(|e| e.to_string())?;
+        c.configure_mesh().x_desc("normal stress σ [kPa]").y_desc("shear stress τ [kPa]").draw().map_err(|e| e.to_string())?;
+        c.draw_series(LineSeries::new(line, BLUE.stroke_width(2)))
+            .map_err(|e| e.to_string())?
+            .label("locus (least squares)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLUE));
+        for circle in &circles {
+            c.draw_series(LineSeries::new(circle.clone(), BLACK.mix(0.5))).map_err(|e| e.to_string())?;
+        }
+        c.draw_series(pts.iter().map(|&p| Circle::new(p, 4, BLUE.filled())))
+            .map_err(|e| e.to_string())?
+            .label("yield points")
+            .legend(|(x, y)| Circle::new((x + 8, y), 4, BLUE.filled()));
+        c.draw_series(std::iter::once(Circle::new(pre, 5, RED.filled())))
+            .map_err(|e| e.to_string())?
+            .label("pre-shear (steady)")
+            .legend(|(x, y)| Circle::new((x + 8, y), 5, RED.filled()));
+        c.configure_series_labels().position(SeriesLabelPosition::UpperLeft).background_style(WHITE).border_style(BLACK).draw().map_err(|e| e.to_string())?;
+        Ok(())
+    })
+}
+
+/// Window means of τ against window number for every yield stage, the
+/// yield window ringed: where a reader checks peak against plateau.
+pub fn yield_windows(path: &Path, t: &ShearTest) -> Result<(), FigureError> {
+    let n = t.yield_stages.iter().map(|y| y.detection.window_means_pa.len()).max().unwrap_or(0);
+    let taus = t.yield_stages.iter().flat_map(|y| y.detection.window_means_pa.iter().map(|v| v / KPA));
+    let (lo, hi) = taus.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if n == 0 || !lo.is_finite() {
+        return Err(FigureError { path: path.to_path_buf(), message: "no yield windows".into() });
+    }
+    write_svg(path, (720, 480), |root| {
+        let mut c = ChartBuilder::on(&root)
+            .margin(12)
+            .caption("Yield stages: window means of τ (yield window ringed)", ("sans-serif", 18))
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(0f64..(n as f64 + 1.0), padded(lo.min(0.0), hi))
+            .map_err(|e| e.to_string())?;
+        c.configure_mesh().x_desc("window").y_desc("τ [kPa]").draw().map_err(|e| e.to_string())?;
+        for (k, y) in t.yield_stages.iter().enumerate() {
+            let colour = Palette99::pick(k).to_rgba();
+            let line: Vec<(f64, f64)> =
+                y.detection.window_means_pa.iter().enumerate().map(|(i, v)| ((i + 1) as f64, v / KPA)).collect();
+            c.draw_series(LineSeries::new(line, colour.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(format!("σ = {:.2} kPa ({})", y.point.normal_stress_pa / KPA, format!("{:?}", y.detection.kind).to_lowercase()))
+                .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 16, yy)], colour));
+            let peak = (y.detection.window as f64, y.detection.shear_stress_pa / KPA);
+            c.draw_series(std::iter::once(Circle::new(peak, 6, colour.stroke_width(2)))).map_err(|e| e.to_string())?;
+        }
+        c.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE).border_style(BLACK).draw().map_err(|e| e.to_string())?;
+        Ok(())
+    })
+}
+
+/// A line with dots through (x, y) points: one curve of a run.
+fn curve(path: &Path, title: &str, x_desc: &str, y_desc: &str, pts: &[(f64, f64)], fit: Option<(f64, f64)>) -> Result<(), FigureError> {
+    let xmax = pts.iter().map(|p| p.0).fold(0.0, f64::max) * 1.08;
+    // The fitted line's ends are inside the ranges (plotters clamps, and
+    // would bend it, otherwise).
+    let line: Vec<(f64, f64)> = fit.map_or_else(Vec::new, |(slope, b)| vec![(0.0, b), (xmax, b + slope * xmax)]);
+    let ymax = pts.iter().chain(&line).map(|p| p.1).fold(0.0, f64::max);
+    let ymin = pts.iter().chain(&line).map(|p| p.1).fold(0.0, f64::min);
+    write_svg(path, (640, 440), |root| {
+        let mut c = ChartBuilder::on(&root)
+            .margin(12)
+            .caption(title, ("sans-serif", 18))
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(0f64..xmax.max(1e-9), ymin..(ymax * 1.1).max(1e-9))
+            .map_err(|e| e.to_string())?;
+        c.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw().map_err(|e| e.to_string())?;
+        let drawn = if line.is_empty() { pts.to_vec() } else { line.clone() };
+        c.draw_series(LineSeries::new(drawn, BLUE.stroke_width(2))).map_err(|e| e.to_string())?;
+        c.draw_series(pts.iter().map(|&p| Circle::new(p, 4, BLUE.filled()))).map_err(|e| e.to_string())?;
+        Ok(())
+    })
+}
+
+/// Compressibility [%] against the normal stress of each step.
+pub fn compressibility(path: &Path, t: &CompressTest) -> Result<(), FigureError> {
+    let pts: Vec<(f64, f64)> = t.curve.points.iter().map(|p| (p.normal_stress_pa / KPA, p.percent)).collect();
+    let title = format!("Compressibility: {:.2} % at the top stress", t.top_percent);
+    curve(path, &title, "normal stress σ [kPa]", "compressibility [%]", &pts, None)
+}
+
+/// Wall yield locus: steady τ against σ of each step with the fitted line.
+pub fn wall_locus(path: &Path, t: &WallFrictionTest) -> Result<(), FigureError> {
+    let pts: Vec<(f64, f64)> = t.stages.iter().map(|s| (s.normal_stress_pa / KPA, s.steady.mean / KPA)).collect();
+    let title = format!("Wall friction: φw = {:.2}°", t.wall.angle_deg);
+    let fit = Some((t.wall.fit.slope, t.wall.fit.intercept / KPA));
+    curve(path, &title, "normal stress σ [kPa]", "wall shear stress τ [kPa]", &pts, fit)
+}
