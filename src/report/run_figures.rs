@@ -4,6 +4,7 @@
 
 use super::figures::{FigureError, padded, write_svg};
 use crate::responses::{CompressTest, MohrCircle, ShearTest, WallFrictionTest};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -17,6 +18,26 @@ fn semicircle(c: &MohrCircle) -> Vec<(f64, f64)> {
             ((c.center_pa + c.radius_pa * a.cos()) / KPA, c.radius_pa * a.sin() / KPA)
         })
         .collect()
+}
+
+/// Axes of one figure in data units, with its title and axis names.
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+fn axes<'a, 'b>(
+    root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    title: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    names: (&str, &str),
+) -> Result<Chart<'a, 'b>, String> {
+    let mut c = ChartBuilder::on(root)
+        .margin(12)
+        .caption(title, ("sans-serif", 18))
+        .x_label_area_size(40)
+        .y_label_area_size(56)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| e.to_string())?;
+    c.configure_mesh().x_desc(names.0).y_desc(names.1).draw().map_err(|e| e.to_string())?;
+    Ok(c)
 }
 
 /// σ–τ plane: yield points, the fitted locus, the pre-shear point and, when
@@ -44,14 +65,8 @@ pub fn shear_locus(path: &Path, t: &ShearTest) -> Result<(), FigureError> {
         None => format!("Yield locus: τ = {slope:.3}·σ + {tau0:.3} kPa"),
     };
     write_svg(path, (720, 480), |root| {
-        let mut c = ChartBuilder::on(&root)
-            .margin(12)
-            .caption(title, ("sans-serif", 18))
-            .x_label_area_size(40)
-            .y_label_area_size(56)
-            .build_cartesian_2d(0f64..xmax.max(1e-9), 0f64..ymax.max(1e-9))
-            .map_err(|e| e.to_string())?;
-        c.configure_mesh().x_desc("normal stress σ [kPa]").y_desc("shear stress τ [kPa]").draw().map_err(|e| e.to_string())?;
+        let names = ("normal stress σ [kPa]", "shear stress τ [kPa]");
+        let mut c = axes(&root, &title, 0f64..xmax.max(1e-9), 0f64..ymax.max(1e-9), names)?;
         c.draw_series(LineSeries::new(line, BLUE.stroke_width(2)))
             .map_err(|e| e.to_string())?
             .label("locus (least squares)")
@@ -82,14 +97,8 @@ pub fn yield_windows(path: &Path, t: &ShearTest) -> Result<(), FigureError> {
         return Err(FigureError { path: path.to_path_buf(), message: "no yield windows".into() });
     }
     write_svg(path, (720, 480), |root| {
-        let mut c = ChartBuilder::on(&root)
-            .margin(12)
-            .caption("Yield stages: window means of τ (yield window ringed)", ("sans-serif", 18))
-            .x_label_area_size(40)
-            .y_label_area_size(56)
-            .build_cartesian_2d(0f64..(n as f64 + 1.0), padded(lo.min(0.0), hi))
-            .map_err(|e| e.to_string())?;
-        c.configure_mesh().x_desc("window").y_desc("τ [kPa]").draw().map_err(|e| e.to_string())?;
+        let title = "Yield stages: window means of τ (yield window ringed)";
+        let mut c = axes(&root, title, 0f64..(n as f64 + 1.0), padded(lo.min(0.0), hi), ("window", "τ [kPa]"))?;
         for (k, y) in t.yield_stages.iter().enumerate() {
             let colour = Palette99::pick(k).to_rgba();
             let line: Vec<(f64, f64)> =
@@ -115,14 +124,7 @@ fn curve(path: &Path, title: &str, x_desc: &str, y_desc: &str, pts: &[(f64, f64)
     let ymax = pts.iter().chain(&line).map(|p| p.1).fold(0.0, f64::max);
     let ymin = pts.iter().chain(&line).map(|p| p.1).fold(0.0, f64::min);
     write_svg(path, (640, 440), |root| {
-        let mut c = ChartBuilder::on(&root)
-            .margin(12)
-            .caption(title, ("sans-serif", 18))
-            .x_label_area_size(40)
-            .y_label_area_size(56)
-            .build_cartesian_2d(0f64..xmax.max(1e-9), ymin..(ymax * 1.1).max(1e-9))
-            .map_err(|e| e.to_string())?;
-        c.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw().map_err(|e| e.to_string())?;
+        let mut c = axes(&root, title, 0f64..xmax.max(1e-9), ymin..(ymax * 1.1).max(1e-9), (x_desc, y_desc))?;
         let drawn = if line.is_empty() { pts.to_vec() } else { line.clone() };
         c.draw_series(LineSeries::new(drawn, BLUE.stroke_width(2))).map_err(|e| e.to_string())?;
         c.draw_series(pts.iter().map(|&p| Circle::new(p, 4, BLUE.filled()))).map_err(|e| e.to_string())?;
