@@ -29,6 +29,8 @@ pub enum Command {
     Calibrate(CalibrateArgs),
     /// Compare native and LIGGGHTS contact forces step by step.
     Crosscheck(CrosscheckArgs),
+    /// Run time against error: a scene at lowered fidelity, one knob at a time (spec §8).
+    Fidelity(FidelityArgs),
 }
 
 /// Output format of commands that print a result.
@@ -111,6 +113,34 @@ pub struct RunArgs {
     /// from) is reused, so an interrupted run resumes where it stopped.
     #[arg(long)]
     pub fresh: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct FidelityArgs {
+    /// The reference scene (TOML): the highest fidelity, every variant is compared with it.
+    #[arg(long)]
+    pub scene: PathBuf,
+    #[arg(long, value_enum)]
+    pub runner: Runner,
+    /// A knob and its lowered values, NAME=V1,V2,… (a scene parameter such as
+    /// particles, dt_fraction, tip_speed_m_s, settle_ke_fraction, young_pa; or
+    /// `seed` for the scatter of an equally good run). Repeat per knob.
+    #[arg(long = "knob", value_name = "NAME=V1,V2", required = true)]
+    pub knobs: Vec<String>,
+    /// Tests to run, comma-separated (default: the scene's).
+    #[arg(long, value_delimiter = ',')]
+    pub tests: Option<Vec<String>>,
+    /// Output directory: one run folder per variant and fidelity.{csv,json,svg}.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// MPI ranks per LIGGGHTS stage (default: the scene's `numerics.ranks`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub ranks: Option<u32>,
+    /// CPU cores for the stages of one variant run side by side.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
 }
 
 #[derive(Debug, Args)]

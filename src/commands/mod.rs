@@ -3,6 +3,7 @@
 mod calibrate;
 mod crosscheck;
 mod design;
+mod fidelity;
 mod fit;
 mod gen_deck;
 mod invert;
@@ -35,5 +36,6 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Invert(a) => invert::run(&a),
         Command::Calibrate(a) => calibrate::run(&a),
         Command::Crosscheck(a) => crosscheck::run(&a),
+        Command::Fidelity(a) => fidelity::run(&a),
     }
 }

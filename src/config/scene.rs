@@ -742,6 +742,7 @@ pub const PARAMETERS: &[(&str, &str, &str)] = &[
     ("tip_speed_m_s", "m/s", "blade-tip speed of shear and wall-friction tests"),
     ("dt_fraction", "-", "time step / Rayleigh time"),
     ("particles", "-", "target particle count (rounded)"),
+    ("settle_ke_fraction", "-", "fill settled below this kinetic energy per particle / (m̄ g d)"),
 ];
 
 /// Unit of a scene parameter or one of its aliases (`mu` → `-`, `Young` → `Pa`).
@@ -843,6 +844,7 @@ impl Scene {
                 self.wallfric.tip_speed_m_s = value;
             }
             "dt_fraction" => self.numerics.dt_fraction = value,
+            "settle_ke_fraction" => self.numerics.settle_ke_fraction = value,
             "particles" => {
                 if value < 1.0 {
                     return Err(err(format!("particle count {value} must be at least 1")));

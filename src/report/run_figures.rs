@@ -146,3 +146,38 @@ pub fn wall_locus(path: &Path, t: &WallFrictionTest) -> Result<(), FigureError> 
     let fit = Some((t.wall.fit.slope, t.wall.fit.intercept / KPA));
     curve(path, &title, "normal stress σ [kPa]", "wall shear stress τ [kPa]", &pts, fit)
 }
+
+/// Fidelity benchmark: largest |relative error| of the responses [%]
+/// against the cost relative to the reference, one labelled dot per
+/// variant `(label, is_seed, cost_ratio, max_abs_relative_error)`. Seed
+/// variants (grey) and a line at their largest error mark the scatter of
+/// an equally good run.
+pub fn fidelity(path: &Path, points: &[(String, bool, f64, f64)]) -> Result<(), FigureError> {
+    if points.is_empty() {
+        return Err(FigureError { path: path.to_path_buf(), message: "no variant to plot".into() });
+    }
+    let xmax = points.iter().map(|p| p.2).fold(1.0, f64::max) * 1.15;
+    let ymax = points.iter().map(|p| 100.0 * p.3).fold(0.0, f64::max).max(1e-6) * 1.2;
+    let floor = points.iter().filter(|p| p.1).map(|p| 100.0 * p.3).reduce(f64::max);
+    write_svg(path, (720, 480), |root| {
+        let title = "Fidelity: largest response error against cost";
+        let mut c = axes(&root, title, 0f64..xmax, 0f64..ymax, ("cost / reference (core-seconds)", "max |relative error| [%]"))?;
+        if let Some(f) = floor {
+            c.draw_series(LineSeries::new(vec![(0.0, f), (xmax, f)], BLACK.mix(0.4)))
+                .map_err(|e| e.to_string())?
+                .label("seed scatter (largest)")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK.mix(0.4)));
+        }
+        for (label, seed, x, y) in points {
+            let colour = if *seed { BLACK.mix(0.5) } else { BLUE.mix(1.0) };
+            let p = (*x, 100.0 * y);
+            c.draw_series(std::iter::once(Circle::new(p, 5, colour.filled()))).map_err(|e| e.to_string())?;
+            c.draw_series(std::iter::once(Text::new(label.clone(), (p.0 + 0.01 * xmax, p.1 + 0.02 * ymax), ("sans-serif", 12))))
+                .map_err(|e| e.to_string())?;
+        }
+        if floor.is_some() {
+            c.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE).border_style(BLACK).draw().map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    })
+}

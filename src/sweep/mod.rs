@@ -9,11 +9,13 @@
 //!     responses.json       written atomically last: its presence = finished
 //! ```
 //! A point is finished when its `responses.json` exists and parses. On a
-//! rerun, finished points are kept as they are; an unfinished point's
-//! directory (an interrupted run) is cleared and run again. `results.csv` is
+//! rerun, finished points are kept as they are; an unfinished point (an
+//! interrupted run) runs again in its directory, reusing the stages it had
+//! finished (their `stage.json` still matches, see [`crate::engine`]). `results.csv` is
 //! rebuilt atomically from the finished points after each one completes, so
 //! it is never half-written and always says which runs are still pending.
 
+pub mod fidelity;
 pub mod runner;
 pub mod store;
 

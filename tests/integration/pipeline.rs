@@ -299,3 +299,44 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     assert!(svg(figs[2]).contains(&format!("{:.2} %", resp["compressibility"].as_f64().unwrap())));
     assert!(svg(figs[3]).contains(&format!("{phi:.2}°")));
 }
+
+/// The fidelity benchmark with real LIGGGHTS: the reference, a smaller bed
+/// and another seed. Each variant's errors are its responses against the
+/// reference's, recomputed here from the two responses.json files; the cost
+/// is the stages' core-seconds; a smaller bed has fewer particles.
+#[test]
+fn fidelity_benchmark_compares_each_variant_with_the_reference() {
+    require_program("liggghts");
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, 4000.0]\n");
+    let out = dir.path().join("fid");
+    let o = ft4cal()
+        .args(["fidelity", "--runner", "liggghts", "--scene"])
+        .arg(&scene)
+        .args(["--knob", "particles=200", "--knob", "seed=2", "--format", "json", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Value = serde_json::from_slice(&o.stdout).expect("one JSON document on stdout");
+    let rows = rows.as_array().unwrap();
+    let labels: Vec<&str> = rows.iter().map(|r| r["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["reference", "particles=200", "seed=2"]);
+    let reference = read_json(&out.join("reference/responses.json"));
+    let c_ref = reference["responses"]["compressibility"].as_f64().unwrap();
+    assert_eq!(rows[0]["cost_ratio"].as_f64(), Some(1.0));
+    assert_eq!(rows[0]["relative_error"]["compressibility"].as_f64(), Some(0.0));
+    for r in &rows[1..] {
+        let run = read_json(&out.join(r["label"].as_str().unwrap()).join("responses.json"));
+        let c = run["responses"]["compressibility"].as_f64().unwrap();
+        let e = r["relative_error"]["compressibility"].as_f64().unwrap();
+        assert!((e - (c - c_ref) / c_ref.abs()).abs() < 1e-12, "{r}");
+        let core_s: f64 = run["stages"].as_array().unwrap().iter().map(|s| s["wall_time_s"].as_f64().unwrap()).sum();
+        assert!((r["core_seconds"].as_f64().unwrap() - core_s).abs() < 1e-9, "{r}");
+    }
+    let n = |i: usize| rows[i]["particles"].as_u64().unwrap();
+    assert!(n(1) < n(0), "200-particle bed has {} particles against {}", n(1), n(0));
+    let csv = std::fs::read_to_string(out.join("fidelity.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert!(std::fs::read_to_string(out.join("fidelity.svg")).unwrap().contains("seed=2"));
+}

@@ -1,0 +1,50 @@
+//! `ft4cal fidelity`.
+
+use crate::cli::{FidelityArgs, Format};
+use anyhow::Context;
+use ft4cal::config::scene::{Scene, TestKind};
+use ft4cal::engine::RunOptions;
+use ft4cal::responses::ResponseKey;
+use ft4cal::sweep::fidelity::{self, Knob};
+
+pub fn run(args: &FidelityArgs) -> anyhow::Result<()> {
+    let scene = Scene::load(&args.scene)?;
+    super::point_runner(args.runner, args.ranks)?; // refuses --runner native
+    let knobs = args.knobs.iter().map(|k| Knob::parse(k)).collect::<Result<Vec<_>, String>>().map_err(anyhow::Error::msg)?;
+    let tests = args.tests.as_deref().map(TestKind::parse_list).transpose().map_err(anyhow::Error::msg)?;
+    let opts = RunOptions {
+        tests,
+        ranks: args.ranks.map(|r| r as usize),
+        jobs: args.jobs.unwrap_or(args.ranks.map_or(scene.numerics.ranks, |r| r as usize)),
+        ..RunOptions::default()
+    };
+    let progress = |i: usize, n: usize, label: &str| eprintln!("[{i}/{n}] {label}");
+    let rows = fidelity::run(&scene, &knobs, &opts, &args.out, &progress)
+        .with_context(|| format!("fidelity benchmark of {}", args.scene.display()))?;
+    if args.format == Format::Json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+        return Ok(());
+    }
+    let keys: Vec<ResponseKey> = ResponseKey::ALL.into_iter().filter(|k| rows[0].responses.contains_key(k)).collect();
+    let mut head = format!("{:<24} {:<7} {:>9} {:>6}", "variant", "status", "core-s", "cost");
+    for k in &keys {
+        head += &format!(" {:>14}", k.as_str().chars().take(14).collect::<String>());
+    }
+    println!("{head}  (responses: reference value, then relative error of each variant)");
+    for r in &rows {
+        let mut line = format!("{:<24} {:<7} {:>9.1} {:>6.2}", r.label, format!("{:?}", r.status).to_lowercase(), r.core_seconds, r.cost_ratio);
+        for k in &keys {
+            let cell = match (r.knob.is_none(), r.responses.get(k), r.relative_error.get(k)) {
+                (true, Some(v), _) => format!("{v:.4} {}", k.unit()),
+                (false, _, Some(e)) => format!("{:+.2} %", 100.0 * e),
+                _ => "-".into(),
+            };
+            line += &format!(" {cell:>14}");
+        }
+        println!("{line}");
+    }
+    for f in ["fidelity.csv", "fidelity.json", "fidelity.svg"] {
+        eprintln!("wrote {}", args.out.join(f).display());
+    }
+    Ok(())
+}
