@@ -89,6 +89,21 @@ pub struct GenDeckArgs {
     pub ranks: Option<u32>,
 }
 
+/// How the stages of one scene run (`run`, `fidelity`).
+#[derive(Debug, Args)]
+pub struct StageArgs {
+    /// Tests to run, comma-separated: shear, compress, wallfric (default: the scene's).
+    #[arg(long, value_delimiter = ',')]
+    pub tests: Option<Vec<String>>,
+    /// MPI ranks per LIGGGHTS stage (default: the scene's `numerics.ranks`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub ranks: Option<u32>,
+    /// CPU cores available to independent stages run side by side
+    /// (default: the ranks of one stage).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+}
+
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Scene file (TOML).
@@ -96,18 +111,11 @@ pub struct RunArgs {
     pub scene: PathBuf,
     #[arg(long, value_enum)]
     pub runner: Runner,
-    /// Tests to run, comma-separated: shear, compress, wallfric (default: the scene's).
-    #[arg(long, value_delimiter = ',')]
-    pub tests: Option<Vec<String>>,
     /// Output directory; DIR/responses.json is written there.
     #[arg(long)]
     pub out: PathBuf,
-    /// MPI ranks per LIGGGHTS stage (default: the scene's `numerics.ranks`).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
-    pub ranks: Option<u32>,
-    /// CPU cores available to independent stages run side by side.
-    #[arg(long)]
-    pub jobs: Option<usize>,
+    #[command(flatten)]
+    pub stages: StageArgs,
     /// Run every stage again. Without it, a stage that finished in an
     /// earlier run into DIR with the same deck (and the stage it starts
     /// from) is reused, so an interrupted run resumes where it stopped.
@@ -127,18 +135,11 @@ pub struct FidelityArgs {
     /// `seed` for the scatter of an equally good run). Repeat per knob.
     #[arg(long = "knob", value_name = "NAME=V1,V2", required = true)]
     pub knobs: Vec<String>,
-    /// Tests to run, comma-separated (default: the scene's).
-    #[arg(long, value_delimiter = ',')]
-    pub tests: Option<Vec<String>>,
     /// Output directory: one run folder per variant and fidelity.{csv,json,svg}.
     #[arg(long)]
     pub out: PathBuf,
-    /// MPI ranks per LIGGGHTS stage (default: the scene's `numerics.ranks`).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
-    pub ranks: Option<u32>,
-    /// CPU cores for the stages of one variant run side by side.
-    #[arg(long)]
-    pub jobs: Option<usize>,
+    #[command(flatten)]
+    pub stages: StageArgs,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
 }

@@ -2,22 +2,15 @@
 
 use crate::cli::{FidelityArgs, Format};
 use anyhow::Context;
-use ft4cal::config::scene::{Scene, TestKind};
-use ft4cal::engine::RunOptions;
+use ft4cal::config::scene::Scene;
 use ft4cal::responses::ResponseKey;
 use ft4cal::sweep::fidelity::{self, Knob};
 
 pub fn run(args: &FidelityArgs) -> anyhow::Result<()> {
     let scene = Scene::load(&args.scene)?;
-    super::point_runner(args.runner, args.ranks)?; // refuses --runner native
+    super::point_runner(args.runner, args.stages.ranks)?; // refuses --runner native
     let knobs = args.knobs.iter().map(|k| Knob::parse(k)).collect::<Result<Vec<_>, String>>().map_err(anyhow::Error::msg)?;
-    let tests = args.tests.as_deref().map(TestKind::parse_list).transpose().map_err(anyhow::Error::msg)?;
-    let opts = RunOptions {
-        tests,
-        ranks: args.ranks.map(|r| r as usize),
-        jobs: args.jobs.unwrap_or(args.ranks.map_or(scene.numerics.ranks, |r| r as usize)),
-        ..RunOptions::default()
-    };
+    let opts = super::run_options(&args.stages, &scene)?;
     let progress = |i: usize, n: usize, label: &str| eprintln!("[{i}/{n}] {label}");
     let rows = fidelity::run(&scene, &knobs, &opts, &args.out, &progress)
         .with_context(|| format!("fidelity benchmark of {}", args.scene.display()))?;

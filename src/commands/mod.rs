@@ -25,6 +25,19 @@ pub fn point_runner(runner: Runner, ranks: Option<u32>) -> anyhow::Result<ft4cal
     }
 }
 
+/// The run options of `--tests`, `--ranks`, `--jobs` for `scene` (jobs
+/// default to the ranks of one stage); test names are checked here.
+pub fn run_options(a: &crate::cli::StageArgs, scene: &ft4cal::config::scene::Scene) -> anyhow::Result<ft4cal::engine::RunOptions> {
+    use ft4cal::config::scene::TestKind;
+    let tests = a.tests.as_deref().map(TestKind::parse_list).transpose().map_err(anyhow::Error::msg)?;
+    Ok(ft4cal::engine::RunOptions {
+        tests,
+        ranks: a.ranks.map(|r| r as usize),
+        jobs: a.jobs.unwrap_or(a.ranks.map_or(scene.numerics.ranks, |r| r as usize)),
+        ..Default::default()
+    })
+}
+
 /// Run one command.
 pub fn dispatch(command: Command) -> anyhow::Result<()> {
     match command {

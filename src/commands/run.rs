@@ -2,21 +2,13 @@
 
 use crate::cli::RunArgs;
 use anyhow::{Context, bail};
-use ft4cal::config::scene::{Scene, TestKind};
+use ft4cal::config::scene::Scene;
 use ft4cal::engine::{RunOptions, RunStatus, run_scene};
 
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let scene = Scene::load(&args.scene)?;
-    super::point_runner(args.runner, args.ranks)?; // refuses --runner native
-    let tests = args.tests.as_deref().map(TestKind::parse_list).transpose().map_err(anyhow::Error::msg)?;
-    let opts = RunOptions {
-        tests,
-        ranks: args.ranks.map(|r| r as usize),
-        jobs: args.jobs.unwrap_or(args.ranks.map_or(scene.numerics.ranks, |r| r as usize)),
-        stage_timeout_s: None,
-        reuse_stages: !args.fresh,
-        progress: true,
-    };
+    super::point_runner(args.runner, args.stages.ranks)?; // refuses --runner native
+    let opts = RunOptions { reuse_stages: !args.fresh, progress: true, ..super::run_options(&args.stages, &scene)? };
     let out = run_scene(&scene, &opts, &args.out)
         .with_context(|| format!("running {} with LIGGGHTS", args.scene.display()))?;
     for s in &out.stages {
