@@ -546,6 +546,23 @@ pub struct ShearTest {
     /// through the same σ_k **\[decision\]**. With fewer, the locus comes
     /// from the points found and the missing ones are warned and listed.
     pub min_yield_points: Option<usize>,
+    /// Blade-tip travel during pre-shear, in nominal particle diameters,
+    /// before τ may be judged steady **\[decision\]**. A poured bed
+    /// contracts under shear for about 1–1.5 d of travel and pauses on the
+    /// way; on 1 200-particle beds the drift test alone accepted such pauses
+    /// (two of three seeds stopped at 0.9–1.0 d with τ 22–29 % below the
+    /// seed that went on). 0 disables it.
+    pub pre_shear_min_travel_d: f64,
+}
+
+impl ShearTest {
+    /// Pre-shear windows of `window_steps` steps of `dt_s` before the
+    /// steady test may pass: ⌈travel·d / (v·window·dt)⌉ for the minimum tip
+    /// travel `pre_shear_min_travel_d`·d at tip speed v.
+    pub fn pre_shear_min_windows(&self, diameter_m: f64, window_steps: usize, dt_s: f64) -> usize {
+        let per_window_m = self.tip_speed_m_s * window_steps as f64 * dt_s;
+        (self.pre_shear_min_travel_d * diameter_m / per_window_m).ceil() as usize
+    }
 }
 
 /// v·√(σ/σ_ref) when `scale`, else v: the speed that keeps the inertial
@@ -580,6 +597,7 @@ impl Default for ShearTest {
             relax_windows: 1,
             scale_tip_speed: false,
             min_yield_points: None,
+            pre_shear_min_travel_d: 1.5,
         }
     }
 }
@@ -1006,6 +1024,9 @@ impl Scene {
             if s.yield_pa.iter().any(|v| !(*v > 0.0 && *v < s.pre_shear_pa)) {
                 return bad("shear.yield_pa", format!("every σ_k must be in (0, pre_shear_pa = {})", s.pre_shear_pa));
             }
+            if !(s.pre_shear_min_travel_d >= 0.0 && s.pre_shear_min_travel_d.is_finite()) {
+                return bad("shear.pre_shear_min_travel_d", format!("{} must be ≥ 0 (particle diameters)", s.pre_shear_min_travel_d));
+            }
             if let Some(m) = s.min_yield_points.filter(|m| !(2..=s.yield_pa.len()).contains(m)) {
                 return bad("shear.min_yield_points", format!("{m} must be in [2, {}] (the number of yield_pa)", s.yield_pa.len()));
             }
@@ -1195,6 +1216,18 @@ mod tests {
         }
         assert_eq!(scene("").unwrap().shear.required_yield_points(), 5);
         assert_eq!(scene("[shear]\nmin_yield_points = 3\n").unwrap().shear.required_yield_points(), 3);
+    }
+
+    /// Hand value: 1.5·200 µm / (0.01 m/s · 2000 · 6.873e-7 s = 13.746 µm)
+    /// = 21.8 → 22 windows; 0 d → 0.
+    #[test]
+    fn pre_shear_min_windows_by_hand() {
+        let s = scene("[shear]\ntip_speed_m_s = 0.01\npre_shear_min_travel_d = 1.5\n").unwrap().shear;
+        assert_eq!(s.pre_shear_min_windows(200e-6, 2000, 6.873e-7), 22);
+        let off = scene("[shear]\npre_shear_min_travel_d = 0\n").unwrap().shear;
+        assert_eq!(off.pre_shear_min_windows(200e-6, 2000, 6.873e-7), 0);
+        let e = scene("[shear]\npre_shear_min_travel_d = -1\n").unwrap_err().to_string();
+        assert!(e.contains("shear.pre_shear_min_travel_d") && e.contains("≥ 0"), "{e}");
     }
 
     #[test]

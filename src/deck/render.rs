@@ -273,6 +273,14 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
         c.insert("tip_speed", &s.tip_speed_m_s);
         c.insert("omega", &omega);
         c.insert("relax_windows", &s.relax_windows);
+        let min_windows = s.pre_shear_min_windows(m.diameter_m, window, ts.dt_s);
+        if min_windows + n.steady_windows > 2 * n.max_windows {
+            return Err(DeckError::Scene(format!(
+                "shear.pre_shear_min_travel_d = {} d needs {min_windows} pre-shear windows at {} m/s, more than the pre-shear cap 2·max_windows = {} leaves for the {} steady windows; raise numerics.max_windows or lower the travel",
+                s.pre_shear_min_travel_d, s.tip_speed_m_s, 2 * n.max_windows, n.steady_windows
+            )));
+        }
+        c.insert("preshear_min_windows", &min_windows);
         let text = render("shear_pre.tera", &c)?;
         push(
             "shear_pre".into(),
