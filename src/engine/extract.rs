@@ -23,7 +23,8 @@ pub struct ToolSeries<'a> {
 
 impl ToolSeries<'_> {
     /// The rows selected by `keep(target_pa, omega, phase)` as a
-    /// [`StageSeries`] with canonical columns.
+    /// [`StageSeries`] with canonical columns, named `<stage>:<label>`
+    /// (`<stage>` when `label` is empty).
     pub fn select(&self, label: &str, keep: impl Fn(f64, f64, f64) -> bool) -> Result<StageSeries, ResponseError> {
         let col = |n: &str| {
             self.print.column(n).map(|c| c.to_vec()).map_err(|e| ResponseError::MissingColumn {
@@ -46,7 +47,8 @@ impl ToolSeries<'_> {
         if let Some(z) = z {
             cols.push((columns::HEAD_Z_M.to_string(), pick(&z)));
         }
-        StageSeries::new(format!("{}:{label}", self.name), cols)
+        let name = if label.is_empty() { self.name.to_string() } else { format!("{}:{label}", self.name) };
+        StageSeries::new(name, cols)
     }
 }
 
@@ -109,7 +111,7 @@ pub fn shear(
     let pre_s = pre.select("preshear", |_, w, p| w > 0.0 && p != 2.0)?;
     let ys = yields
         .iter()
-        .map(|(s, sigma)| Ok((s.select("yield", |_, w, _| w > 0.0)?, *sigma)))
+        .map(|(s, sigma)| Ok((s.select("", |_, w, _| w > 0.0)?, *sigma)))
         .collect::<Result<Vec<_>, ResponseError>>()?;
     shear_test(&pre_s, sigma_pre_pa, &ys, unavailable, o)
 }
