@@ -174,37 +174,37 @@ fn output_hashes(stage: &Stage, dir: &Path) -> Option<BTreeMap<String, String>> 
         .collect()
 }
 
-/// `stage.json`: what a finished stage that passed its checks was run
-/// with; a run that would start the same stage the same way reuses it.
+/// What a stage is run with: a finished stage is reused only when all of
+/// it is unchanged.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-struct StageStamp {
+struct StageKey {
     deck_sha256: String,
     /// SHA-256 of every mesh of the plan (a deck names its mesh files only).
     meshes_sha256: Vec<String>,
     program: PathBuf,
     ranks: usize,
+}
+
+/// `stage.json`: the key of a finished stage that passed its checks, its
+/// wall time and the [`output_hashes`] a reuse checks again.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+struct StageStamp {
+    #[serde(flatten)]
+    key: StageKey,
     wall_s: f64,
-    /// [`output_hashes`] when it finished; a reuse checks them again.
     outputs: BTreeMap<String, String>,
 }
 
 /// File name of a stage's [`StageStamp`].
 pub const STAGE_STAMP: &str = "stage.json";
 
-impl StageStamp {
-    fn same_run(&self, other: &StageStamp) -> bool {
-        (&self.deck_sha256, &self.meshes_sha256, &self.program, self.ranks)
-            == (&other.deck_sha256, &other.meshes_sha256, &other.program, other.ranks)
-    }
-}
-
-/// The earlier run of `stage` in `dir`, if its stamp matches `want` and its
-/// outputs still pass [`check_stage`] (a stamp over damaged outputs is
-/// not trusted: the stage runs again).
-fn reuse_stage(stage: &Stage, dir: &Path, want: &StageStamp) -> Option<Done> {
+/// The earlier run of `stage` in `dir`, if its stamp has `key` and its
+/// outputs still hash and check as they did ([`check_stage`]); a stamp over
+/// damaged outputs is not trusted: the stage runs again.
+fn reuse_stage(stage: &Stage, dir: &Path, key: &StageKey) -> Option<Done> {
     let text = std::fs::read_to_string(dir.join(STAGE_STAMP)).ok()?;
     let old: StageStamp = serde_json::from_str(&text).ok()?;
-    if !old.same_run(want) || output_hashes(stage, dir).as_ref() != Some(&old.outputs) {
+    if &old.key != key || output_hashes(stage, dir).as_ref() != Some(&old.outputs) {
         return None;
     }
     use std::os::unix::process::ExitStatusExt;
@@ -246,13 +246,11 @@ pub fn run_scene(scene: &Scene, opts: &RunOptions, out_dir: &Path) -> Result<Run
     let mut skipped: Vec<String> = Vec::new();
     let mut reused: Vec<String> = Vec::new();
     let meshes_sha256: Vec<String> = manifest.meshes.iter().map(|m| m.sha256.clone()).collect();
-    let stamp_of = |st: &Stage, wall_s: f64, outputs: BTreeMap<String, String>| StageStamp {
+    let key_of = |st: &Stage| StageKey {
         deck_sha256: st.sha256.clone(),
         meshes_sha256: meshes_sha256.clone(),
         program: program.clone(),
         ranks,
-        wall_s,
-        outputs,
     };
     let say = |line: String| {
         if opts.progress {
@@ -284,9 +282,8 @@ pub fn run_scene(scene: &Scene, opts: &RunOptions, out_dir: &Path) -> Result<Run
                 Some(true) => {}
             }
             let dir = out_dir.join(&st.name);
-            let stamp = stamp_of(st, 0.0, BTreeMap::new());
             let input_reused = st.depends_on.as_ref().is_none_or(|d| reused.contains(d));
-            if let Some(d) = (opts.reuse_stages && input_reused).then(|| reuse_stage(st, &dir, &stamp)).flatten() {
+            if let Some(d) = (opts.reuse_stages && input_reused).then(|| reuse_stage(st, &dir, &key_of(st))).flatten() {
                 say(format!("{}: reused (finished earlier with this deck)", st.name));
                 reused.push(st.name.clone());
                 done.insert(st.name.clone(), d);
@@ -322,7 +319,7 @@ pub fn run_scene(scene: &Scene, opts: &RunOptions, out_dir: &Path) -> Result<Run
                 match &d.failure {
                     None => {
                         let outputs = output_hashes(st, &dir).unwrap_or_default();
-                        let stamp = stamp_of(st, outcome.wall_s, outputs);
+                        let stamp = StageStamp { key: key_of(st), wall_s: outcome.wall_s, outputs };
                         let p = dir.join(STAGE_STAMP);
                         let json = serde_json::to_string_pretty(&stamp).expect("stamp serializes");
                         crate::util::write_atomic(&p, json.as_bytes()).map_err(|e| EngineError::io(&p, e))?;
