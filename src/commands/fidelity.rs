@@ -25,7 +25,7 @@ pub fn run(args: &FidelityArgs) -> anyhow::Result<()> {
     }
     println!("{head}  (responses: reference value, then relative error of each variant)");
     for r in &rows {
-        let mut line = format!("{:<24} {:<7} {:>9.1} {:>6.2}", r.label, format!("{:?}", r.status).to_lowercase(), r.core_seconds, r.cost_ratio);
+        let mut line = format!("{:<24} {:<7} {:>9.1} {:>6.2}", r.label, r.status.as_str(), r.core_seconds, r.cost_ratio);
         for k in &keys {
             let cell = match (r.knob.is_none(), r.responses.get(k), r.relative_error.get(k)) {
                 (true, Some(v), _) => format!("{v:.4} {}", k.unit()),

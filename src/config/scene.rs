@@ -555,16 +555,6 @@ pub struct ShearTest {
     pub pre_shear_min_travel_d: f64,
 }
 
-impl ShearTest {
-    /// Pre-shear windows of `window_steps` steps of `dt_s` before the
-    /// steady test may pass: ⌈travel·d / (v·window·dt)⌉ for the minimum tip
-    /// travel `pre_shear_min_travel_d`·d at tip speed v.
-    pub fn pre_shear_min_windows(&self, diameter_m: f64, window_steps: usize, dt_s: f64) -> usize {
-        let per_window_m = self.tip_speed_m_s * window_steps as f64 * dt_s;
-        (self.pre_shear_min_travel_d * diameter_m / per_window_m).ceil() as usize
-    }
-}
-
 /// v·√(σ/σ_ref) when `scale`, else v: the speed that keeps the inertial
 /// number I = γ̇d/√(σ/ρ) ∝ v/√σ at its value at σ_ref [m/s].
 pub fn scaled_tip_speed_m_s(v_m_s: f64, sigma_pa: f64, reference_pa: f64, scale: bool) -> f64 {
@@ -580,6 +570,14 @@ impl ShearTest {
     /// Yield points the locus needs (`min_yield_points`, default all).
     pub fn required_yield_points(&self) -> usize {
         self.min_yield_points.unwrap_or(self.yield_pa.len())
+    }
+
+    /// Pre-shear windows of `window_steps` steps of `dt_s` before the
+    /// steady test may pass: ⌈travel·d / (v·window·dt)⌉ for the minimum tip
+    /// travel `pre_shear_min_travel_d`·d at tip speed v.
+    pub fn pre_shear_min_windows(&self, diameter_m: f64, window_steps: usize, dt_s: f64) -> usize {
+        let per_window_m = self.tip_speed_m_s * window_steps as f64 * dt_s;
+        (self.pre_shear_min_travel_d * diameter_m / per_window_m).ceil() as usize
     }
 }
 

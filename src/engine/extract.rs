@@ -24,8 +24,8 @@ pub struct ToolSeries<'a> {
 impl ToolSeries<'_> {
     /// The rows selected by `keep(target_pa, omega, phase)` as a
     /// [`StageSeries`] with canonical columns, named `<stage>:<label>`
-    /// (`<stage>` when `label` is empty).
-    pub fn select(&self, label: &str, keep: impl Fn(f64, f64, f64) -> bool) -> Result<StageSeries, ResponseError> {
+    /// (`<stage>` without a label).
+    pub fn select(&self, label: Option<&str>, keep: impl Fn(f64, f64, f64) -> bool) -> Result<StageSeries, ResponseError> {
         let col = |n: &str| {
             self.print.column(n).map(|c| c.to_vec()).map_err(|e| ResponseError::MissingColumn {
                 stage: self.name.to_string(),
@@ -47,7 +47,7 @@ impl ToolSeries<'_> {
         if let Some(z) = z {
             cols.push((columns::HEAD_Z_M.to_string(), pick(&z)));
         }
-        let name = if label.is_empty() { self.name.to_string() } else { format!("{}:{label}", self.name) };
+        let name = label.map_or_else(|| self.name.to_string(), |l| format!("{}:{l}", self.name));
         StageSeries::new(name, cols)
     }
 }
@@ -59,8 +59,8 @@ fn same(a: f64, b: f64) -> bool {
 /// Factor by which the extraction's drift limit exceeds the deck's: the
 /// deck tests window means of a sample every 10 steps (200 in the default
 /// 2000-step window), the extraction a least-squares line through the 20
-/// printed rows per window, whose slope scatters more; a hold the deck accepted must not fail on that noise
-/// **\[decision\]**. With the default tolerances it gives the 5 % (τ) and
+/// printed rows per window, whose slope scatters more; a hold the deck
+/// accepted must not fail on that noise **\[decision\]**. With the default tolerances it gives the 5 % (τ) and
 /// 0.2 % (piston height) limits used before they were derived.
 pub const DRIFT_MARGIN: f64 = 4.0 / 3.0;
 
@@ -108,10 +108,10 @@ pub fn shear(
     sigma_pre_pa: f64,
     o: &ExtractOptions,
 ) -> Result<ShearTest, ResponseError> {
-    let pre_s = pre.select("preshear", |_, w, p| w > 0.0 && p != 2.0)?;
+    let pre_s = pre.select(Some("preshear"), |_, w, p| w > 0.0 && p != 2.0)?;
     let ys = yields
         .iter()
-        .map(|(s, sigma)| Ok((s.select("", |_, w, _| w > 0.0)?, *sigma)))
+        .map(|(s, sigma)| Ok((s.select(None, |_, w, _| w > 0.0)?, *sigma)))
         .collect::<Result<Vec<_>, ResponseError>>()?;
     shear_test(&pre_s, sigma_pre_pa, &ys, unavailable, o)
 }
@@ -121,7 +121,7 @@ pub fn shear(
 pub fn compress(s: &ToolSeries, steps_pa: &[f64], rim_m: f64, o: &ExtractOptions) -> Result<CompressTest, ResponseError> {
     let holds = steps_pa
         .iter()
-        .map(|&p| Ok((s.select(&format!("{p}Pa"), |t, _, _| same(t, p))?, p)))
+        .map(|&p| Ok((s.select(Some(&format!("{p}Pa")), |t, _, _| same(t, p))?, p)))
         .collect::<Result<Vec<_>, ResponseError>>()?;
     compress_test(0.0, rim_m, &holds, o)
 }
@@ -130,7 +130,7 @@ pub fn compress(s: &ToolSeries, steps_pa: &[f64], rim_m: f64, o: &ExtractOptions
 pub fn wallfric(s: &ToolSeries, steps_pa: &[f64], o: &ExtractOptions) -> Result<WallFrictionTest, ResponseError> {
     let holds = steps_pa
         .iter()
-        .map(|&p| Ok((s.select(&format!("{p}Pa"), |t, w, _| same(t, p) && w > 0.0)?, p)))
+        .map(|&p| Ok((s.select(Some(&format!("{p}Pa")), |t, w, _| same(t, p) && w > 0.0)?, p)))
         .collect::<Result<Vec<_>, ResponseError>>()?;
     wall_friction_test(&holds, o)
 }

@@ -367,8 +367,11 @@ fn assemble(
 ) -> RunOutput {
     use crate::report::run_figures;
     // Figures (relative path, outcome); a figure that fails is a warning.
-    let mut figures: Vec<(&str, Result<(), crate::report::figures::FigureError>)> = Vec::new();
-    let figure_path = |name: &str| out_dir.join(name);
+    type Drawn = (&'static str, Result<(), crate::report::figures::FigureError>);
+    let draw = |name: &'static str, f: &dyn Fn(&Path) -> Result<(), crate::report::figures::FigureError>| -> Drawn {
+        (name, f(&out_dir.join(name)))
+    };
+    let mut figures: Vec<Drawn> = Vec::new();
     let mut failures: Vec<Failure> = Vec::new();
     let mut warnings: Vec<String> = Vec::new();
     let mut stages: Vec<StageReport> = Vec::new();
@@ -469,8 +472,8 @@ fn assemble(
                     if let Some(note) = &t.mohr_note {
                         warnings.push(format!("shear: Mohr analysis: {note}"));
                     }
-                    figures.push(("figures/yield-locus.svg", run_figures::shear_locus(&figure_path("figures/yield-locus.svg"), &t)));
-                    figures.push(("figures/yield-windows.svg", run_figures::yield_windows(&figure_path("figures/yield-windows.svg"), &t)));
+                    figures.push(draw("figures/yield-locus.svg", &|p| run_figures::shear_locus(p, &t)));
+                    figures.push(draw("figures/yield-windows.svg", &|p| run_figures::yield_windows(p, &t)));
                     details.shear = serde_json::to_value(&t).ok();
                 }
                 Err(e) => failures.push(extraction_failure("shear", e.to_string())),
@@ -490,7 +493,7 @@ fn assemble(
                         for h in &c.holds {
                             details.set_points.push(summary(&h.stage, &h.set_point));
                         }
-                        figures.push(("figures/compressibility.svg", run_figures::compressibility(&figure_path("figures/compressibility.svg"), &c)));
+                        figures.push(draw("figures/compressibility.svg", &|p| run_figures::compressibility(p, &c)));
                         details.compress = serde_json::to_value(&c).ok();
                     }
                     Err(e) => failures.push(extraction_failure(&st.name, e.to_string())),
@@ -515,7 +518,7 @@ fn assemble(
                         if let Some(i) = w.stages.iter().filter_map(|h| inertial(h.omega_rad_s, r, h.normal_stress_pa)).reduce(f64::max) {
                             details.inertial_numbers.insert("wallfric".into(), i);
                         }
-                        figures.push(("figures/wall-locus.svg", run_figures::wall_locus(&figure_path("figures/wall-locus.svg"), &w)));
+                        figures.push(draw("figures/wall-locus.svg", &|p| run_figures::wall_locus(p, &w)));
                         details.wallfric = serde_json::to_value(&w).ok();
                     }
                     Err(e) => failures.push(extraction_failure(&st.name, e.to_string())),

@@ -34,11 +34,12 @@
 //! atomically); its presence with `"status": "ok"` marks a finished point.
 //!
 //! Each stage that finishes and passes its checks leaves `stage.json`
-//! (written atomically: deck hash, program, ranks, wall time). A later run
-//! into the same directory reuses such a stage, instead of running it again,
-//! when its deck, program and ranks are unchanged and the stage it starts
-//! from was reused too ([`RunOptions::reuse_stages`]); an interrupted run
-//! therefore resumes at the first unfinished stage.
+//! (written atomically: deck and mesh hashes, program, ranks, wall time,
+//! hashes of its series and restart). A later run into the same directory
+//! reuses such a stage, instead of running it again, when its deck, meshes,
+//! program and ranks are unchanged, its outputs still hash the same, and the
+//! stage it starts from was reused too ([`RunOptions::reuse_stages`]); an
+//! interrupted run therefore resumes at the first unfinished stage.
 
 pub mod extract;
 pub mod liggghts;

@@ -15,6 +15,16 @@ pub enum RunStatus {
     Failed,
 }
 
+impl RunStatus {
+    /// `ok` or `failed`, as in `responses.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Ok => "ok",
+            RunStatus::Failed => "failed",
+        }
+    }
+}
+
 /// The content of `responses.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunOutput {
@@ -86,7 +96,8 @@ pub struct Provenance {
     /// SHA-256 over all decks and meshes, in manifest order.
     pub deck_hash: String,
     pub seed: u64,
-    /// Wall time of the whole run [s].
+    /// Wall time of this run [s]; stages reused from an earlier run add
+    /// nothing to it (their own wall times stay in `stages`).
     pub wall_time_s: f64,
     /// Particles in the vessel after the fill.
     pub particle_count: u64,

@@ -69,7 +69,7 @@ pub struct SteadyStage {
 /// series has no `head_omega_rad_s` column.
 fn mean_speed(series: &StageSeries, from: usize, to: usize) -> Option<f64> {
     let w = series.column(columns::HEAD_OMEGA_RAD_S).ok()?;
-    Some(w[from..to].iter().map(|x| x.abs()).sum::<f64>() / (to - from).max(1) as f64)
+    Some(mean(&w[from..to].iter().map(|x| x.abs()).collect::<Vec<f64>>()))
 }
 
 /// Steady-state of column `column` of a held stage, with its σ set-point

@@ -191,7 +191,7 @@ fn write_outputs(out_dir: &Path, rows: &[FidelityRow]) -> Result<(), FidelityErr
             r.label.clone(),
             r.knob.clone().unwrap_or_default(),
             num(r.value),
-            format!("{:?}", r.status).to_lowercase(),
+            r.status.as_str().to_string(),
             format!("{}", r.core_seconds),
             format!("{}", r.cost_ratio),
             format!("{}", r.atom_steps),
