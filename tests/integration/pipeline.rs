@@ -10,6 +10,14 @@ fn read_json(p: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))).unwrap()
 }
 
+/// `ft4cal run --runner liggghts --scene SCENE --out OUT`, ready for more
+/// arguments.
+fn run_liggghts(scene: &Path, out: &Path) -> assert_cmd::Command {
+    let mut c = ft4cal();
+    c.args(["run", "--runner", "liggghts", "--scene"]).arg(scene).arg("--out").arg(out);
+    c
+}
+
 /// A scene file written into `dir` (relative paths resolve against it).
 fn scene_file(dir: &Path, text: &str) -> std::path::PathBuf {
     let p = dir.join("scene.toml");
@@ -79,13 +87,7 @@ fn a_plugin_model_without_its_driver_is_refused_clearly() {
         dir.path(),
         "[cohesion]\nmodel = \"sjkr3\"\ncohesion_energy_density = 5000\nbond_number = 2000\n[engine]\ndriver = \"no/such/liggghts-ft4\"\n",
     );
-    let a = ft4cal()
-        .args(["run", "--runner", "liggghts", "--scene"])
-        .arg(&scene)
-        .arg("--out")
-        .arg(dir.path().join("o"))
-        .assert()
-        .failure();
+    let a = run_liggghts(&scene, &dir.path().join("o")).assert().failure();
     let err = String::from_utf8_lossy(&a.get_output().stderr).to_string();
     assert!(err.contains("plugin driver") && err.contains("sjkr3") && err.contains("build-plugins.sh"), "{err}");
 }
@@ -130,7 +132,7 @@ fn a_timed_out_stage_is_reported_and_yields_no_response() {
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[numerics]\nparticles = 300\nstage_timeout_s = 1.0\n");
     let out = dir.path().join("run");
-    ft4cal().args(["run", "--runner", "liggghts", "--scene"]).arg(&scene).arg("--out").arg(&out).assert().failure();
+    run_liggghts(&scene, &out).assert().failure();
     let r = read_json(&out.join("responses.json"));
     assert_eq!(r["status"], "failed");
     assert_eq!(r["failures"][0]["stage"], "fill");
@@ -149,7 +151,7 @@ fn a_rerun_reuses_finished_stages_and_runs_again_what_changed() {
     let scene_with = |top: &str| scene_file(dir.path(), &format!("tests = [\"compress\"]\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, {top}]\n"));
     let out = dir.path().join("run");
     let run = |scene: &Path, extra: &[&str]| -> String {
-        let o = ft4cal().args(["run", "--runner", "liggghts", "--scene"]).arg(scene).arg("--out").arg(&out).args(extra).output().unwrap();
+        let o = run_liggghts(scene, &out).args(extra).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr).into_owned();
         assert!(o.status.success(), "{err}");
         err
@@ -196,7 +198,7 @@ fn a_liggghts_error_is_reported_with_the_deck_line() {
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[material]\nyoung_pa = 5e9\n[numerics]\nparticles = 300\n");
     let out = dir.path().join("run");
-    ft4cal().args(["run", "--runner", "liggghts", "--scene"]).arg(&scene).arg("--out").arg(&out).assert().failure();
+    run_liggghts(&scene, &out).assert().failure();
     let r = read_json(&out.join("responses.json"));
     let f = &r["failures"][0];
     assert_eq!(f["stage"], "fill");
@@ -219,12 +221,7 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("smoke");
-    let a = ft4cal()
-        .args(["run", "--runner", "liggghts", "--jobs", "2", "--scene"])
-        .arg(repo("examples/scenes/smoke.toml"))
-        .arg("--out")
-        .arg(&out)
-        .assert();
+    let a = run_liggghts(&repo("examples/scenes/smoke.toml"), &out).args(["--jobs", "2"]).assert();
     let o = a.get_output();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{stderr}");
