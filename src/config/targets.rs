@@ -27,6 +27,8 @@ struct MaterialEntry {
     compressibility: Option<f64>,
     /// [deg]
     wall_friction_angle: Option<f64>,
+    /// [kg/m³]
+    bulk_density: Option<f64>,
 }
 
 /// One target powder: measured responses by canonical key.
@@ -57,6 +59,7 @@ impl Targets {
                 (ResponseKey::YieldIntercept, m.yield_intercept),
                 (ResponseKey::Compressibility, m.compressibility),
                 (ResponseKey::WallFrictionAngle, m.wall_friction_angle),
+                (ResponseKey::BulkDensity, m.bulk_density),
             ];
             let mut values = BTreeMap::new();
             for (k, v) in pairs {

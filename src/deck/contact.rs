@@ -29,6 +29,14 @@ pub fn contact_keywords(scene: &Scene) -> String {
     s
 }
 
+/// The model settings that follow the model keywords of `pair_style gran`
+/// and the geometry of every `fix wall/gran` (LIGGGHTS wants them after the
+/// wall geometry): ` tangential_reduce on` when the cohesion reduces the
+/// normal force that enters the Coulomb limit, else empty.
+pub fn model_settings(scene: &Scene) -> String {
+    if scene.cohesion.tangential_reduce && scene.cohesion.model.keyword().is_some() { " tangential_reduce on".into() } else { String::new() }
+}
+
 fn fmt(x: f64) -> String {
     format!("{x:e}")
 }

@@ -77,6 +77,38 @@ pub fn shear_head(radius_m: f64, blade_height_m: f64, blades: usize, inner_radiu
     tris
 }
 
+/// The FT4 conditioning blade: a two-bladed, twisted impeller. Each blade
+/// is a strip of a constant-pitch helicoid z = p·(φ − φ_k)/(2π) from
+/// r = `hub_radius_m` to `radius_m`, over the axial extent |z| ≤
+/// `height_m`/2 (the same angular span Δφ = 2π·height/p at every radius,
+/// so the chord grows towards the tip), with pitch p = 2π·R·tan β from the
+/// blade angle β at the tip (`tip_angle_deg`, measured from the
+/// horizontal): steeper towards the hub, the twist of a propeller. The two
+/// blades sit at φ_k = 0 and π, z centred on 0 (the blade's reference
+/// height). `radial` × `chord` quads per blade, two triangles each.
+pub fn conditioning_blade(radius_m: f64, hub_radius_m: f64, height_m: f64, tip_angle_deg: f64, radial: usize, chord: usize) -> Vec<Triangle> {
+    let pitch = std::f64::consts::TAU * radius_m * tip_angle_deg.to_radians().tan();
+    let span = std::f64::consts::TAU * height_m / pitch;
+    let (radial, chord) = (radial.max(1), chord.max(1));
+    let point = |phi0: f64, i: usize, j: usize| -> Point {
+        let r = hub_radius_m + (radius_m - hub_radius_m) * i as f64 / radial as f64;
+        let t = j as f64 / chord as f64 - 0.5; // −½ … ½ along the chord
+        let phi = phi0 + t * span;
+        [r * phi.cos(), r * phi.sin(), t * height_m]
+    };
+    let mut tris = Vec::new();
+    for phi0 in [0.0, std::f64::consts::PI] {
+        for i in 0..radial {
+            for j in 0..chord {
+                let (a, b, c, d) = (point(phi0, i, j), point(phi0, i + 1, j), point(phi0, i + 1, j + 1), point(phi0, i, j + 1));
+                tris.push([a, b, c]);
+                tris.push([a, c, d]);
+            }
+        }
+    }
+    tris
+}
+
 fn normal(t: &Triangle) -> Point {
     let u = [t[1][0] - t[0][0], t[1][1] - t[0][1], t[1][2] - t[0][2]];
     let v = [t[2][0] - t[0][0], t[2][1] - t[0][1], t[2][2] - t[0][2]];
@@ -154,6 +186,43 @@ mod tests {
         // blade area = nb · (r − rin) · h
         let a: f64 = blades.iter().map(area).sum();
         assert!((a / (nb as f64 * (r - rin) * h) - 1.0).abs() < 1e-12);
+    }
+
+    /// Every blade node lies on the helicoid z = p(φ − φ_k)/2π with
+    /// p = 2πR·tan β; the blade spans [r_hub, R] and |z| ≤ h/2; its edges
+    /// are shared by at most two triangles; hand value of the span: R = 1,
+    /// β = 45°, h = 0.5 → p = 2π, Δφ = 0.5 rad.
+    #[test]
+    fn conditioning_blade_is_a_twisted_helicoid_pair() {
+        let (r, hub, h, beta) = (1.0, 0.1, 0.5, 45.0);
+        let tris = conditioning_blade(r, hub, h, beta, 4, 3);
+        assert_eq!(tris.len(), 2 * 2 * 4 * 3);
+        let p = std::f64::consts::TAU * r * 1.0;
+        for t in &tris {
+            for q in t {
+                let rr = q[0].hypot(q[1]);
+                assert!(rr >= hub - 1e-12 && rr <= r + 1e-12 && q[2].abs() <= h / 2.0 + 1e-12, "{q:?}");
+                // φ of the node relative to its blade (0 or π), folded into (−π/2, π/2].
+                let mut phi = q[1].atan2(q[0]);
+                if phi > std::f64::consts::FRAC_PI_2 {
+                    phi -= std::f64::consts::PI;
+                } else if phi < -std::f64::consts::FRAC_PI_2 {
+                    phi += std::f64::consts::PI;
+                }
+                assert!((q[2] - p * phi / std::f64::consts::TAU).abs() < 1e-12, "{q:?}");
+            }
+        }
+        let ends: Vec<f64> = tris.iter().flatten().filter(|q| (q[0].hypot(q[1]) - r).abs() < 1e-12).map(|q| q[1].atan2(q[0]).abs()).filter(|a| *a < 1.0).collect();
+        let widest = ends.iter().cloned().fold(0.0, f64::max);
+        assert!((2.0 * widest - 0.5).abs() < 1e-12, "angular span {}", 2.0 * widest);
+        let mut edges: HashMap<([i64; 3], [i64; 3]), usize> = HashMap::new();
+        for t in &tris {
+            for i in 0..3 {
+                let (a, b) = (key(&t[i]), key(&t[(i + 1) % 3]));
+                *edges.entry(if a < b { (a, b) } else { (b, a) }).or_default() += 1;
+            }
+        }
+        assert!(edges.values().all(|&c| c <= 2));
     }
 
     #[test]

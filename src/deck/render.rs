@@ -2,7 +2,7 @@
 //! context, templates, meshes), the resulting [`Plan`] and `manifest.json`.
 //! Which stages a scene has is decided by the FT4 tests ([`crate::ft4::plan`]).
 
-use super::contact::{contact_keywords, properties};
+use super::contact::{contact_keywords, model_settings, properties};
 use super::geometry::{ScaledGeometry, processor_grid};
 use super::mesh::{self, Triangle};
 use super::timestep::TimeStep;
@@ -22,6 +22,8 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("common/tool.tera", include_str!("../../templates/common/tool.tera")),
     ("common/macros.tera", include_str!("../../templates/common/macros.tera")),
     ("fill.tera", include_str!("../../templates/fill.tera")),
+    ("condition.tera", include_str!("../../templates/condition.tera")),
+    ("common/split.tera", include_str!("../../templates/common/split.tera")),
     ("shear_pre.tera", include_str!("../../templates/shear_pre.tera")),
     ("shear_yield.tera", include_str!("../../templates/shear_yield.tera")),
     ("compress.tera", include_str!("../../templates/compress.tera")),
@@ -37,6 +39,7 @@ const SAMPLE_EVERY: usize = 10;
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum StageKind {
     Fill,
+    Condition { cycles: usize },
     ShearPre { sigma_pa: f64 },
     ShearYield { sigma_pa: f64 },
     Compress { steps_pa: Vec<f64> },
@@ -82,6 +85,21 @@ pub struct StageSpec {
     pub depends_on: Option<String>,
     pub restart: Option<String>,
     pub max_steps: u64,
+}
+
+/// The restart the tests start from: the prepared (filled, conditioned,
+/// split) vessel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartPoint {
+    pub stage: String,
+    pub restart: String,
+}
+
+impl StartPoint {
+    /// The restart as a stage deck names it (`../<stage>/<file>`).
+    pub fn deck_path(&self) -> String {
+        format!("../{}/{}", self.stage, self.restart)
+    }
 }
 
 /// A mesh file under `meshes/`.
@@ -187,6 +205,8 @@ pub struct Planner<'a> {
     pub timestep: TimeStep,
     /// Set by the shear test: the rule its yield decks stop on.
     pub yield_rule: Option<YieldRule>,
+    /// Set by the preparation (fill, conditioning): where the tests start.
+    pub start: Option<StartPoint>,
     ranks: usize,
     grid: [usize; 3],
     contact: String,
@@ -218,6 +238,7 @@ impl<'a> Planner<'a> {
         base.insert("skin", &(n.skin_fraction * g.d_max_m));
         base.insert("properties", &props);
         base.insert("contact", &contact);
+        base.insert("model_settings", &model_settings(scene));
         base.insert("gravity", &GRAVITY_M_S2);
         base.insert("vessel_radius", &g.vessel_radius_m);
         base.insert("vessel_height", &g.vessel_height_m);
@@ -230,6 +251,10 @@ impl<'a> Planner<'a> {
         base.insert("setpoint_tolerance", &n.setpoint_tolerance);
         base.insert("steady_tolerance", &n.steady_tolerance);
         base.insert("steady_windows", &n.steady_windows);
+        // Holds without a steadiness test, and the test of τ the rotating
+        // holds share (macro `hold`, `qs`).
+        base.insert("no_steady", &Vec::<serde_json::Value>::new());
+        base.insert("steady_tau", &json!([{"q": "tauw", "scale": "abs(v_tauw)", "tol": n.steady_tolerance}]));
         base.insert("gain", &n.controller_gain_m_s);
         base.insert("vmax", &n.approach_speed_m_s);
         base.insert("dumps", &n.dumps);
@@ -241,6 +266,7 @@ impl<'a> Planner<'a> {
             geometry: g,
             timestep: ts,
             yield_rule: None,
+            start: None,
             ranks,
             grid,
             contact,
@@ -249,6 +275,17 @@ impl<'a> Planner<'a> {
             stages: Vec::new(),
             meshes: Vec::new(),
         })
+    }
+
+    /// The contact model without cohesion (keywords, material properties,
+    /// settings) in `ctx`: a stage that runs cohesionless.
+    pub fn without_cohesion(&self, ctx: &mut tera::Context) -> Result<(), DeckError> {
+        let mut s = self.scene.clone();
+        s.cohesion = Default::default();
+        ctx.insert("contact", &contact_keywords(&s));
+        ctx.insert("properties", &properties(&s).map_err(DeckError::Scene)?);
+        ctx.insert("model_settings", &model_settings(&s));
+        Ok(())
     }
 
     /// Steps of one deck window (`numerics.window_steps`).
@@ -273,18 +310,46 @@ impl<'a> Planner<'a> {
         c
     }
 
+    /// Where a test starts: the prepared vessel (set by [`crate::ft4::plan`]
+    /// before any test plans its stages).
+    pub fn start(&self) -> Result<&StartPoint, DeckError> {
+        self.start.as_ref().ok_or_else(|| DeckError::Scene("no prepared vessel to start from (the fill is planned first)".into()))
+    }
+
+    /// The context of a stage that starts from the prepared vessel: the
+    /// shared context, the stage name and `start_restart`.
+    pub fn test_context(&self, stage: &str) -> Result<tera::Context, DeckError> {
+        let mut c = self.context(stage);
+        c.insert("start_restart", &self.start()?.deck_path());
+        Ok(c)
+    }
+
+    /// The fastest a tool may move while it loads the bed towards σ [Pa]
+    /// [m/s]: the approach speed, bounded so that the bulk strain rate
+    /// v/H keeps the inertial number I = (v/H)·d/√(σ/ρ) below the
+    /// quasi-static limit (`docs/ft4-procedures.md#inertial-number`):
+    /// v ≤ I_qs·H·√(σ/ρ)/d, with H the vessel height, d the nominal
+    /// diameter and ρ the particle density.
+    pub fn tool_speed_m_s(&self, sigma_pa: f64) -> f64 {
+        let m = &self.scene.material;
+        let bound = crate::responses::QUASI_STATIC_INERTIAL_NUMBER * self.geometry.vessel_height_m * (sigma_pa / m.density_kg_m3).sqrt() / m.diameter_m;
+        self.scene.numerics.approach_speed_m_s.min(bound)
+    }
+
     /// The shear head as a deck tool: mesh `head.stl`, atom type 3;
     /// `track_z`: the deck creates the mesh, so it knows its height.
     pub fn head_tool(&self, track_z: bool) -> serde_json::Value {
         let g = &self.geometry;
-        json!({"id": "head", "file": "head.stl", "type": 3, "radius": g.head_radius_m, "gap": 0.6 * g.d_max_m, "track_z": track_z})
+        let k = self.scene.shear.torque_convention.factor();
+        json!({"id": "head", "file": "head.stl", "type": 3, "radius": g.head_radius_m, "gap": 0.6 * g.d_max_m, "track_z": track_z, "torque_factor": k})
     }
 
     /// A flat disc (piston, wall-friction disc) as deck tool `id`: mesh
     /// `disc.stl`, atom type 2 (wall material).
     pub fn disc_tool(&self, id: &str) -> serde_json::Value {
         let g = &self.geometry;
-        json!({"id": id, "file": "disc.stl", "type": 2, "radius": g.tool_radius_m, "gap": 0.6 * g.d_max_m, "track_z": true})
+        let k = crate::responses::UNIFORM_TORQUE_FACTOR;
+        json!({"id": id, "file": "disc.stl", "type": 2, "radius": g.tool_radius_m, "gap": 0.6 * g.d_max_m, "track_z": true, "torque_factor": k})
     }
 
     /// Render `template` with `ctx` as the deck of `spec`.

@@ -2,7 +2,7 @@
 //! by canonical key, details, provenance, and the report of every stage.
 
 use crate::deck::{ScaledGeometry, TimeStep};
-use crate::responses::{CompressTest, ResponseKey, ShearTest, WallFrictionTest};
+use crate::responses::{Bed, CompressTest, ResponseKey, ShearTest, WallFrictionTest};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -105,6 +105,8 @@ impl SetPointSummary {
 /// geometry and time step.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct Details {
+    /// The prepared bed: particles, mass, conditioned bulk density.
+    pub bed: Option<Bed>,
     pub shear: Option<ShearTest>,
     pub compress: Option<CompressTest>,
     pub wallfric: Option<WallFrictionTest>,

@@ -9,6 +9,7 @@
 //! [`TestDetails::store`]).
 
 pub mod compress;
+pub mod condition;
 pub mod fill;
 pub mod series;
 pub mod shear;
@@ -55,6 +56,7 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<P
     }
     let mut p = Planner::new(scene, tests.clone(), ranks)?;
     fill::plan(&mut p)?;
+    condition::plan(&mut p)?;
     for kind in tests {
         test(kind).plan(&mut p)?;
     }
@@ -121,7 +123,12 @@ impl FinishedRun<'_> {
     /// radius of the tool it drove.
     pub fn series<'s>(&'s self, stage: &'s Stage) -> Option<ToolSeries<'s>> {
         let o = self.outcomes.get(&stage.name).filter(|o| o.is_ok())?;
-        Some(ToolSeries { name: &stage.name, table: o.series.as_ref()?, radius_m: self.tool_radius_m(&stage.kind) })
+        Some(ToolSeries {
+            name: &stage.name,
+            table: o.series.as_ref()?,
+            radius_m: self.tool_radius_m(&stage.kind),
+            torque_factor: torque_factor(self.scene, &stage.kind),
+        })
     }
 
     /// Did `stage` not run because its input failed?
@@ -148,6 +155,16 @@ impl FinishedRun<'_> {
     /// Draw figure `file` (a path relative to the run directory).
     pub fn figure(&self, file: &str, draw: impl FnOnce(&Path) -> Result<(), FigureError>) -> (String, Result<(), FigureError>) {
         (file.to_string(), draw(&self.out_dir.join(file)))
+    }
+}
+
+/// k of τ = k·|T|/R³ for a stage's tool: the shear head follows
+/// `shear.torque_convention`; the wall-friction disc slides on the bed with
+/// τ = μ_w σ uniform over it.
+pub fn torque_factor(scene: &Scene, kind: &StageKind) -> f64 {
+    match kind {
+        StageKind::ShearPre { .. } | StageKind::ShearYield { .. } => scene.shear.torque_convention.factor(),
+        _ => crate::responses::UNIFORM_TORQUE_FACTOR,
     }
 }
 
@@ -186,6 +203,14 @@ pub fn evaluate(run: &FinishedRun) -> Evaluation {
             }
         }
     }
+    match condition::bed(run) {
+        Some(Ok(b)) => {
+            e.responses.insert(ResponseKey::BulkDensity, b.bulk_density_kg_m3);
+            e.details.bed = Some(b);
+        }
+        Some(Err(f)) => e.failures.push(f),
+        None => {}
+    }
     for s in e.details.set_points.iter().filter(|s| s.warning) {
         e.warnings.push(format!(
             "{}: normal stress {:.3} kPa is {:+.1} % off its set point {:.3} kPa",
@@ -195,7 +220,9 @@ pub fn evaluate(run: &FinishedRun) -> Evaluation {
             s.target_kpa
         ));
     }
-    for (stage, i) in e.details.inertial_numbers.iter().filter(|(_, i)| **i > QUASI_STATIC_INERTIAL_NUMBER) {
+    // At the limit within rounding is not above it: the tool speed bound
+    // puts an approach exactly at it.
+    for (stage, i) in e.details.inertial_numbers.iter().filter(|(_, i)| **i > QUASI_STATIC_INERTIAL_NUMBER * (1.0 + 1e-9)) {
         e.warnings.push(format!("{stage}: inertial number {i:.2e} above {QUASI_STATIC_INERTIAL_NUMBER:e} (not quasi-static)"));
     }
     e
@@ -222,8 +249,8 @@ mod tests {
         let s = scene("tests = [\"compress\"]\n");
         let p = plan(&s, None, 1).unwrap();
         let names: Vec<_> = p.manifest.stages.iter().map(|s| s.name.as_str()).collect();
-        assert_eq!(names, ["fill", "compress"]);
-        assert_eq!(p.manifest.meshes.len(), 1);
+        assert_eq!(names, ["fill", "condition", "compress"]);
+        assert_eq!(p.manifest.meshes.len(), 2, "blade and piston");
         assert!(!p.decks.iter().any(|d| d.contains("dump ")), "no dumps unless asked");
         let all = plan(&scene(""), None, 2).unwrap();
         let n_yield = all.manifest.stages.iter().filter(|s| s.name.starts_with("shear_yield_")).count();
@@ -231,7 +258,7 @@ mod tests {
         assert!(all.decks[0].contains("processors 2 1 1"));
         // compress and wallfric share the one disc mesh
         let files: Vec<_> = all.manifest.meshes.iter().map(|m| m.file.as_str()).collect();
-        assert_eq!(files, ["head.stl", "disc.stl"]);
+        assert_eq!(files, ["blade.stl", "head.stl", "disc.stl"]);
         // every yield deck reads the one pre-shear restart
         for (st, d) in all.manifest.stages.iter().zip(&all.decks) {
             if st.name.starts_with("shear_yield") {
@@ -239,6 +266,50 @@ mod tests {
                 assert_eq!(st.depends_on.as_deref(), Some("shear_pre"));
             }
         }
+    }
+
+    /// Conditioning on: fill (no split) → condition (split) → every test;
+    /// off: the fill splits and the tests start from it.
+    #[test]
+    fn tests_start_from_the_conditioned_vessel_or_the_split_fill() {
+        let on = plan(&scene("[conditioning]\ncycles = 2\n"), None, 1).unwrap();
+        let names: Vec<_> = on.manifest.stages.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(&names[..3], ["fill", "condition", "shear_pre"]);
+        for (st, deck) in on.manifest.stages.iter().zip(&on.decks) {
+            match st.name.as_str() {
+                "fill" => assert!(!deck.contains("delete_atoms"), "no split before conditioning"),
+                "condition" => {
+                    assert!(deck.contains("delete_atoms group proud") && deck.matches("# cycle ").count() == 2, "{deck}");
+                    assert_eq!(st.depends_on.as_deref(), Some("fill"));
+                }
+                "shear_pre" | "compress" | "wallfric" => {
+                    assert_eq!(st.depends_on.as_deref(), Some("condition"), "{}", st.name);
+                    assert!(deck.contains("read_restart ../condition/condition.restart"), "{}", st.name);
+                }
+                _ => {}
+            }
+        }
+        assert!(on.manifest.meshes.iter().any(|m| m.file == "blade.stl"));
+        let off = plan(&scene("[conditioning]\ncycles = 0\nsplit = \"centre\"\n"), None, 1).unwrap();
+        assert!(off.manifest.stages.iter().all(|s| s.name != "condition"));
+        assert!(off.decks[0].contains("delete_atoms region above"), "the fill splits (centre rule)");
+        assert!(off.decks[1].contains("read_restart ../fill/fill.restart"));
+        assert!(off.manifest.meshes.iter().all(|m| m.file != "blade.stl"));
+    }
+
+    /// The tool speed bound by hand: smoke vessel height H, d = 200 µm,
+    /// ρ = 1540 kg/m³, σ = 500 Pa → v = 1e-3·H·√(500/1540)/2e-4; it never
+    /// exceeds the approach speed (0.05 m/s).
+    #[test]
+    fn tools_load_the_bed_quasi_statically() {
+        let s = scene("");
+        let p = crate::deck::Planner::new(&s, vec![TestKind::Compress], 1).unwrap();
+        let h = p.geometry.vessel_height_m;
+        let v = 1e-3 * h * (500.0f64 / 1540.0).sqrt() / 200e-6;
+        assert!((p.tool_speed_m_s(500.0) / v - 1.0).abs() < 1e-12, "{} vs {v}", p.tool_speed_m_s(500.0));
+        assert_eq!(p.tool_speed_m_s(1e12), 0.05);
+        let deck = &plan(&s, Some(&[TestKind::Compress]), 1).unwrap().decks[2];
+        assert!(deck.contains(&format!("variable vmax equal {v}")), "{deck}");
     }
 
     #[test]

@@ -12,13 +12,17 @@ use crate::config::scene::Scene;
 use crate::deck::Manifest;
 use crate::parse::Table;
 use crate::responses::series::columns;
-use crate::responses::{ExtractOptions, ResponseError, StageSeries, SteadyWindow, normal_stress_series_pa, shear_stress_series_pa};
+use crate::responses::{
+    DriftReference, ExtractOptions, ResponseError, StageSeries, SteadyCriterion, SteadyWindow, normal_stress_series_pa, shear_stress_series_pa,
+};
 
-/// A stage's series table with the tool radius that converts it.
+/// A stage's series table with the tool radius and torque factor k
+/// (τ = k·|T|/R³) that convert it.
 pub struct ToolSeries<'a> {
     pub name: &'a str,
     pub table: &'a Table,
     pub radius_m: f64,
+    pub torque_factor: f64,
 }
 
 impl ToolSeries<'_> {
@@ -41,7 +45,7 @@ impl ToolSeries<'_> {
         let mut cols = vec![
             (columns::TIME_S.to_string(), pick(&t)),
             (columns::NORMAL_STRESS_PA.to_string(), normal_stress_series_pa(&pick(&fz), self.radius_m)?),
-            (columns::SHEAR_STRESS_PA.to_string(), shear_stress_series_pa(&pick(&tz), self.radius_m)?),
+            (columns::SHEAR_STRESS_PA.to_string(), shear_stress_series_pa(&pick(&tz), self.radius_m, self.torque_factor)?),
             (columns::HEAD_OMEGA_RAD_S.to_string(), pick(&omega)),
         ];
         if let Some(z) = z {
@@ -107,6 +111,12 @@ pub fn options(manifest: &Manifest, scene: &Scene) -> ExtractOptions {
     o.compress_steady.window = window_s(c.creep_windows);
     o.compress_steady.max_relative_drift = extraction_drift_limit(c.creep_tolerance, c.creep_windows);
     o.min_yield_points = scene.shear.min_yield_points;
+    o.pre_shear_height = Some(SteadyCriterion {
+        window: window_s(n.steady_windows),
+        max_relative_drift: extraction_drift_limit(scene.shear.height_tolerance, n.steady_windows),
+        min_samples: 20,
+        reference: DriftReference::Scale(manifest.geometry.vessel_height_m),
+    });
     o
 }
 

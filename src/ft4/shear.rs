@@ -4,13 +4,14 @@
 //! finds a peak or plateau. Responses: pre-shear stress, yield-locus slope
 //! and intercept; Mohr analysis in the details.
 
-use super::fill::FILL;
+use super::series::ToolSeries;
 use super::{FinishedRun, Ft4Test, TestDetails, TestReport};
 use crate::config::scene::{TestKind, YieldRuleKind};
 use crate::deck::{DeckError, Planner, Stage, StageKind, StageSpec, mesh};
 use crate::engine::{Failure, SetPointSummary};
 use crate::report::run_figures;
-use crate::responses::{MissingYieldPoint, PlateauRule, ShearTest, YieldRule, shear_test};
+use crate::responses::{MissingYieldPoint, PlateauRule, ShearTest, YieldKind, YieldRule, shear_test};
+use serde_json::json;
 
 /// Stage name of the pre-shear.
 pub const PRE: &str = "shear_pre";
@@ -36,13 +37,15 @@ fn yield_rule(p: &Planner) -> YieldRule {
 
 fn plan_pre_shear(p: &mut Planner) -> Result<(), DeckError> {
     let (s, n) = (&p.scene.shear, &p.scene.numerics);
-    let mut c = p.context(PRE);
+    let mut c = p.test_context(PRE)?;
     c.insert("tool", &p.head_tool(true));
+    c.insert("vmax", &p.tool_speed_m_s(s.pre_shear_pa));
     c.insert("pre_shear_pa", &s.pre_shear_pa);
     c.insert("tip_speed", &s.tip_speed_m_s);
     c.insert("omega", &(s.tip_speed_m_s / p.geometry.head_radius_m));
     c.insert("relax_windows", &s.relax_windows);
-    let min_windows = s.pre_shear_min_windows(p.scene.material.diameter_m, n.window_steps, p.timestep.dt_s);
+    let inner = p.scene.geometry.blade_inner_radius_fraction;
+    let min_windows = s.pre_shear_min_windows(p.scene.material.diameter_m, n.window_steps, p.timestep.dt_s, inner);
     if min_windows + n.steady_windows > 2 * n.max_windows {
         return Err(DeckError::Scene(format!(
             "shear.pre_shear_min_travel_d = {} d needs {min_windows} pre-shear windows at {} m/s, more than the pre-shear cap 2·max_windows = {} leaves for the {} steady windows; raise numerics.max_windows or lower the travel",
@@ -50,10 +53,16 @@ fn plan_pre_shear(p: &mut Planner) -> Result<(), DeckError> {
         )));
     }
     c.insert("preshear_min_windows", &min_windows);
+    // Critical state: τ and the head height both steady over the steady windows.
+    let steady = json!([
+        {"q": "tauw", "scale": "abs(v_tauw)", "tol": n.steady_tolerance},
+        {"q": "zw", "scale": p.geometry.vessel_height_m, "tol": s.height_tolerance},
+    ]);
+    c.insert("preshear_steady", &steady);
     let spec = StageSpec {
         name: PRE.into(),
         kind: StageKind::ShearPre { sigma_pa: s.pre_shear_pa },
-        depends_on: Some(FILL.into()),
+        depends_on: Some(p.start()?.stage.clone()),
         restart: Some(PRE_RESTART.into()),
         max_steps: 3 * p.loop_cap_steps() + (1 + s.relax_windows as u64) * p.window_steps(),
     };
@@ -67,6 +76,7 @@ fn plan_yield(p: &mut Planner, k: usize, sigma_pa: f64, rule: &YieldRule) -> Res
     let max_peak = 2 * n.max_windows;
     let mut c = p.context(&name);
     c.insert("tool", &p.head_tool(false));
+    c.insert("vmax", &p.tool_speed_m_s(sigma_pa));
     c.insert("yield_pa", &sigma_pa);
     c.insert("omega", &(s.yield_tip_speed_m_s(sigma_pa) / p.geometry.head_radius_m));
     c.insert("peak_window", &peak_window);
@@ -136,8 +146,28 @@ impl Ft4Test for Shear {
                 .collect::<Result<Vec<_>, crate::responses::ResponseError>>()?;
             shear_test(&pre_s, run.scene.shear.pre_shear_pa, &ys, unavailable, &run.options)
         };
-        Some(extract().map(|t| report(run, t, pre.radius_m)).map_err(|e| Failure::extraction("shear", e.to_string())))
+        let with_unload = |mut t: ShearTest| {
+            for y in &mut t.yield_stages {
+                let series = found.iter().find(|(s, _)| s.name == y.stage).and_then(|(_, t)| t.as_ref());
+                y.unload_min_normal_stress_pa = series.and_then(unload_min_normal_stress_pa);
+            }
+            t
+        };
+        Some(extract().map(|t| report(run, with_unload(t), pre.radius_m)).map_err(|e| Failure::extraction("shear", e.to_string())))
     }
+}
+
+/// Below this fraction of σ_k during the unload the head is taken to have
+/// (nearly) lost contact with the bed **\[decision\]**.
+pub const UNLOAD_CONTACT_FRACTION: f64 = 0.5;
+
+/// The lowest σ of a yield stage before its head rotates (the unload from
+/// σ_pre to σ_k), the first sample left out (the set-up step after a
+/// restart reports no mesh force) [Pa].
+fn unload_min_normal_stress_pa(s: &ToolSeries) -> Option<f64> {
+    let rows = s.select(Some("unload"), |_, w, _| w == 0.0).ok()?;
+    let sigma = rows.column(crate::responses::series::columns::NORMAL_STRESS_PA).ok()?;
+    sigma.iter().skip(1).copied().reduce(f64::min)
 }
 
 /// The report of an extracted shear test run with a head of radius `r` [m].
@@ -157,6 +187,21 @@ fn report(run: &FinishedRun, t: ShearTest, r: f64) -> TestReport {
         rep.set_points.push(SetPointSummary::of(&y.stage, &y.set_point));
         if let Some(w) = &y.detection.warning {
             rep.warnings.push(format!("{}: yield point: {w}", y.stage));
+        }
+        if let Some(m) = y.unload_min_normal_stress_pa.filter(|m| *m < UNLOAD_CONTACT_FRACTION * y.set_point.target_pa) {
+            rep.warnings.push(format!(
+                "{}: σ fell to {:.3} kPa while the head was unloaded to {:.3} kPa: it (nearly) lost contact with the bed",
+                y.stage,
+                m / 1e3,
+                y.set_point.target_pa / 1e3
+            ));
+        }
+        if y.detection.kind == YieldKind::Plateau {
+            rep.warnings.push(format!(
+                "{}: the yield point at σ = {:.3} kPa is a plateau (τ levelled off without dropping): steady flow, not incipient failure; `shear.yield_rule = \"peak\"` accepts peaks only",
+                y.stage,
+                y.point.normal_stress_pa / 1e3
+            ));
         }
         if let Some(i) = run.inertial_number(y.omega_rad_s, r, y.point.normal_stress_pa) {
             rep.inertial_numbers.push((y.stage.clone(), i));
@@ -182,7 +227,7 @@ mod tests {
         Scene::parse(Path::new("s.toml"), text).unwrap()
     }
 
-    /// The deck's steady drift `variable drift equal c0*v_q+c1*v_p1+…` is the
+    /// The deck's steady drift `variable tauw_drift equal c0*v_tauw+c1*v_tauw_p1+…` is the
     /// least-squares drift over the span: for window means m (oldest
     /// first) it equals slope·(n−1) of the extraction's own line fit
     /// (`responses::fit_line`), checked on arbitrary values for 3, 4 and 5
@@ -192,14 +237,14 @@ mod tests {
         for n in [3usize, 4, 5] {
             let p = super::super::plan(&scene(&format!("tests = [\"shear\"]\n[numerics]\nsteady_windows = {n}\n")), None, 1).unwrap();
             let pre = &p.decks[p.manifest.stages.iter().position(|s| s.name == "shear_pre").unwrap()];
-            let line = pre.lines().find(|l| l.starts_with("variable drift equal ")).unwrap();
-            let expr = line.trim_start_matches("variable drift equal ").replace('-', "+-");
-            // Terms c*v_tauw (current, newest) and c*v_pj (j windows back).
+            let line = pre.lines().find(|l| l.starts_with("variable tauw_drift equal ")).unwrap();
+            let expr = line.trim_start_matches("variable tauw_drift equal ").replace('-', "+-");
+            // Terms c*v_tauw (current, newest) and c*v_tauw_pj (j windows back).
             let m: Vec<f64> = (0..n).map(|i| 1000.0 + 37.0 * (i as f64) + [5.0, -3.0, 8.0, 0.0, -6.0][i]).collect();
             let mut drift = 0.0;
             for term in expr.split('+').filter(|t| !t.is_empty()) {
                 let (c, var) = term.split_once('*').unwrap();
-                let back = if var == "v_tauw" { 0 } else { var.trim_start_matches("v_p").parse::<usize>().unwrap() };
+                let back = if var == "v_tauw" { 0 } else { var.trim_start_matches("v_tauw_p").parse::<usize>().unwrap() };
                 drift += c.parse::<f64>().unwrap() * m[n - 1 - back];
             }
             let x: Vec<f64> = (0..n).map(|i| i as f64).collect();

@@ -4,7 +4,6 @@
 //! atan(slope) of the steady τ against σ.
 
 use super::compress::disc_mesh;
-use super::fill::FILL;
 use super::series::ToolSeries;
 use super::{FinishedRun, Ft4Test, TestDetails, TestReport};
 use crate::config::scene::TestKind;
@@ -32,17 +31,19 @@ impl Ft4Test for WallFriction {
 
     fn plan(&self, p: &mut Planner) -> Result<(), DeckError> {
         let wf = &p.scene.wallfric;
-        let mut c = p.context(WALLFRIC);
+        let mut c = p.test_context(WALLFRIC)?;
         c.insert("tool", &p.disc_tool("disc"));
         c.insert("consolidation_pa", &wf.consolidation_pa);
+        c.insert("vmax", &p.tool_speed_m_s(wf.consolidation_pa));
         let r = p.geometry.tool_radius_m;
-        let steps: Vec<_> = wf.steps_pa.iter().map(|&s| json!({"pa": s, "omega": wf.step_tip_speed_m_s(s) / r})).collect();
+        let step = |s: f64| json!({"pa": s, "omega": wf.step_tip_speed_m_s(s) / r, "vmax": p.tool_speed_m_s(s)});
+        let steps: Vec<_> = wf.steps_pa.iter().map(|&s| step(s)).collect();
         c.insert("steps", &steps);
         c.insert("tip_speed", &wf.tip_speed_m_s);
         let spec = StageSpec {
             name: WALLFRIC.into(),
             kind: StageKind::Wallfric { consolidation_pa: wf.consolidation_pa, steps_pa: wf.steps_pa.clone() },
-            depends_on: Some(FILL.into()),
+            depends_on: Some(p.start()?.stage.clone()),
             restart: None,
             max_steps: p.loop_cap_steps() + wf.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
         };

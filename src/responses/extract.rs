@@ -29,6 +29,10 @@ pub struct ExtractOptions {
     pub set_point_tolerance: f64,
     /// Fewest yield points a locus is fitted from; `None`: all of them.
     pub min_yield_points: Option<usize>,
+    /// Steadiness of the head height over the pre-shear's steady window
+    /// (critical state: τ and the bed volume steady); `None`: not tested.
+    /// Its window is replaced by the one τ was steady over.
+    pub pre_shear_height: Option<SteadyCriterion>,
 }
 
 impl Default for ExtractOptions {
@@ -46,6 +50,7 @@ impl Default for ExtractOptions {
             yield_rule: YieldRule::default(),
             set_point_tolerance: DEFAULT_SET_POINT_TOLERANCE,
             min_yield_points: None,
+            pre_shear_height: None,
         }
     }
 }
@@ -63,6 +68,9 @@ pub struct SteadyStage {
     /// Mean |ω| of the tool over the steady window \[rad/s\], the speed it
     /// ran at (from the series' `head_omega_rad_s` column; `None` without it).
     pub omega_rad_s: Option<f64>,
+    /// The tool height over the same window, when its steadiness was
+    /// tested too (pre-shear: critical state).
+    pub height: Option<SteadyState>,
 }
 
 /// Mean |ω| over rows `from..to` of `series` \[rad/s\], `None` when the
@@ -101,6 +109,7 @@ fn steady_stage_with(
         normal_stress_pa: mean(window),
         set_point: set_point_check(&series.stage, target_pa, window, set_point_tolerance)?,
         omega_rad_s: mean_speed(series, steady.start_index, steady.end_index + 1),
+        height: None,
     })
 }
 
@@ -116,6 +125,10 @@ pub struct YieldStage {
     /// Mean |ω| of the head over the same window \[rad/s\] (`None` without
     /// a `head_omega_rad_s` column).
     pub omega_rad_s: Option<f64>,
+    /// The lowest normal stress while the head was unloaded from σ_pre to
+    /// σ_k before it rotated \[Pa\] (`None` when not measured): near 0, the
+    /// head lost contact with the bed.
+    pub unload_min_normal_stress_pa: Option<f64>,
 }
 
 /// Yield point of one stage series (columns `time_s`, `shear_stress_pa`,
@@ -137,6 +150,7 @@ pub fn yield_stage(series: &StageSeries, target_pa: f64, opts: &ExtractOptions) 
         },
         set_point: set_point_check(&series.stage, target_pa, window, opts.set_point_tolerance)?,
         detection: d,
+        unload_min_normal_stress_pa: None,
     })
 }
 
@@ -192,7 +206,13 @@ pub fn shear_test(
     unavailable: Vec<MissingYieldPoint>,
     opts: &ExtractOptions,
 ) -> Result<ShearTest, ResponseError> {
-    let pre = steady_stage(pre_shear, columns::SHEAR_STRESS_PA, pre_shear_target_pa, opts)?;
+    let mut pre = steady_stage(pre_shear, columns::SHEAR_STRESS_PA, pre_shear_target_pa, opts)?;
+    if let Some(c) = opts.pre_shear_height {
+        let t = pre_shear.column(columns::TIME_S)?;
+        let z = pre_shear.column(columns::HEAD_Z_M)?;
+        let window = SteadyCriterion { window: SteadyWindow::LastSeconds(pre.steady.end_s - pre.steady.start_s), ..c };
+        pre.height = Some(steady_state(&format!("stage `{}` head height", pre_shear.stage), t, z, &window)?);
+    }
     let required = opts.min_yield_points.unwrap_or(yields.len() + unavailable.len());
     let (mut stages, mut missing) = (Vec::new(), unavailable);
     for (s, target) in yields {

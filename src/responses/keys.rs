@@ -17,16 +17,20 @@ pub enum ResponseKey {
     Compressibility,
     /// atan(slope of the wall τ–σ fit) [°].
     WallFrictionAngle,
+    /// Conditioned bulk density: mass in the vessel after the split over
+    /// the vessel volume [kg/m³].
+    BulkDensity,
 }
 
 impl ResponseKey {
     /// Every key, in report order.
-    pub const ALL: [ResponseKey; 5] = [
+    pub const ALL: [ResponseKey; 6] = [
         ResponseKey::PreShearStress,
         ResponseKey::YieldSlope,
         ResponseKey::YieldIntercept,
         ResponseKey::Compressibility,
         ResponseKey::WallFrictionAngle,
+        ResponseKey::BulkDensity,
     ];
 
     /// The canonical key, e.g. `pre_shear_stress`.
@@ -37,6 +41,7 @@ impl ResponseKey {
             ResponseKey::YieldIntercept => "yield_intercept",
             ResponseKey::Compressibility => "compressibility",
             ResponseKey::WallFrictionAngle => "wall_friction_angle",
+            ResponseKey::BulkDensity => "bulk_density",
         }
     }
 
@@ -47,6 +52,7 @@ impl ResponseKey {
             ResponseKey::YieldSlope => "-",
             ResponseKey::Compressibility => "%",
             ResponseKey::WallFrictionAngle => "deg",
+            ResponseKey::BulkDensity => "kg/m3",
         }
     }
 

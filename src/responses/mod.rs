@@ -48,6 +48,7 @@
 //! ([`shear_test`], [`compress_test`], [`wall_friction_test`]), each with a
 //! `responses()` method giving `(ResponseKey, value in reporting units)`.
 
+pub mod bed;
 pub mod compress;
 pub mod error;
 pub mod extract;
@@ -62,6 +63,7 @@ pub mod stress;
 pub mod wall;
 pub mod yield_rule;
 
+pub use bed::{Bed, bed};
 pub use compress::{
     CompressibilityCurve, CompressibilityPoint, CompressionStep, DEFAULT_TOP_STRESS_PA, compressibility_curve,
 };
@@ -79,9 +81,9 @@ pub use setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 pub use stats::{LineFit, batch_means_se, fit_line, mean, std_dev};
 pub use steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state};
 pub use stress::{
-    DEFAULT_SHEAR_BAND_DIAMETERS, QUASI_STATIC_INERTIAL_NUMBER, inertial_number, inertial_number_of_rotation,
+    DEFAULT_SHEAR_BAND_DIAMETERS, QUASI_STATIC_INERTIAL_NUMBER, inertial_number, inertial_number_of_compression, inertial_number_of_rotation, max_speed_m_s,
     normal_stress_from_force_pa, normal_stress_series_pa, shear_band_width_m, shear_rate_from_tip_speed,
-    shear_stress_from_torque_pa, shear_stress_series_pa,
+    LINEAR_TORQUE_FACTOR, UNIFORM_TORQUE_FACTOR, shear_stress_from_torque_pa, shear_stress_from_torque_with, shear_stress_series_pa,
 };
 pub use wall::{WallFriction, wall_friction};
 pub use yield_rule::{PlateauRule, YieldDetection, YieldKind, YieldRule, detect_yield, window_means};

@@ -37,13 +37,13 @@ fn gen_deck_writes_manifest_meshes_and_one_deck_per_stage() {
         .success();
     let m = read_json(&out.path().join("manifest.json"));
     let names: Vec<&str> = m["stages"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
-    assert_eq!(names, ["fill", "shear_pre", "shear_yield_1", "shear_yield_2", "shear_yield_3", "compress", "wallfric"]);
+    assert_eq!(names, ["fill", "condition", "shear_pre", "shear_yield_1", "shear_yield_2", "shear_yield_3", "compress", "wallfric"]);
     for n in &names {
         let deck = std::fs::read_to_string(out.path().join(n).join("in.deck")).unwrap();
         assert!(!deck.contains("{{") && !deck.contains("{%"), "{n}: unrendered template syntax");
         assert!(!deck.contains("dump "), "{n}: dumps are off unless asked");
     }
-    for mesh in ["head.stl", "disc.stl"] {
+    for mesh in ["blade.stl", "head.stl", "disc.stl"] {
         assert!(out.path().join("meshes").join(mesh).is_file());
     }
     // time step reported: 0.2 of the Rayleigh time of the smallest particle.
@@ -92,8 +92,8 @@ fn a_plugin_model_without_its_driver_is_refused_clearly() {
     assert!(err.contains("plugin driver") && err.contains("sjkr3") && err.contains("build-plugins.sh"), "{err}");
 }
 
-/// The generated shear head (18 blades stopping short of the axis) and
-/// disc load in LIGGGHTS: no "more than 5 neighbours" or other mesh error.
+/// The generated conditioning blade (two twisted strips), shear head (18
+/// blades stopping short of the axis) and disc load in LIGGGHTS: no "more than 5 neighbours" or other mesh error.
 #[test]
 fn liggghts_accepts_the_generated_meshes() {
     require_program("liggghts");
@@ -109,20 +109,29 @@ fn liggghts_accepts_the_generated_meshes() {
     let m = read_json(&out.join("manifest.json"));
     let h = m["geometry"]["box_half_width_m"].as_f64().unwrap();
     let top = m["geometry"]["box_top_m"].as_f64().unwrap();
+    let meshes = m["meshes"].as_array().unwrap();
+    let files: Vec<&str> = meshes.iter().map(|x| x["file"].as_str().unwrap()).collect();
+    assert_eq!(files, ["blade.stl", "head.stl", "disc.stl"], "the smoke scene conditions, shears and compresses");
+    let fixes: String = files
+        .iter()
+        .map(|f| format!("fix {} all mesh/surface file meshes/{f} type 2\n", f.trim_end_matches(".stl")))
+        .collect();
     let deck = format!(
         "atom_style granular\natom_modify map array sort 0 0.0\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n\
          region d block -{h} {h} -{h} {h} -{h} {top} units box\ncreate_box 3 d\n\
          fix m1 all property/global youngsModulus peratomtype 1e7 1e7 1e7\n\
          fix m2 all property/global poissonsRatio peratomtype 0.3 0.3 0.3\n\
-         fix head all mesh/surface file meshes/head.stl type 3\n\
-         fix disc all mesh/surface file meshes/disc.stl type 2\nrun 0\n"
+         {fixes}run 0\n"
     );
     std::fs::write(out.join("mesh.in"), deck).unwrap();
     let o = std::process::Command::new("liggghts").args(["-in", "mesh.in"]).current_dir(&out).output().unwrap();
     let screen = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success() && !screen.contains("ERROR"), "{screen}");
-    let n_head = m["meshes"][0]["triangles"].as_u64().unwrap();
-    assert!(screen.contains(&format!("mesh head containing {n_head} triangle(s) successful")), "{screen}");
+    for (mesh, file) in meshes.iter().zip(&files) {
+        let n = mesh["triangles"].as_u64().unwrap();
+        let name = file.trim_end_matches(".stl");
+        assert!(screen.contains(&format!("mesh {name} containing {n} triangle(s) successful")), "{name}: {screen}");
+    }
 }
 
 /// A stage that exceeds its time-out is reported as such; nothing is turned into a number.
@@ -130,7 +139,7 @@ fn liggghts_accepts_the_generated_meshes() {
 fn a_timed_out_stage_is_reported_and_yields_no_response() {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
-    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[numerics]\nparticles = 300\nstage_timeout_s = 1.0\n");
+    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\nstage_timeout_s = 1.0\n");
     let out = dir.path().join("run");
     run_liggghts(&scene, &out).assert().failure();
     let r = read_json(&out.join("responses.json"));
@@ -148,7 +157,7 @@ fn a_timed_out_stage_is_reported_and_yields_no_response() {
 fn a_rerun_reuses_finished_stages_and_runs_again_what_changed() {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
-    let scene_with = |top: &str| scene_file(dir.path(), &format!("tests = [\"compress\"]\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, {top}]\n"));
+    let scene_with = |top: &str| scene_file(dir.path(), &format!("tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, {top}]\n"));
     let out = dir.path().join("run");
     let run = |scene: &Path, extra: &[&str]| -> String {
         let o = run_liggghts(scene, &out).args(extra).output().unwrap();
@@ -196,7 +205,7 @@ fn a_rerun_reuses_finished_stages_and_runs_again_what_changed() {
 fn a_liggghts_error_is_reported_with_the_deck_line() {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
-    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[material]\nyoung_pa = 5e9\n[numerics]\nparticles = 300\n");
+    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[material]\nyoung_pa = 5e9\n[numerics]\nparticles = 300\n");
     let out = dir.path().join("run");
     run_liggghts(&scene, &out).assert().failure();
     let r = read_json(&out.join("responses.json"));
@@ -209,9 +218,12 @@ fn a_liggghts_error_is_reported_with_the_deck_line() {
     assert!(r["responses"].as_object().unwrap().is_empty());
 }
 
-/// The smoke scene end to end with real LIGGGHTS: fill, shear cell (pre-shear
-/// and three yield points), compressibility and wall friction. Physical
-/// sense, not exact numbers: every controlled stage held σ within 5 %;
+/// The smoke scene end to end with real LIGGGHTS: fill, conditioning and
+/// split, shear cell (pre-shear and three yield points), compressibility
+/// and wall friction. Physical sense, not exact numbers: a conditioned bulk
+/// density between 0.45 and 0.65 of the particle density (random loose to
+/// random close packing of spheres, less the wall layer of a small vessel);
+/// every controlled stage held σ within 5 %;
 /// τ_pre/σ_pre in [0.2, 1.2]; yield τ increasing with σ; compressibility
 /// positive and increasing with stress; a wall friction angle between 0 and
 /// atan(μ_w) + 10° (the wall cannot carry more than sliding friction plus
@@ -228,8 +240,19 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     let r = read_json(&out.join("responses.json"));
     assert_eq!(r["status"], "ok", "{stderr}");
     let resp = &r["responses"];
-    for k in ["pre_shear_stress", "yield_slope", "yield_intercept", "compressibility", "wall_friction_angle"] {
+    for k in ["pre_shear_stress", "yield_slope", "yield_intercept", "compressibility", "wall_friction_angle", "bulk_density"] {
         assert!(resp[k].as_f64().is_some_and(f64::is_finite), "{k} missing: {resp}");
+    }
+    let solid = resp["bulk_density"].as_f64().unwrap() / 1540.0;
+    assert!((0.45..=0.65).contains(&solid), "bulk density / particle density = {solid}");
+    assert_eq!(r["details"]["bed"]["stage"], "condition");
+    // No plateau passes as a yield point without a warning.
+    let warnings: Vec<&str> = r["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+    for y in r["details"]["shear"]["yield_stages"].as_array().unwrap() {
+        if y["detection"]["kind"] == "plateau" {
+            let stage = y["stage"].as_str().unwrap();
+            assert!(warnings.iter().any(|w| w.starts_with(stage) && w.contains("plateau")), "{stage}: plateau without a warning: {warnings:?}");
+        }
     }
     // σ held
     let sp = r["details"]["set_points"].as_array().unwrap();
@@ -305,7 +328,7 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
 fn fidelity_benchmark_compares_each_variant_with_the_reference() {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
-    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, 4000.0]\n");
+    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, 4000.0]\n");
     let out = dir.path().join("fid");
     let o = ft4cal()
         .args(["fidelity", "--runner", "liggghts", "--scene"])

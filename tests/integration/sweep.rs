@@ -55,7 +55,7 @@ fn smoke_study_sweep_survives_a_kill_resumes_and_fits() {
     assert_eq!(mtime(&first), first_written, "the finished point was redone");
 
     // 3. Physical sense: all ok, the wall friction angle rises with the
-    //    particle-wall friction (runs 2, 4 at 0.45 vs 1, 3 at 0.15).
+    //    particle-wall friction (runs 2, 4 at 0.30 vs 1, 3 at 0.02).
     let mut rdr = csv::Reader::from_path(out.join("results.csv")).unwrap();
     let h = rdr.headers().unwrap().clone();
     let col = |n: &str| h.iter().position(|c| c == n).unwrap();
@@ -66,7 +66,7 @@ fn smoke_study_sweep_survives_a_kill_resumes_and_fits() {
     }
     let angle = |i: usize| rows[i][col("wall_friction_angle")].parse::<f64>().unwrap();
     for (lo, hi) in [(0, 1), (2, 3)] {
-        assert!(angle(hi) > angle(lo), "wall friction angle {} at μw=0.45 vs {} at μw=0.15", angle(hi), angle(lo));
+        assert!(angle(hi) > angle(lo), "wall friction angle {} at μw=0.30 vs {} at μw=0.02", angle(hi), angle(lo));
     }
     for i in 0..5 {
         assert!(angle(i) > 0.0 && angle(i) < 45.0, "angle {}", angle(i));

@@ -86,7 +86,7 @@ pub enum PropertyKind {
 
 /// Cohesion model and its parameters. Only the parameters of the chosen
 /// model may be given (see [`CohesionModel::parameters`]).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Cohesion {
     pub model: CohesionModel,
@@ -104,4 +104,31 @@ pub struct Cohesion {
     pub minimum_distance_m: Option<f64>,
     /// Bo_max of hsf [-].
     pub max_bond_number: Option<f64>,
+    /// LIGGGHTS `tangential_reduce on`: the cohesion force is taken off the
+    /// normal force that enters the Coulomb limit of the tangential force
+    /// (default off, as LIGGGHTS) **\[decision\]**.
+    pub tangential_reduce: bool,
+    /// Cohesion acts while the vessel fills and settles (default, the
+    /// physical choice). `false` fills and settles without cohesion and
+    /// switches it on for the conditioning and the tests, as a
+    /// study that inserts a cohesionless bed would (sjkr2 and sjkr3 only:
+    /// their contacts carry no cohesion history to restart from).
+    pub during_fill: bool,
+}
+
+impl Default for Cohesion {
+    fn default() -> Self {
+        Cohesion {
+            model: CohesionModel::None,
+            cohesion_energy_density: None,
+            bond_number: None,
+            hysteresis_factor: None,
+            distance_coefficient: None,
+            maximum_distance_m: None,
+            minimum_distance_m: None,
+            max_bond_number: None,
+            tangential_reduce: false,
+            during_fill: true,
+        }
+    }
 }

@@ -18,6 +18,7 @@
 //! [shear]        # pre_shear_pa, yield_pa, tip_speed_m_s, …
 //! [compress]     # steps_pa, …
 //! [wallfric]     # consolidation_pa, steps_pa, …
+//! [conditioning] # cycles, tip_speed_m_s, helix_angle_deg, blade shape, split
 //! [engine]       # liggghts / driver paths (relative to the scene file)
 //! ```
 //!
@@ -35,7 +36,10 @@ pub use cohesion::{Cohesion, CohesionModel, PropertyKind};
 pub use material::{GRAVITY_M_S2, Material, Wall};
 pub use numerics::{EnginePaths, Geometry, Numerics, Preset};
 pub use parameters::{PARAMETERS, Parameter, parameter_unit};
-pub use procedures::{CompressTest, ShearTest, TestKind, WallfricTest, YieldRuleKind, scaled_tip_speed_m_s};
+pub use procedures::{
+    CompressTest, Conditioning, InitialHeight, ShearTest, SplitRule, TestKind, TorqueConvention, WallfricTest, YieldRuleKind,
+    scaled_tip_speed_m_s,
+};
 
 use crate::config::{ConfigError, load_toml};
 use serde::{Deserialize, Serialize};
@@ -66,6 +70,8 @@ pub struct Scene {
     pub geometry: Geometry,
     #[serde(default)]
     pub numerics: Numerics,
+    #[serde(default)]
+    pub conditioning: Conditioning,
     #[serde(default)]
     pub shear: ShearTest,
     #[serde(default)]
@@ -291,14 +297,16 @@ mod tests {
         assert_eq!(scene("[shear]\nmin_yield_points = 3\n").unwrap().shear.required_yield_points(), 3);
     }
 
-    /// Hand value: 1.5·200 µm / (0.01 m/s · 2000 · 6.873e-7 s = 13.746 µm)
-    /// = 21.8 → 22 windows; 0 d → 0.
+    /// Hand value: at mid-blade radius (blades from 0.15 R: 0.575 of the
+    /// tip speed) 0.86·200 µm / (0.575·0.01 m/s · 2000 · 6.873e-7 s =
+    /// 7.904 µm) = 21.76 → 22 windows, as 1.5 d of tip travel; 0 d → 0.
     #[test]
     fn pre_shear_min_windows_by_hand() {
-        let s = scene("[shear]\ntip_speed_m_s = 0.01\npre_shear_min_travel_d = 1.5\n").unwrap().shear;
-        assert_eq!(s.pre_shear_min_windows(200e-6, 2000, 6.873e-7), 22);
+        let s = scene("[shear]\ntip_speed_m_s = 0.01\npre_shear_min_travel_d = 0.86\n").unwrap().shear;
+        assert_eq!(s.pre_shear_min_windows(200e-6, 2000, 6.873e-7, 0.15), 22);
+        assert_eq!(s.pre_shear_min_windows(200e-6, 2000, 6.873e-7, 1.0), 13, "at the tip: 0.86·200/13.746 = 12.5");
         let off = scene("[shear]\npre_shear_min_travel_d = 0\n").unwrap().shear;
-        assert_eq!(off.pre_shear_min_windows(200e-6, 2000, 6.873e-7), 0);
+        assert_eq!(off.pre_shear_min_windows(200e-6, 2000, 6.873e-7, 0.15), 0);
         let e = scene("[shear]\npre_shear_min_travel_d = -1\n").unwrap_err().to_string();
         assert!(e.contains("shear.pre_shear_min_travel_d") && e.contains("≥ 0"), "{e}");
     }

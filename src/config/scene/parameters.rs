@@ -350,6 +350,28 @@ pub const PARAMETERS: &[Parameter] = &[
         set: |s, v| s.numerics.particles = Some(v.round() as usize),
     },
     Parameter {
+        name: "conditioning_cycles",
+        aliases: &[],
+        unit: "-",
+        meaning: "FT4 conditioning cycles before the tests (0: none; rounded)",
+        key: "conditioning.cycles",
+        accepts: Accepts::AtLeast(0.0),
+        cohesion: None,
+        get: |s| Some(s.conditioning.cycles as f64),
+        set: |s, v| s.conditioning.cycles = v.round() as usize,
+    },
+    Parameter {
+        name: "conditioning_tip_speed_m_s",
+        aliases: &[],
+        unit: "m/s",
+        meaning: "blade-tip speed of the conditioning cycle",
+        key: "conditioning.tip_speed_m_s",
+        accepts: Accepts::Positive,
+        cohesion: None,
+        get: |s| Some(s.conditioning.tip_speed_m_s),
+        set: |s, v| s.conditioning.tip_speed_m_s = v,
+    },
+    Parameter {
         name: "settle_ke_fraction",
         aliases: &[],
         unit: "-",
@@ -401,7 +423,11 @@ mod tests {
                 .or_else(|_| Scene::parse(Path::new("s.toml"), ""))
                 .unwrap();
             s.cohesion.model = model;
-            let v = if p.name == "particles" { 4321.0 } else { 0.4375 };
+            let v = match p.name {
+                "particles" => 4321.0,
+                "conditioning_cycles" => 3.0,
+                _ => 0.4375,
+            };
             (p.set)(&mut s, v);
             assert_eq!((p.get)(&s), Some(v), "{}", p.name);
         }

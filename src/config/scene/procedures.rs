@@ -99,13 +99,45 @@ pub struct ShearTest {
     /// through the same σ_k **\[decision\]**. With fewer, the locus comes
     /// from the points found and the missing ones are warned and listed.
     pub min_yield_points: Option<usize>,
-    /// Blade-tip travel during pre-shear, in nominal particle diameters,
-    /// before τ may be judged steady **\[decision\]**. A poured bed
-    /// contracts under shear for about 1–1.5 d of travel and pauses on the
-    /// way; on 1 200-particle beds the drift test alone accepted such pauses
-    /// (two of three seeds stopped at 0.9–1.0 d with τ 22–29 % below the
-    /// seed that went on). 0 disables it.
+    /// Travel of the blades at mid-blade radius during pre-shear, in
+    /// nominal particle diameters, before τ and the head height may be
+    /// judged steady **\[decision\]**. A poured bed contracts under shear
+    /// for about 1–1.5 d of blade-tip travel (0.6–0.9 d at mid-blade
+    /// radius, 0.575 of the tip's with the default blade start) and pauses
+    /// on the way; on 1 200-particle beds the drift test alone accepted such
+    /// pauses (two of three seeds stopped at 0.9–1.0 d of tip travel with τ
+    /// 22–29 % below the seed that went on). 0 disables it.
     pub pre_shear_min_travel_d: f64,
+    /// Pre-shear reaches critical state only when the head height is steady
+    /// too: the least-squares drift of its window means over the steady
+    /// windows below this fraction of the vessel height **\[decision\]**.
+    pub height_tolerance: f64,
+    /// How the head torque T becomes the shear stress τ on its shear plane.
+    pub torque_convention: TorqueConvention,
+}
+
+/// How a torque T on a head of radius R becomes τ
+/// (`docs/ft4-procedures.md#conversions`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TorqueConvention {
+    /// τ uniform over the head: τ = 3|T|/(2πR³) **\[decision\]**, the
+    /// stress a yielding (rigid-plastic) bed carries at every radius and
+    /// the convention of ring shear testers.
+    Uniform,
+    /// τ linear in the radius, read at the rim: τ = 2|T|/(πR³) = 4/3 of
+    /// the uniform value (elastic torsion).
+    Linear,
+}
+
+impl TorqueConvention {
+    /// k of τ = k·|T|/R³.
+    pub fn factor(self) -> f64 {
+        match self {
+            TorqueConvention::Uniform => crate::responses::UNIFORM_TORQUE_FACTOR,
+            TorqueConvention::Linear => crate::responses::LINEAR_TORQUE_FACTOR,
+        }
+    }
 }
 
 /// v·√(σ/σ_ref) when `scale`, else v: the speed that keeps the inertial
@@ -126,10 +158,12 @@ impl ShearTest {
     }
 
     /// Pre-shear windows of `window_steps` steps of `dt_s` before the
-    /// steady test may pass: ⌈travel·d / (v·window·dt)⌉ for the minimum tip
-    /// travel `pre_shear_min_travel_d`·d at tip speed v.
-    pub fn pre_shear_min_windows(&self, diameter_m: f64, window_steps: usize, dt_s: f64) -> usize {
-        let per_window_m = self.tip_speed_m_s * window_steps as f64 * dt_s;
+    /// steady test may pass: ⌈travel·d / (v_mid·window·dt)⌉ for the minimum
+    /// travel `pre_shear_min_travel_d`·d at mid-blade radius, where the
+    /// blades (from `inner_fraction`·R to R) move at v_mid = v·(1 + inner_fraction)/2
+    /// for the tip speed v.
+    pub fn pre_shear_min_windows(&self, diameter_m: f64, window_steps: usize, dt_s: f64, inner_fraction: f64) -> usize {
+        let per_window_m = self.tip_speed_m_s * 0.5 * (1.0 + inner_fraction) * window_steps as f64 * dt_s;
         (self.pre_shear_min_travel_d * diameter_m / per_window_m).ceil() as usize
     }
 }
@@ -148,7 +182,9 @@ impl Default for ShearTest {
             relax_windows: 1,
             scale_tip_speed: false,
             min_yield_points: None,
-            pre_shear_min_travel_d: 1.5,
+            pre_shear_min_travel_d: 0.86,
+            height_tolerance: 2e-3,
+            torque_convention: TorqueConvention::Uniform,
         }
     }
 }
@@ -175,6 +211,25 @@ pub struct CompressTest {
     /// Windows the creep test spans; they are also the steady window the
     /// piston height and σ of a step are read from.
     pub creep_windows: usize,
+    /// Where the bed's initial height (zero travel) is taken.
+    pub initial_height: InitialHeight,
+    /// With `initial_height = "contact"`: the piston has met the split
+    /// surface when σ first reaches this fraction of the first step
+    /// **\[decision\]**.
+    pub contact_fraction: f64,
+}
+
+/// Where compressibility counts travel from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InitialHeight {
+    /// The piston height where it meets the split surface (σ first reaches
+    /// `contact_fraction` of the first step) **\[decision\]**: the gaps a
+    /// surface a few grains deep leaves below the rim do not count as
+    /// compression.
+    Contact,
+    /// The vessel rim (the split height).
+    Rim,
 }
 
 impl Default for CompressTest {
@@ -183,6 +238,8 @@ impl Default for CompressTest {
             steps_pa: vec![500.0, 1000.0, 2000.0, 4000.0, 6000.0, 8000.0, 10000.0, 12000.0, 15000.0],
             creep_tolerance: 1e-3,
             creep_windows: 3,
+            initial_height: InitialHeight::Contact,
+            contact_fraction: 0.1,
         }
     }
 }
@@ -221,3 +278,70 @@ impl Default for WallfricTest {
     }
 }
 
+
+/// How the bed is cut level with the rim after conditioning (the FT4's
+/// split of its split vessel).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SplitRule {
+    /// Remove every particle that reaches above the rim (centre + radius >
+    /// rim): the surface is level with or just below the rim, as a blade
+    /// drawn along the rim leaves it **\[decision\]**.
+    Top,
+    /// Remove the particles whose centre is above the rim: particles up to
+    /// a radius proud of the rim remain (the trim of earlier versions).
+    Centre,
+}
+
+/// The FT4 conditioning cycle before every test
+/// (`docs/ft4-procedures.md#conditioning-and-split`): a two-bladed twisted
+/// blade traverses the bed down and up along a helix, then the excess
+/// above the rim is split off. Geometry as fractions of the vessel, so it
+/// scales with it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Conditioning {
+    /// Conditioning cycles (one down and one up traverse each); 0: none,
+    /// the settled fill is split at once.
+    pub cycles: usize,
+    /// Blade tip speed [m/s].
+    pub tip_speed_m_s: f64,
+    /// Helix angle of the blade tip's path [°]: axial speed = tip speed · tan(angle).
+    pub helix_angle_deg: f64,
+    /// Blade diameter / vessel diameter (FT4: 23.5 mm blade in the 25 mm vessel).
+    pub blade_diameter_fraction: f64,
+    /// Axial height of each blade / blade diameter **\[decision\]**.
+    pub blade_height_fraction: f64,
+    /// Angle of the blade surface to the horizontal at the tip [°]; the
+    /// blades are constant-pitch helicoids, steeper towards the hub **\[decision\]**.
+    pub blade_tip_angle_deg: f64,
+    /// Radius where the blades start / blade radius (the shaft).
+    pub hub_fraction: f64,
+    /// Lowest blade bottom above the vessel floor / vessel height **\[decision\]**.
+    pub bottom_clearance_fraction: f64,
+    /// How the excess is split off at the rim.
+    pub split: SplitRule,
+}
+
+impl Default for Conditioning {
+    fn default() -> Self {
+        Conditioning {
+            cycles: 1,
+            tip_speed_m_s: 0.06,
+            helix_angle_deg: 5.0,
+            blade_diameter_fraction: 23.5 / 25.0,
+            blade_height_fraction: 0.2,
+            blade_tip_angle_deg: 45.0,
+            hub_fraction: 0.1,
+            bottom_clearance_fraction: 0.1,
+            split: SplitRule::Top,
+        }
+    }
+}
+
+impl Conditioning {
+    /// Axial speed of the blade [m/s] = tip speed · tan(helix angle).
+    pub fn axial_speed_m_s(&self) -> f64 {
+        self.tip_speed_m_s * self.helix_angle_deg.to_radians().tan()
+    }
+}

@@ -66,7 +66,9 @@ impl Scene {
             ("numerics.controller_stress_scale_pa", n.controller_stress_scale_pa),
             ("numerics.controller_integral_windows", n.controller_integral_windows),
             ("shear.peak_drop", s.peak_drop),
+            ("shear.height_tolerance", s.height_tolerance),
             ("compress.creep_tolerance", self.compress.creep_tolerance),
+            ("compress.contact_fraction", self.compress.contact_fraction),
             ("wallfric.consolidation_pa", w.consolidation_pa),
             ("wallfric.tip_speed_m_s", w.tip_speed_m_s),
         ];
@@ -147,6 +149,7 @@ impl Scene {
             return self.bad("tests", format!("at least one of: {}", TestKind::names()));
         }
         self.check_shear()?;
+        self.check_conditioning()?;
         if self.tests.contains(&TestKind::Compress) {
             let c = &self.compress.steps_pa;
             if c.is_empty() || c.iter().any(|v| !(*v > 0.0)) || c.windows(2).any(|w| w[1] <= w[0]) {
@@ -201,11 +204,39 @@ impl Scene {
         Ok(())
     }
 
+    fn check_conditioning(&self) -> Checked {
+        let c = &self.conditioning;
+        let fractions = [
+            ("conditioning.blade_diameter_fraction", c.blade_diameter_fraction, 0.5, 0.99),
+            ("conditioning.blade_height_fraction", c.blade_height_fraction, 0.02, 0.5),
+            ("conditioning.hub_fraction", c.hub_fraction, 0.02, 0.5),
+            ("conditioning.bottom_clearance_fraction", c.bottom_clearance_fraction, 0.0, 0.5),
+            ("conditioning.helix_angle_deg", c.helix_angle_deg, 0.5, 45.0),
+            ("conditioning.blade_tip_angle_deg", c.blade_tip_angle_deg, 10.0, 80.0),
+        ];
+        for (k, v, lo, hi) in fractions {
+            if !(v >= lo && v <= hi) {
+                return self.bad(k, format!("{v} must be in [{lo}, {hi}]"));
+            }
+        }
+        Ok(())
+    }
+
     /// Every required cohesion parameter present; the relations between them.
     fn check_cohesion(&self) -> Checked {
         let values = self.cohesion_values().map_err(|m| ConfigError::invalid(&self.source, "cohesion", m))?;
         let value = |name: &str| values.iter().find(|(p, _)| p.name == name).map(|(_, v)| *v);
-        match self.cohesion.model {
+        let model = self.cohesion.model;
+        if !self.cohesion.during_fill && !matches!(model, CohesionModel::None | CohesionModel::Sjkr2 | CohesionModel::Sjkr3) {
+            return self.bad(
+                "cohesion.during_fill",
+                format!("false is accepted for sjkr2 and sjkr3 only: `{}` keeps contact history that a cohesionless fill cannot restart into", model.as_str()),
+            );
+        }
+        if self.cohesion.tangential_reduce && model == CohesionModel::None {
+            return self.bad("cohesion.tangential_reduce", "needs a cohesion model (model = \"none\" has no cohesion force)".into());
+        }
+        match model {
             CohesionModel::Hvdw => {
                 if let (Some(dmax), Some(dmin)) = (value("maximum_distance_m"), value("minimum_distance_m"))
                     && dmin >= dmax
