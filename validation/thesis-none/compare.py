@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Side by side: the study's published cohesionless equations (Eq. 14-17,
+examples/data/published-model.json) against the sweep in this folder
+(design.json, results.csv) and its fit (model.json, written by
+`ft4cal fit --results validation/thesis-none --select all --out validation/thesis-none/model.json`).
+
+Prints Markdown tables: the range of each response over the 16 factorial
+runs, ours against the range Eq. 14-17 span over the same runs; every
+coefficient of the published equations against ours with its standard error
+(residual standard deviation s of our fit over sqrt(N) for a +-1 column of
+the N factorial runs, s/sqrt(N + centre runs) for the intercept); and the
+centre point. Optional arguments: the folder (default: this one) and a
+factor by which to multiply our shear stresses (4/3 converts the uniform
+torque convention to the linear one).
+
+    python3 validation/thesis-none/compare.py [FOLDER [SCALE]]
+"""
+import csv, json, math, os, sys
+
+repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+here = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
+scale = float(sys.argv[2]) if len(sys.argv) > 2 else 1.0
+published = json.load(open(os.path.join(repo, "examples/data/published-model.json")))
+ours = json.load(open(os.path.join(here, "model.json")))
+design = json.load(open(os.path.join(here, "design.json")))
+rows = list(csv.DictReader(open(os.path.join(here, "results.csv"))))
+stress_keys = {"pre_shear_stress", "yield_intercept"}
+# The study's short factor names, in the order of our factors.
+short = {"young_pa": "Young", "diameter_m": "dia", "friction": "mu", "restitution": "e"}
+names = design["factors"]
+
+
+def value(row, key):
+    v = row.get(key, "")
+    if v == "":
+        return None
+    x = float(v)
+    return x * scale if key in stress_keys else x
+
+
+def coded(run):
+    return [run["coded"][n] for n in names]
+
+
+def published_eval(resp, x):
+    y = 0.0
+    for term, c in resp["terms"].items():
+        if term == "1":
+            y += c
+            continue
+        p = 1.0
+        for f in term.split("*"):
+            p *= x[[short[n] for n in names].index(f)]
+        y += c * p
+    return y
+
+
+def our_term(resp, term):
+    """Our coefficient of a published term (names translated; either order)."""
+    want = sorted(term.split("*"))
+    for t, c in resp["terms"].items():
+        if t == "1" and term == "1":
+            return c
+        if t != "1" and sorted(short[f] for f in t.split("*")) == want:
+            return c
+    return 0.0
+
+
+runs = {r["run"]: r for r in design["runs"]}
+factorial = [r for r in rows if not runs[int(r["run"])]["center"]]
+centre = [r for r in rows if runs[int(r["run"])]["center"]]
+print(f"Runs: {len(factorial)} factorial, {len(centre)} centre; shear stresses × {scale:g}\n")
+print("| response | ours: min … max over the 16 runs | Eq. 14–17: min … max | ours: centre | Eq.: centre |")
+print("|---|---|---|---|---|")
+for resp in published["responses"]:
+    key = resp["name"]
+    mine = [value(r, key) for r in factorial]
+    mine = [v for v in mine if v is not None]
+    eq = [published_eval(resp, coded(runs[int(r["run"])])) for r in factorial]
+    c = [value(r, key) for r in centre]
+    c = [v for v in c if v is not None]
+    cs = ", ".join(f"{v:.4g}" for v in c) if c else "–"
+    print(f"| {key} | {min(mine):.4g} … {max(mine):.4g} | {min(eq):.4g} … {max(eq):.4g} | {cs} | {published_eval(resp, [0, 0, 0, 0]):.4g} |")
+
+print("\n| response | term | Eq. 14–17 | ours | ± SE |")
+print("|---|---|---|---|---|")
+for resp in published["responses"]:
+    key = resp["name"]
+    mine = next((r for r in ours["responses"] if r["name"] == key), None)
+    if mine is None:
+        continue
+    fit = mine.get("fit", {})
+    s = fit.get("residual_sd")
+    k = scale if key in stress_keys else 1.0
+    n_runs = len(fit.get("runs_used", []))
+    n_fact = n_runs - len(centre)
+    terms = ["1"] + [t for t in resp["terms"] if t != "1"]
+    extra = [t for t in mine["terms"] if t != "1" and sorted(short[f] for f in t.split("*")) not in [sorted(x.split("*")) for x in terms]]
+    for t in terms + [
+        "*".join(short[f] for f in t.split("*")) for t in extra
+    ]:
+        pub = resp["terms"].get(t, 0.0)
+        o = our_term(mine, t) * k
+        se = None
+        if s is not None:
+            se = k * s / math.sqrt(n_runs if t == "1" else max(n_fact, 1))
+        ses = f"{se:.2g}" if se is not None else "–"
+        print(f"| {key} | {t} | {pub:+.4g} | {o:+.4g} | {ses} |")
