@@ -184,11 +184,13 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &Outcome) -> StageOutcome {
     let screen = parse_log(&screen_text).ok();
     let log = parse_log_file(&outcome.log).ok();
     let series = parse_print_file(&dir.join(SERIES_FILE)).ok();
-    let warnings: Vec<String> = markers(&screen_text, "FT4CAL")
+    let capped_loops: Vec<String> = markers(&screen_text, "FT4CAL")
         .iter()
         .filter(|m| m.words.first().is_some_and(|w| w == "capped"))
-        .map(|m| format!("{}: loop `{}` reached its window cap before its criterion", stage.name, m.words[1..].join(" ")))
+        .map(|m| m.words[1..].join(" "))
         .collect();
+    let warnings: Vec<String> =
+        capped_loops.iter().map(|l| format!("{}: loop `{l}` reached its window cap before its criterion", stage.name)).collect();
     let mut problem = first_problem(stage, dir, outcome, &screen_text, [screen.as_ref(), log.as_ref()]);
     if problem.is_none() {
         problem = match &series {
@@ -225,6 +227,7 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &Outcome) -> StageOutcome {
         failure,
         series: series.map(|p| p.table),
         warnings,
+        capped_loops,
         version: best.and_then(|l| l.version.as_ref()).map(|v| v.banner.clone()),
         loop_wall_s: thr.map(|t| t.wall_s).unwrap_or(0.0),
     }

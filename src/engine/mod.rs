@@ -102,6 +102,9 @@ pub struct StageOutcome {
     pub series: Option<Table>,
     /// Non-fatal findings, e.g. a loop that hit its window cap.
     pub warnings: Vec<String>,
+    /// Labels of the deck's hold loops that reached their window cap
+    /// before their criterion (`FT4CAL capped <label>`).
+    pub capped_loops: Vec<String>,
     /// The engine's version banner, when it printed one.
     pub version: Option<String>,
     /// Wall time of the simulation loops [s] (throughput is atom-steps over it).
@@ -121,6 +124,7 @@ impl StageOutcome {
             failure: None,
             series: None,
             warnings: Vec::new(),
+            capped_loops: Vec::new(),
             version: None,
             loop_wall_s: 0.0,
         }

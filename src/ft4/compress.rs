@@ -96,12 +96,13 @@ impl Ft4Test for Compress {
             InitialHeight::Rim => Ok(run.manifest.geometry.vessel_height_m),
             InitialHeight::Contact => contact_height_m(&s, steps_pa[0], cs.contact_fraction),
         };
-        let (c, holds) = match top.and_then(|top| extract(&s, steps_pa, top, &run.options)) {
+        let (c, holds) = match top.and_then(|top| extract(&s, steps_pa, top, &run.options_for(COMPRESS))) {
             Ok(c) => c,
             Err(e) => return Some(Err(Failure::extraction(COMPRESS, e.to_string()))),
         };
         let mut rep = TestReport::new(c.responses(), TestDetails::Compress(Box::new(c.clone())));
         rep.set_points = c.holds.iter().map(|h| SetPointSummary::of(&h.stage, &h.set_point)).collect();
+        rep.warnings = super::kept_window_warnings(&c.holds);
         rep.inertial_numbers.extend(loading_inertial_number(run, &holds, steps_pa).map(|i| (COMPRESS.to_string(), i)));
         rep.figures.push(run.figure("figures/compressibility.svg", |p| run_figures::compressibility(p, &c)));
         Some(Ok(rep))

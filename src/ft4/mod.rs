@@ -21,7 +21,7 @@ use crate::engine::{Details, Failure, SetPointSummary, StageOutcome};
 use crate::report::figures::FigureError;
 use crate::responses::{
     CompressTest, DEFAULT_SHEAR_BAND_DIAMETERS, ExtractOptions, QUASI_STATIC_INERTIAL_NUMBER, ResponseKey, ShearTest,
-    WallFrictionTest, inertial_number_of_rotation,
+    SteadyStage, SteadyState, WallFrictionTest, inertial_number_of_rotation,
 };
 use series::ToolSeries;
 use std::collections::BTreeMap;
@@ -131,6 +131,15 @@ impl FinishedRun<'_> {
         })
     }
 
+    /// The extraction options for `stage`, with
+    /// [`ExtractOptions::deck_accepted`] set when the stage ran and none of
+    /// its hold loops reached its cap.
+    pub fn options_for(&self, stage: &str) -> ExtractOptions {
+        let mut o = self.options;
+        o.deck_accepted = self.outcomes.get(stage).is_some_and(|s| s.is_ok() && s.capped_loops.is_empty());
+        o
+    }
+
     /// Did `stage` not run because its input failed?
     pub fn skipped(&self, stage: &str) -> bool {
         self.outcomes.get(stage).is_some_and(|o| o.report.status == crate::engine::StageStatus::Skipped)
@@ -156,6 +165,22 @@ impl FinishedRun<'_> {
     pub fn figure(&self, file: &str, draw: impl FnOnce(&Path) -> Result<(), FigureError>) -> (String, Result<(), FigureError>) {
         (file.to_string(), draw(&self.out_dir.join(file)))
     }
+}
+
+/// The warning for a steady window kept above its drift limit
+/// ([`SteadyState::over_limit`]); `None` for one within it.
+pub fn kept_window_warning(what: &str, s: &SteadyState) -> Option<String> {
+    s.over_limit.then(|| {
+        format!(
+            "{what}: the printed samples drift by {:.3} of the reference over the steady window, above {:.3}; kept because the deck's window means held within its tolerance",
+            s.relative_drift, s.criterion.max_relative_drift
+        )
+    })
+}
+
+/// The warnings of the kept windows of `stages` ([`kept_window_warning`]).
+pub fn kept_window_warnings<'a>(stages: impl IntoIterator<Item = &'a SteadyStage>) -> Vec<String> {
+    stages.into_iter().filter_map(|h| kept_window_warning(&h.stage, &h.steady)).collect()
 }
 
 /// k of τ = k·|T|/R³ for a stage's tool: the shear head follows

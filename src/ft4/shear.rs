@@ -144,7 +144,7 @@ impl Ft4Test for Shear {
                 .filter_map(|(s, t)| t.as_ref().map(|t| (*s, t)))
                 .map(|(s, t)| Ok((t.select(None, |_, w, _| w > 0.0)?, sigma_of(s))))
                 .collect::<Result<Vec<_>, crate::responses::ResponseError>>()?;
-            shear_test(&pre_s, run.scene.shear.pre_shear_pa, &ys, unavailable, &run.options)
+            shear_test(&pre_s, run.scene.shear.pre_shear_pa, &ys, unavailable, &run.options_for(PRE))
         };
         let with_unload = |mut t: ShearTest| {
             for y in &mut t.yield_stages {
@@ -174,6 +174,9 @@ fn unload_min_normal_stress_pa(s: &ToolSeries) -> Option<f64> {
 fn report(run: &FinishedRun, t: ShearTest, r: f64) -> TestReport {
     let mut rep = TestReport::new(t.responses(), TestDetails::Shear(Box::new(t.clone())));
     rep.set_points.push(SetPointSummary::of(PRE, &t.pre_shear.set_point));
+    rep.warnings.extend(super::kept_window_warnings([&t.pre_shear]));
+    let height = t.pre_shear.height.as_ref();
+    rep.warnings.extend(height.and_then(|h| super::kept_window_warning(&format!("{} head height", t.pre_shear.stage), h)));
     for m in &t.missing_yield_points {
         rep.warnings.push(format!(
             "{}: no yield point at σ = {:.3} kPa ({}); the locus uses the other {}",

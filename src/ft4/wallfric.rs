@@ -56,12 +56,13 @@ impl Ft4Test for WallFriction {
         let st = run.manifest.stage(WALLFRIC)?;
         let StageKind::Wallfric { steps_pa, .. } = &st.kind else { return None };
         let s = run.series(st)?;
-        let w = match extract(&s, steps_pa, &run.options) {
+        let w = match extract(&s, steps_pa, &run.options_for(WALLFRIC)) {
             Ok(w) => w,
             Err(e) => return Some(Err(Failure::extraction(WALLFRIC, e.to_string()))),
         };
         let mut rep = TestReport::new(w.responses(), TestDetails::Wallfric(Box::new(w.clone())));
         rep.set_points = w.stages.iter().map(|h| SetPointSummary::of(&h.stage, &h.set_point)).collect();
+        rep.warnings = super::kept_window_warnings(&w.stages);
         // The largest I of the steps (the lowest σ at one speed).
         let largest = w.stages.iter().filter_map(|h| run.inertial_number(h.omega_rad_s, s.radius_m, h.normal_stress_pa)).reduce(f64::max);
         rep.inertial_numbers.extend(largest.map(|i| (WALLFRIC.to_string(), i)));

@@ -7,7 +7,7 @@ use super::mohr::{MohrAnalysis, mohr_analysis_on_locus};
 use super::series::{StageSeries, columns};
 use super::setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 use super::stats::mean;
-use super::steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state};
+use super::steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state, steady_state_kept};
 use super::wall::{WallFriction, wall_friction};
 use super::yield_rule::{YieldDetection, YieldRule, detect_yield};
 use super::{ResponseError, ResponseKey};
@@ -33,6 +33,12 @@ pub struct ExtractOptions {
     /// (critical state: τ and the bed volume steady); `None`: not tested.
     /// Its window is replaced by the one τ was steady over.
     pub pre_shear_height: Option<SteadyCriterion>,
+    /// Every hold of the stage ended on the deck's own window-mean test (no
+    /// loop reached its cap). A steady window that then fails the re-test
+    /// on the printed samples, which scatter more than the deck's window
+    /// means, is kept and flagged (`over_limit`) instead of refused; with
+    /// `false` (a capped loop, or unknown) it is refused.
+    pub deck_accepted: bool,
 }
 
 impl Default for ExtractOptions {
@@ -51,6 +57,7 @@ impl Default for ExtractOptions {
             set_point_tolerance: DEFAULT_SET_POINT_TOLERANCE,
             min_yield_points: None,
             pre_shear_height: None,
+            deck_accepted: false,
         }
     }
 }
@@ -88,7 +95,13 @@ pub fn steady_stage(
     target_pa: f64,
     opts: &ExtractOptions,
 ) -> Result<SteadyStage, ResponseError> {
-    steady_stage_with(series, column, target_pa, &opts.steady, opts.set_point_tolerance)
+    steady_stage_with(series, column, target_pa, &opts.steady, opts)
+}
+
+/// [`steady_state`], or [`steady_state_kept`] when the deck accepted the
+/// holds (`deck_accepted`).
+fn steady_of(what: &str, t: &[f64], v: &[f64], criterion: &SteadyCriterion, deck_accepted: bool) -> Result<SteadyState, ResponseError> {
+    if deck_accepted { steady_state_kept(what, t, v, criterion) } else { steady_state(what, t, v, criterion) }
 }
 
 fn steady_stage_with(
@@ -96,18 +109,18 @@ fn steady_stage_with(
     column: &str,
     target_pa: f64,
     criterion: &SteadyCriterion,
-    set_point_tolerance: f64,
+    opts: &ExtractOptions,
 ) -> Result<SteadyStage, ResponseError> {
     let t = series.column(columns::TIME_S)?;
     let v = series.column(column)?;
     let sigma = series.column(columns::NORMAL_STRESS_PA)?;
-    let steady = steady_state(&format!("stage `{}` column `{column}`", series.stage), t, v, criterion)?;
+    let steady = steady_of(&format!("stage `{}` column `{column}`", series.stage), t, v, criterion, opts.deck_accepted)?;
     let window = &sigma[steady.start_index..=steady.end_index];
     Ok(SteadyStage {
         stage: series.stage.clone(),
         steady,
         normal_stress_pa: mean(window),
-        set_point: set_point_check(&series.stage, target_pa, window, set_point_tolerance)?,
+        set_point: set_point_check(&series.stage, target_pa, window, opts.set_point_tolerance)?,
         omega_rad_s: mean_speed(series, steady.start_index, steady.end_index + 1),
         height: None,
     })
@@ -211,7 +224,7 @@ pub fn shear_test(
         let t = pre_shear.column(columns::TIME_S)?;
         let z = pre_shear.column(columns::HEAD_Z_M)?;
         let window = SteadyCriterion { window: SteadyWindow::LastSeconds(pre.steady.end_s - pre.steady.start_s), ..c };
-        pre.height = Some(steady_state(&format!("stage `{}` head height", pre_shear.stage), t, z, &window)?);
+        pre.height = Some(steady_of(&format!("stage `{}` head height", pre_shear.stage), t, z, &window, opts.deck_accepted)?);
     }
     let required = opts.min_yield_points.unwrap_or(yields.len() + unavailable.len());
     let (mut stages, mut missing) = (Vec::new(), unavailable);
@@ -289,7 +302,7 @@ pub fn compress_test(
     };
     let holds = holds
         .iter()
-        .map(|(s, target)| steady_stage_with(s, columns::HEAD_Z_M, *target, &criterion, opts.set_point_tolerance))
+        .map(|(s, target)| steady_stage_with(s, columns::HEAD_Z_M, *target, &criterion, opts))
         .collect::<Result<Vec<_>, _>>()?;
     let steps: Vec<CompressionStep> = holds
         .iter()
@@ -485,12 +498,17 @@ mod tests {
                 ("normal_stress_pa", vec![15e3; 1000]),
             ],
         );
-        let e = compress_test(0.0, 0.02, &[(creeping, 15e3)], &ExtractOptions::default()).unwrap_err();
+        let e = compress_test(0.0, 0.02, &[(creeping.clone(), 15e3)], &ExtractOptions::default()).unwrap_err();
         assert!(
             matches!(e, ResponseError::NoSteadyWindow { relative_drift, window_s, .. }
                 if (relative_drift - 2e-3 * window_s / 0.02).abs() < 1e-9),
             "{e}"
         );
+        // When the deck's own test ended the hold, the window is kept and flagged.
+        let accepted = ExtractOptions { deck_accepted: true, ..ExtractOptions::default() };
+        let kept = compress_test(0.0, 0.02, &[(creeping, 15e3)], &accepted).unwrap();
+        let s = kept.holds[0].steady;
+        assert!(s.over_limit && (s.relative_drift - 2e-3 * (s.end_s - s.start_s) / 0.02).abs() < 1e-9, "{s:?}");
     }
 
     #[test]

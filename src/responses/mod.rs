@@ -79,7 +79,7 @@ pub use mohr::{MohrAnalysis, MohrCircle, MohrConstruction, mohr_analysis, mohr_a
 pub use series::StageSeries;
 pub use setpoint::{DEFAULT_SET_POINT_TOLERANCE, SetPointCheck, set_point_check};
 pub use stats::{LineFit, batch_means_se, fit_line, mean, std_dev};
-pub use steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state};
+pub use steady::{DriftReference, SteadyCriterion, SteadyState, SteadyWindow, steady_state, steady_state_kept};
 pub use stress::{
     DEFAULT_SHEAR_BAND_DIAMETERS, QUASI_STATIC_INERTIAL_NUMBER, inertial_number, inertial_number_of_compression, inertial_number_of_rotation, max_speed_m_s,
     normal_stress_from_force_pa, normal_stress_series_pa, shear_band_width_m, shear_rate_from_tip_speed,

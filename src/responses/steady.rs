@@ -91,11 +91,38 @@ pub struct SteadyState {
     pub relative_drift_se: Option<f64>,
     /// The criterion applied.
     pub criterion: SteadyCriterion,
+    /// The relative drift exceeds the criterion, and the window was kept
+    /// anyway ([`steady_state_kept`]): the deck's own window-mean test
+    /// accepted it, and the re-test on the printed samples, which scatter
+    /// more, did not.
+    pub over_limit: bool,
 }
 
 /// Test the trailing window of `values(time_s)` for steadiness; `what`
 /// names the series in errors. Times must be finite and non-decreasing.
 pub fn steady_state(
+    what: &str,
+    time_s: &[f64],
+    values: &[f64],
+    criterion: &SteadyCriterion,
+) -> Result<SteadyState, ResponseError> {
+    let s = steady_state_kept(what, time_s, values, criterion)?;
+    if s.over_limit {
+        return Err(ResponseError::NoSteadyWindow {
+            what: what.to_string(),
+            window_s: s.end_s - s.start_s,
+            samples: s.samples,
+            relative_drift: s.relative_drift,
+            max_relative_drift: criterion.max_relative_drift,
+        });
+    }
+    Ok(s)
+}
+
+/// The statistics of [`steady_state`]'s trailing window, kept even when it
+/// fails the drift criterion (then `over_limit` is set); bad input is
+/// still refused.
+pub fn steady_state_kept(
     what: &str,
     time_s: &[f64],
     values: &[f64],
@@ -169,16 +196,8 @@ pub fn steady_state(
         relative_drift,
         relative_drift_se,
         criterion: *criterion,
+        over_limit: relative_drift.is_nan() || relative_drift > criterion.max_relative_drift,
     };
-    if relative_drift.is_nan() || relative_drift > criterion.max_relative_drift {
-        return Err(ResponseError::NoSteadyWindow {
-            what: what.to_string(),
-            window_s: span,
-            samples: tw.len(),
-            relative_drift,
-            max_relative_drift: criterion.max_relative_drift,
-        });
-    }
     Ok(result)
 }
 
@@ -287,6 +306,11 @@ mod tests {
         };
         let s = steady_state("tau", &t, &v, &loose).unwrap();
         assert!((s.drift_per_s - 500.0).abs() < 1e-9 && (s.mean - 1400.0).abs() < 1e-9);
+        assert!(!s.over_limit);
+        // Kept at the default 5 %: the same statistics, flagged over the limit.
+        let kept = steady_state_kept("tau", &t, &v, &SteadyCriterion::default()).unwrap();
+        assert!(kept.over_limit && (kept.relative_drift - 200.0 / 1400.0).abs() < 1e-9 && kept.samples == 401);
+        assert_eq!(SteadyState { over_limit: false, criterion: s.criterion, ..kept }, s);
     }
 
     /// A piston creeping 0.1 mm/s at z ≈ 15 mm over a 0.4 s window moves
