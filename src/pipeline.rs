@@ -75,10 +75,12 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
 }
 
 /// Where the numbers come from: engine, version (from the fill's banner),
-/// particles after the fill (its series' last `atoms`), throughput.
+/// particles in the tested bed (the last `atoms` of the conditioning's
+/// series, else the fill's: after the split), throughput.
 fn provenance(scene: &Scene, manifest: &Manifest, engine: &dyn Engine, outcomes: &BTreeMap<String, StageOutcome>, wall_s: f64) -> Provenance {
     let fill = outcomes.get(ft4::fill::FILL);
-    let particle_count = fill
+    let bed = outcomes.get(ft4::condition::CONDITION).or(fill);
+    let particle_count = bed
         .and_then(|o| o.series.as_ref())
         .and_then(|t| t.column("atoms").ok().and_then(|a| a.last().copied()))
         .unwrap_or(0.0) as u64;

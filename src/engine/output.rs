@@ -138,7 +138,8 @@ pub struct Provenance {
     /// Wall time of this run [s]; stages reused from an earlier run add
     /// nothing to it (their own wall times stay in `stages`).
     pub wall_time_s: f64,
-    /// Particles in the vessel after the fill.
+    /// Particles in the tested bed: after the split (the conditioning's,
+    /// or the fill's when the bed is not conditioned).
     pub particle_count: u64,
     /// Σ atoms × steps over all stages / Σ stage loop time [1/s].
     pub atom_steps_per_s: f64,

@@ -214,7 +214,7 @@ fn report(run: &FinishedRun, t: ShearTest, r: f64) -> TestReport {
         rep.inertial_numbers.push((PRE.into(), i));
     }
     if let Some(note) = &t.mohr_note {
-        rep.warnings.push(format!("shear: Mohr analysis: {note}"));
+        rep.warnings.push(format!("shear: {note}"));
     }
     rep.figures.push(run.figure("figures/yield-locus.svg", |p| run_figures::shear_locus(p, &t)));
     rep.figures.push(run.figure("figures/yield-windows.svg", |p| run_figures::yield_windows(p, &t)));
