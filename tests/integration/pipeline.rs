@@ -157,7 +157,9 @@ fn a_timed_out_stage_is_reported_and_yields_no_response() {
 fn a_rerun_reuses_finished_stages_and_runs_again_what_changed() {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
-    let scene_with = |top: &str| scene_file(dir.path(), &format!("tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, {top}]\n"));
+    // d = 100 µm, the study's smallest: its 80 µm class is below LIGGGHTS'
+    // default particle-template volume limit, which the fill deck lowers.
+    let scene_with = |top: &str| scene_file(dir.path(), &format!("tests = [\"compress\"]\n[material]\ndiameter_m = 100e-6\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, {top}]\n"));
     let out = dir.path().join("run");
     let run = |scene: &Path, extra: &[&str]| -> String {
         let o = run_liggghts(scene, &out).args(extra).output().unwrap();
