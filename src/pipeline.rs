@@ -34,6 +34,7 @@ use crate::config::scene::Scene;
 use crate::deck::Manifest;
 use crate::engine::{Engine, EngineError, Provenance, RunOptions, RunOutput, RunStatus, Runner, StageOutcome, schedule};
 use crate::ft4::{self, FinishedRun};
+use crate::responses::Bed;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -59,11 +60,12 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
     let mut warnings: Vec<String> = stages.iter().flat_map(|o| o.warnings.iter().cloned()).collect();
     warnings.extend(eval.warnings);
     let complete = failures.is_empty() && stages.iter().all(|o| o.is_ok());
+    let provenance = provenance(scene, &plan.manifest, engine.as_ref(), &outcomes, eval.details.bed.as_ref(), started.elapsed().as_secs_f64());
     let output = RunOutput {
         status: if complete { RunStatus::Ok } else { RunStatus::Failed },
         responses: eval.responses,
         details: eval.details,
-        provenance: provenance(scene, &plan.manifest, engine.as_ref(), &outcomes, started.elapsed().as_secs_f64()),
+        provenance,
         stages: stages.iter().map(|o| o.report.clone()).collect(),
         failures,
         warnings,
@@ -75,15 +77,22 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
 }
 
 /// Where the numbers come from: engine, version (from the fill's banner),
-/// particles in the tested bed (the last `atoms` of the conditioning's
-/// series, else the fill's: after the split), throughput.
-fn provenance(scene: &Scene, manifest: &Manifest, engine: &dyn Engine, outcomes: &BTreeMap<String, StageOutcome>, wall_s: f64) -> Provenance {
+/// particles in the tested bed (`bed`, as the evaluation read it after the
+/// split; without one, the fill's last `atoms`), throughput.
+fn provenance(
+    scene: &Scene,
+    manifest: &Manifest,
+    engine: &dyn Engine,
+    outcomes: &BTreeMap<String, StageOutcome>,
+    bed: Option<&Bed>,
+    wall_s: f64,
+) -> Provenance {
     let fill = outcomes.get(ft4::fill::FILL);
-    let bed = outcomes.get(ft4::condition::CONDITION).or(fill);
-    let particle_count = bed
-        .and_then(|o| o.series.as_ref())
-        .and_then(|t| t.column("atoms").ok().and_then(|a| a.last().copied()))
-        .unwrap_or(0.0) as u64;
+    let fill_atoms = || {
+        let atoms = fill.and_then(|o| o.series.as_ref()).and_then(|t| t.column("atoms").ok().and_then(|a| a.last().copied()));
+        atoms.unwrap_or(0.0) as u64
+    };
+    let particle_count = bed.map_or_else(fill_atoms, |b| b.particles);
     let version = fill.and_then(|o| o.version.clone()).unwrap_or_else(|| "unknown".into());
     let (atom_steps, loop_wall) = outcomes
         .values()

@@ -340,7 +340,7 @@ impl<'a> Planner<'a> {
     /// `track_z`: the deck creates the mesh, so it knows its height.
     pub fn head_tool(&self, track_z: bool) -> serde_json::Value {
         let g = &self.geometry;
-        let k = self.scene.shear.torque_convention.factor();
+        let k = tool_torque_factor(self.scene, true);
         json!({"id": "head", "file": "head.stl", "type": 3, "radius": g.head_radius_m, "gap": 0.6 * g.d_max_m, "track_z": track_z, "torque_factor": k})
     }
 
@@ -348,7 +348,7 @@ impl<'a> Planner<'a> {
     /// `disc.stl`, atom type 2 (wall material).
     pub fn disc_tool(&self, id: &str) -> serde_json::Value {
         let g = &self.geometry;
-        let k = crate::responses::UNIFORM_TORQUE_FACTOR;
+        let k = tool_torque_factor(self.scene, false);
         json!({"id": id, "file": "disc.stl", "type": 2, "radius": g.tool_radius_m, "gap": 0.6 * g.d_max_m, "track_z": true, "torque_factor": k})
     }
 
@@ -435,6 +435,14 @@ pub fn write_plan(plan: &Plan, out_dir: &Path) -> Result<(), DeckError> {
     let json = serde_json::to_string_pretty(&plan.manifest).expect("manifest serializes");
     crate::util::write_atomic(&p, json.as_bytes()).map_err(io(&p))?;
     Ok(())
+}
+
+/// k of τ = k·|T|/R³ for a tool, in the deck and in the extraction: the
+/// shear head (`shear_head`) follows `shear.torque_convention`; a flat disc
+/// (piston, wall-friction disc) slides on the bed with τ = μ_w σ uniform
+/// over it.
+pub fn tool_torque_factor(scene: &Scene, shear_head: bool) -> f64 {
+    if shear_head { scene.shear.torque_convention.factor() } else { crate::responses::UNIFORM_TORQUE_FACTOR }
 }
 
 #[cfg(test)]

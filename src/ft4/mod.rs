@@ -127,7 +127,7 @@ impl FinishedRun<'_> {
             name: &stage.name,
             table: o.series.as_ref()?,
             radius_m: self.tool_radius_m(&stage.kind),
-            torque_factor: torque_factor(self.scene, &stage.kind),
+            torque_factor: crate::deck::tool_torque_factor(self.scene, drives_head(&stage.kind)),
         })
     }
 
@@ -148,10 +148,7 @@ impl FinishedRun<'_> {
     /// Radius of the tool a stage kind drives [m]: the shear head, else the
     /// piston or wall-friction disc.
     pub fn tool_radius_m(&self, kind: &StageKind) -> f64 {
-        match kind {
-            StageKind::ShearPre { .. } | StageKind::ShearYield { .. } => self.manifest.geometry.head_radius_m,
-            _ => self.manifest.geometry.tool_radius_m,
-        }
+        if drives_head(kind) { self.manifest.geometry.head_radius_m } else { self.manifest.geometry.tool_radius_m }
     }
 
     /// I of a stage from the speed it ran at (the ω the series holds over
@@ -165,6 +162,11 @@ impl FinishedRun<'_> {
     pub fn figure(&self, file: &str, draw: impl FnOnce(&Path) -> Result<(), FigureError>) -> (String, Result<(), FigureError>) {
         (file.to_string(), draw(&self.out_dir.join(file)))
     }
+}
+
+/// Does a stage of this kind drive the shear head (else a flat disc)?
+fn drives_head(kind: &StageKind) -> bool {
+    matches!(kind, StageKind::ShearPre { .. } | StageKind::ShearYield { .. })
 }
 
 /// The warning for a steady window kept above its drift limit
@@ -183,15 +185,6 @@ pub fn kept_window_warnings<'a>(stages: impl IntoIterator<Item = &'a SteadyStage
     stages.into_iter().filter_map(|h| kept_window_warning(&h.stage, &h.steady)).collect()
 }
 
-/// k of τ = k·|T|/R³ for a stage's tool: the shear head follows
-/// `shear.torque_convention`; the wall-friction disc slides on the bed with
-/// τ = μ_w σ uniform over it.
-pub fn torque_factor(scene: &Scene, kind: &StageKind) -> f64 {
-    match kind {
-        StageKind::ShearPre { .. } | StageKind::ShearYield { .. } => scene.shear.torque_convention.factor(),
-        _ => crate::responses::UNIFORM_TORQUE_FACTOR,
-    }
-}
 
 /// Everything the tests found in one run.
 #[derive(Debug, Default)]
