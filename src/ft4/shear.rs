@@ -32,6 +32,7 @@ fn yield_rule(p: &Planner) -> YieldRule {
         ramp_windows: s.yield_ramp_windows,
         peak_drop: s.peak_drop,
         plateau: (s.yield_rule == YieldRuleKind::PeakOrPlateau).then_some(PlateauRule { rise: s.plateau_rise, windows: s.plateau_windows }),
+        softening_sds: s.softening_sds,
     }
 }
 
@@ -199,7 +200,7 @@ fn report(run: &FinishedRun, t: ShearTest, r: f64) -> TestReport {
                 y.set_point.target_pa / 1e3
             ));
         }
-        if y.detection.kind == YieldKind::Plateau {
+        if y.detection.kind == YieldKind::Plateau && !y.detection.softened {
             rep.warnings.push(format!(
                 "{}: the yield point at σ = {:.3} kPa is a plateau (τ levelled off without dropping): steady flow, not incipient failure; `shear.yield_rule = \"peak\"` accepts peaks only",
                 y.stage,

@@ -3,7 +3,7 @@
 //! compressibility curve and the wall yield locus. Stresses in kPa.
 
 use super::figures::{FigureError, padded, write_svg};
-use crate::responses::{CompressTest, MohrCircle, ShearTest, WallFrictionTest};
+use crate::responses::{CompressTest, MohrCircle, ShearTest, WallFrictionTest, YieldDetection};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
@@ -105,7 +105,7 @@ pub fn yield_windows(path: &Path, t: &ShearTest) -> Result<(), FigureError> {
                 y.detection.window_means_pa.iter().enumerate().map(|(i, v)| ((i + 1) as f64, v / KPA)).collect();
             c.draw_series(LineSeries::new(line, colour.stroke_width(2)))
                 .map_err(|e| e.to_string())?
-                .label(format!("σ = {:.2} kPa ({})", y.point.normal_stress_pa / KPA, format!("{:?}", y.detection.kind).to_lowercase()))
+                .label(format!("σ = {:.2} kPa ({})", y.point.normal_stress_pa / KPA, kind_label(&y.detection)))
                 .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 16, yy)], colour));
             let peak = (y.detection.window as f64, y.detection.shear_stress_pa / KPA);
             c.draw_series(std::iter::once(Circle::new(peak, 6, colour.stroke_width(2)))).map_err(|e| e.to_string())?;
@@ -113,6 +113,13 @@ pub fn yield_windows(path: &Path, t: &ShearTest) -> Result<(), FigureError> {
         c.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE).border_style(BLACK).draw().map_err(|e| e.to_string())?;
         Ok(())
     })
+}
+
+/// How a yield point was found, for a legend: "peak", "plateau", or
+/// "plateau, −7 %" when τ fell significantly after its maximum.
+fn kind_label(d: &YieldDetection) -> String {
+    let kind = format!("{:?}", d.kind).to_lowercase();
+    if d.softened { format!("{kind}, −{:.0} %", 100.0 * d.post_peak_drop) } else { kind }
 }
 
 /// A line with dots through (x, y) points: one curve of a run.

@@ -25,6 +25,18 @@
 //! LIGGGHTS as the head beds in) is left out by construction. The largest of
 //! K noisy window means is biased upwards by about one window-mean standard
 //! deviation for K ≈ 5; `window_noise_pa` reports that standard deviation.
+//!
+//! **Softening.** A drop smaller than `peak_drop` still marks incipient
+//! failure when it is real: with s the window noise, the detection is
+//! `softened` when both of the last two windows at confirmation lie after
+//! the maximum and below M − max(`softening_sds`·s, rise·M) (rise: the
+//! plateau band, 0 for peaks only). s rests on a few second differences,
+//! so it scatters, and the false-alarm rate is well above the Gaussian
+//! ≈ 5e-4 of exact s. Measured over 5 000 seeds at 3 SDs: 2.2 % of noisy
+//! flat plateaus (window-mean CV 1.6 %) are called softened, and 95 % of
+//! 6 % drops at a window-mean CV of 0.6 % are found (4 SDs: 0.6 % and
+//! 75 %). The deck's stop (`kind`) and the yield value M are unchanged by
+//! it; only the report's reading of them.
 use super::ResponseError;
 use super::stats::{check_series, mean};
 use serde::{Deserialize, Serialize};
@@ -41,6 +53,14 @@ pub struct YieldRule {
     pub peak_drop: f64,
     /// Accept a plateau as the yield point; `None` = peaks only.
     pub plateau: Option<PlateauRule>,
+    /// Window-noise SDs a drop after the maximum must exceed for the
+    /// detection to count as softened (see the module doc).
+    #[serde(default = "default_softening_sds")]
+    pub softening_sds: f64,
+}
+
+fn default_softening_sds() -> f64 {
+    3.0
 }
 
 impl Default for YieldRule {
@@ -53,6 +73,7 @@ impl Default for YieldRule {
             ramp_windows: 3,
             peak_drop: 0.25,
             plateau: Some(PlateauRule { rise: 0.02, windows: 5 }),
+            softening_sds: default_softening_sds(),
         }
     }
 }
@@ -96,6 +117,26 @@ pub struct YieldDetection {
     pub warning: Option<String>,
     /// All window means of τ up to the confirming one [Pa].
     pub window_means_pa: Vec<f64>,
+    /// (M − max(m_{n−1}, m_n))/M: how far the last two window means at
+    /// confirmation lie below the yield value (0 when either of them is the
+    /// maximum or precedes it) [-].
+    pub post_peak_drop: f64,
+    /// τ fell significantly after its maximum (see the module doc): a peak
+    /// of incipient failure, whichever way the deck stopped.
+    pub softened: bool,
+}
+
+/// The post-peak drop of means `m` confirmed at index `n` with the maximum
+/// at `best` (see [`YieldDetection::post_peak_drop`]), and whether it is
+/// more than `sds` window noises `noise` and the plateau band `rise` below
+/// the maximum.
+fn post_peak_drop(m: &[f64], best: usize, n: usize, noise: f64, rise: f64, sds: f64) -> (f64, bool) {
+    if n < best + 2 || m[best] <= 0.0 {
+        return (0.0, false);
+    }
+    let drop = m[best] - m[n - 1].max(m[n]);
+    let significant = drop > (sds * noise).max(rise * m[best]);
+    (drop / m[best], significant)
 }
 
 /// Means of consecutive blocks of `n` values; a trailing partial block is
@@ -132,6 +173,9 @@ pub fn detect_yield(
     let bad = |message: String| ResponseError::InvalidParameter { what: what.to_string(), message };
     if rule.samples_per_window == 0 {
         return Err(bad("samples_per_window must be ≥ 1".into()));
+    }
+    if !(rule.softening_sds > 0.0 && rule.softening_sds.is_finite()) {
+        return Err(bad(format!("softening_sds must be > 0, got {}", rule.softening_sds)));
     }
     if !(rule.peak_drop > 0.0 && rule.peak_drop < 1.0) {
         return Err(bad(format!("peak_drop must be in (0, 1), got {}", rule.peak_drop)));
@@ -170,6 +214,7 @@ pub fn detect_yield(
         if let Some(kind) = kind {
             let block = best * spw..(best + 1) * spw;
             let noise = window_noise(&m[rule.ramp_windows.min(n)..=n]);
+            let (drop, softened) = post_peak_drop(&m, best, n, noise, rise, rule.softening_sds);
             let warning = (rule.peak_drop * m[best] < 4.0 * noise).then(|| {
                 format!(
                     "window means scatter by {noise:.3e} ({:.1} % of the yield value): a {} drop is within 4 noise SDs; use longer windows or more particles",
@@ -187,6 +232,8 @@ pub fn detect_yield(
                 window_noise_pa: noise,
                 warning,
                 window_means_pa: m[..=n].to_vec(),
+                post_peak_drop: drop,
+                softened,
             });
         }
     }
@@ -219,6 +266,7 @@ mod tests {
         ramp_windows: 3,
         peak_drop: 0.25,
         plateau: Some(PlateauRule { rise: 0.02, windows: 5 }),
+        softening_sds: 3.0,
     };
 
     #[test]
@@ -280,6 +328,7 @@ mod tests {
         for (bad, says) in [
             (YieldRule { samples_per_window: 0, ..RULE }, "samples_per_window"),
             (YieldRule { peak_drop: 1.0, ..RULE }, "peak_drop"),
+            (YieldRule { softening_sds: 0.0, ..RULE }, "softening_sds"),
             (YieldRule { plateau: Some(PlateauRule { rise: -0.1, windows: 5 }), ..RULE }, "plateau rise"),
         ] {
             let e = run(&blocks(&[1.0; 10]), &bad).unwrap_err();
@@ -310,6 +359,50 @@ mod tests {
         // Measured: 17.8 Pa (+12 %); the bounds are set around that figure.
         let avg = crate::responses::mean(&noise_estimates);
         assert!(avg > 0.9 * 15.81 && avg < 1.3 * 15.81, "{avg}");
+    }
+
+    /// Hand-worked softening: 0.3, 0.7, 1.0 (last step up, window 3), then
+    /// 1.0, 0.95, 0.9, 0.9, 0.9 → plateau at window 8; the last two means
+    /// are 10 % below the maximum, beyond the 2 % band (the means' second
+    /// differences 0, 0.05, 0 give noise 0) → softened. A 1 % dip is not.
+    #[test]
+    fn a_drop_after_the_maximum_is_softening_and_a_dip_is_not() {
+        let d = run(&blocks(&[0.3, 0.7, 1.0, 1.0, 0.95, 0.9, 0.9, 0.9, 0.9]), &RULE).unwrap();
+        assert_eq!((d.kind, d.window, d.confirmed_window), (YieldKind::Plateau, 3, 8));
+        assert!((d.post_peak_drop - 0.1).abs() < 1e-12 && d.softened, "{d:?}");
+        let dip = run(&blocks(&[0.3, 0.7, 1.0, 1.0, 0.99, 1.0, 0.99, 0.99, 0.99]), &RULE).unwrap();
+        assert!((dip.post_peak_drop - 0.01).abs() < 1e-12 && !dip.softened, "{dip:?}");
+        // The maximum among the last two windows: no drop to speak of.
+        let late = run(&blocks(&[0.3, 0.7, 1.0, 1.0, 1.0, 1.0, 1.0, 1.01, 1.0]), &RULE).unwrap();
+        assert_eq!((late.post_peak_drop, late.softened), (0.0, false));
+    }
+
+    /// Noisy: τ = 1000·(1 − e^(−i/8)) Pa, less a decline of 60 Pa (6 %)
+    /// between samples 60 and 80, with 2 % white noise per sample
+    /// (window-mean SD 6.3 Pa, 0.6 %, as in LIGGGHTS yield stages at 1 200
+    /// particles; 3 SDs = 19 Pa), and the flat plateau of
+    /// `noisy_plateaus_give_the_level_within_the_max_bias` (5 % noise).
+    /// Over 5 000 seeds (measured once, see the module doc) 95 % of the
+    /// drops were found and 2.2 % of the plateaus called softened; over
+    /// these 200 seeds the bounds are ≥ 180 found and ≤ 12 false alarms
+    /// (≈ 3 binomial SDs from those rates).
+    #[test]
+    fn noisy_softening_is_found_and_a_noisy_plateau_is_not_called_softened() {
+        let mut noise = Noise::new(11);
+        let (mut softened, mut false_alarms) = (0, 0);
+        for _ in 0..200 {
+            let peaked: Vec<f64> = (0..400)
+                .map(|i| {
+                    let i = i as f64;
+                    1000.0 * (1.0 - (-i / 8.0).exp()) - 60.0 * ((i - 60.0) / 20.0).clamp(0.0, 1.0)
+                })
+                .collect();
+            softened += usize::from(run(&noise.add(&peaked, 20.0), &RULE).unwrap().softened);
+            let flat: Vec<f64> = (0..400).map(|i| 1000.0 * (1.0 - (-(i as f64) / 25.0).exp())).collect();
+            false_alarms += usize::from(run(&noise.add(&flat, 50.0), &RULE).unwrap().softened);
+        }
+        assert!(softened >= 180, "softening found in {softened} of 200");
+        assert!(false_alarms <= 12, "a flat plateau called softened {false_alarms} times in 200");
     }
 
     /// Window noise comparable to the drop is flagged: after the ramp the

@@ -248,10 +248,15 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     let solid = resp["bulk_density"].as_f64().unwrap() / 1540.0;
     assert!((0.45..=0.65).contains(&solid), "bulk density / particle density = {solid}");
     assert_eq!(r["details"]["bed"]["stage"], "condition");
-    // No plateau passes as a yield point without a warning.
+    // No plateau passes as a yield point without a warning, unless τ fell
+    // after its maximum by more than the rule's significance (softened).
     let warnings: Vec<&str> = r["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
     for y in r["details"]["shear"]["yield_stages"].as_array().unwrap() {
-        if y["detection"]["kind"] == "plateau" {
+        let d = &y["detection"];
+        let drop = d["post_peak_drop"].as_f64().unwrap();
+        assert!((0.0..1.0).contains(&drop), "post-peak drop {drop}");
+        assert!(d["softened"] == false || drop > 0.02, "softened with a drop inside the plateau band: {d}");
+        if d["kind"] == "plateau" && d["softened"] == false {
             let stage = y["stage"].as_str().unwrap();
             assert!(warnings.iter().any(|w| w.starts_with(stage) && w.contains("plateau")), "{stage}: plateau without a warning: {warnings:?}");
         }

@@ -86,6 +86,12 @@ pub struct ShearTest {
     pub plateau_rise: f64,
     /// … for this many windows.
     pub plateau_windows: usize,
+    /// A yield point is `softened` (a peak of incipient failure, even when
+    /// the deck stopped on a plateau) when its last two window means lie
+    /// this many window-noise SDs, and the plateau band, below the maximum
+    /// **\[decision\]** (3: 2.2 % of noisy flat plateaus pass for softened,
+    /// 95 % of 6 % drops are found; `responses::yield_rule`).
+    pub softening_sds: f64,
     /// Relaxation after pre-shear, in windows at constant σ_pre without rotation.
     pub relax_windows: usize,
     /// `true`: each yield stage rotates at `tip_speed_m_s`·√(σ_k/σ_pre),
@@ -179,6 +185,7 @@ impl Default for ShearTest {
             yield_rule: YieldRuleKind::PeakOrPlateau,
             plateau_rise: 0.02,
             plateau_windows: 5,
+            softening_sds: 3.0,
             relax_windows: 1,
             scale_tip_speed: false,
             min_yield_points: None,

@@ -66,6 +66,7 @@ impl Scene {
             ("numerics.controller_stress_scale_pa", n.controller_stress_scale_pa),
             ("numerics.controller_integral_windows", n.controller_integral_windows),
             ("shear.peak_drop", s.peak_drop),
+            ("shear.softening_sds", s.softening_sds),
             ("shear.height_tolerance", s.height_tolerance),
             ("compress.creep_tolerance", self.compress.creep_tolerance),
             ("compress.contact_fraction", self.compress.contact_fraction),
