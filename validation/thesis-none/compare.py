@@ -4,9 +4,12 @@ examples/data/published-model.json) against the sweep in this folder
 (design.json, results.csv) and its fit (model.json, written by
 `ft4cal fit --results validation/thesis-none --select all --out validation/thesis-none/model.json`).
 
-Prints Markdown tables: the range of each response over the 16 factorial
+Prints Markdown tables: the range of each response over the factorial
 runs, ours against the range Eq. 14-17 span over the same runs; every
 coefficient of the published equations against ours with its standard error
+(in a fractional design, each of our terms against the sum of the published
+coefficients of its alias chain, up to two-factor words; published terms
+outside every chain are listed as not estimated)
 (residual standard deviation s of our fit over sqrt(N) for a +-1 column of
 the N factorial runs, s/sqrt(N + centre runs) for the intercept); and the
 centre point. Optional arguments: the folder (default: this one) and a
@@ -70,7 +73,7 @@ runs = {r["run"]: r for r in design["runs"]}
 factorial = [r for r in rows if not runs[int(r["run"])]["center"]]
 centre = [r for r in rows if runs[int(r["run"])]["center"]]
 print(f"Runs: {len(factorial)} factorial, {len(centre)} centre; shear stresses × {scale:g}\n")
-print("| response | ours: min … max over the 16 runs | Eq. 14–17: min … max | ours: centre | Eq.: centre |")
+print(f"| response | ours: min … max over the {len(factorial)} factorial runs | Eq. 14–17: min … max | ours: centre | Eq.: centre |")
 print("|---|---|---|---|---|")
 for resp in published["responses"]:
     key = resp["name"]
@@ -84,25 +87,39 @@ for resp in published["responses"]:
 
 print("\n| response | term | Eq. 14–17 | ours | ± SE |")
 print("|---|---|---|---|---|")
+
+
+def key_of(term):
+    """A term as a sorted tuple of our factor names ('1' -> ())."""
+    return () if term == "1" else tuple(sorted(term.split("*")))
+
+
+to_ours = {v: k for k, v in short.items()}
+# Alias chains of the design, up to two-factor words: in a fraction an
+# estimated term carries the sum of its chain's true coefficients.
+chains = {key_of(t): [key_of(t)] + [key_of(a) for a in al if a.count("*") <= 1] for t, al in design.get("aliases", {}).items()}
 for resp in published["responses"]:
     key = resp["name"]
     mine = next((r for r in ours["responses"] if r["name"] == key), None)
     if mine is None:
         continue
+    pub = {key_of("*".join(to_ours[f] for f in t.split("*")) if t != "1" else "1"): c for t, c in resp["terms"].items()}
     fit = mine.get("fit", {})
     s = fit.get("residual_sd")
     k = scale if key in stress_keys else 1.0
     n_runs = len(fit.get("runs_used", []))
     n_fact = n_runs - len(centre)
-    terms = ["1"] + [t for t in resp["terms"] if t != "1"]
-    extra = [t for t in mine["terms"] if t != "1" and sorted(short[f] for f in t.split("*")) not in [sorted(x.split("*")) for x in terms]]
-    for t in terms + [
-        "*".join(short[f] for f in t.split("*")) for t in extra
-    ]:
-        pub = resp["terms"].get(t, 0.0)
-        o = our_term(mine, t) * k
-        se = None
-        if s is not None:
-            se = k * s / math.sqrt(n_runs if t == "1" else max(n_fact, 1))
+    covered = set()
+    for t, c in mine["terms"].items():
+        kt = key_of(t)
+        chain = chains.get(kt, [kt])
+        covered.update(chain)
+        p_sum = sum(pub.get(m, 0.0) for m in chain)
+        label = " = ".join("*".join(short[f] for f in m) or "1" for m in chain)
+        se = k * s / math.sqrt(n_runs if kt == () else max(n_fact, 1)) if s is not None else None
         ses = f"{se:.2g}" if se is not None else "–"
-        print(f"| {key} | {t} | {pub:+.4g} | {o:+.4g} | {ses} |")
+        print(f"| {key} | {label} | {p_sum:+.4g} | {c * k:+.4g} | {ses} |")
+    for m, c in pub.items():
+        if m not in covered:
+            label = "*".join(short[f] for f in m) or "1"
+            print(f"| {key} | {label} | {c:+.4g} | not estimated | |")
