@@ -257,6 +257,14 @@ mod tests {
         }
     }
 
+    /// The scene's `[shear]` defaults give the yield rule's documented
+    /// default (`YieldRule::default()`): the two tables cannot drift apart.
+    #[test]
+    fn the_default_scene_stops_on_the_default_yield_rule() {
+        let p = super::super::plan(&scene("tests = [\"shear\"]\n"), None, 1).unwrap();
+        assert_eq!(p.manifest.yield_rule, Some(crate::responses::YieldRule::default()));
+    }
+
     /// With `scale_tip_speed`, every yield stage and wall-friction step has
     /// the inertial number of its reference (pre-shear, first wall step),
     /// computed through the responses' own I = γ̇d/√(σ/ρ); without it the

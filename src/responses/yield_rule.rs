@@ -32,10 +32,10 @@
 //! the maximum and below M − max(`softening_sds`·s, rise·M) (rise: the
 //! plateau band, 0 for peaks only). s rests on a few second differences,
 //! so it scatters, and the false-alarm rate is well above the Gaussian
-//! ≈ 5e-4 of exact s. Measured over 5 000 seeds at 3 SDs: 2.2 % of noisy
-//! flat plateaus (window-mean CV 1.6 %) are called softened, and 95 % of
-//! 6 % drops at a window-mean CV of 0.6 % are found (4 SDs: 0.6 % and
-//! 75 %). The deck's stop (`kind`) and the yield value M are unchanged by
+//! ≈ 5e-4 of exact s. Measured over 5 000 seeds at 3 SDs
+//! (`softening_rates_on_noisy_plateaus_and_drops`): 1.7 % of noisy flat
+//! plateaus (window-mean CV 1.6 %) are called softened, and 95 % of 6 %
+//! drops at a window-mean CV of 0.6 % are found (4 SDs: 0.56 % and 76 %). The deck's stop (`kind`) and the yield value M are unchanged by
 //! it; only the report's reading of them.
 use super::ResponseError;
 use super::stats::{check_series, mean};
@@ -55,12 +55,7 @@ pub struct YieldRule {
     pub plateau: Option<PlateauRule>,
     /// Window-noise SDs a drop after the maximum must exceed for the
     /// detection to count as softened (see the module doc).
-    #[serde(default = "default_softening_sds")]
     pub softening_sds: f64,
-}
-
-fn default_softening_sds() -> f64 {
-    3.0
 }
 
 impl Default for YieldRule {
@@ -73,7 +68,7 @@ impl Default for YieldRule {
             ramp_windows: 3,
             peak_drop: 0.25,
             plateau: Some(PlateauRule { rise: 0.02, windows: 5 }),
-            softening_sds: default_softening_sds(),
+            softening_sds: 3.0,
         }
     }
 }
@@ -377,32 +372,38 @@ mod tests {
         assert_eq!((late.post_peak_drop, late.softened), (0.0, false));
     }
 
-    /// Noisy: τ = 1000·(1 − e^(−i/8)) Pa, less a decline of 60 Pa (6 %)
-    /// between samples 60 and 80, with 2 % white noise per sample
-    /// (window-mean SD 6.3 Pa, 0.6 %, as in LIGGGHTS yield stages at 1 200
-    /// particles; 3 SDs = 19 Pa), and the flat plateau of
-    /// `noisy_plateaus_give_the_level_within_the_max_bias` (5 % noise).
-    /// Over 5 000 seeds (measured once, see the module doc) 95 % of the
-    /// drops were found and 2.2 % of the plateaus called softened; over
-    /// these 200 seeds the bounds are ≥ 180 found and ≤ 12 false alarms
-    /// (≈ 3 binomial SDs from those rates).
+    /// False alarms and power of the softening test, over 5 000 seeds: the
+    /// flat plateau of `noisy_plateaus_give_the_level_within_the_max_bias`
+    /// (5 % white noise per sample, window-mean CV 1.6 %), and τ =
+    /// 1000·(1 − e^(−i/8)) Pa less a 60 Pa (6 %) decline between samples 60
+    /// and 80 with 2 % noise (window-mean CV 0.6 %, as in LIGGGHTS yield
+    /// stages at 1 200 particles). These are the module doc's figures
+    /// (`cargo test --lib softening_rates -- --nocapture` prints them); the
+    /// bounds are 3 binomial SDs around them.
     #[test]
-    fn noisy_softening_is_found_and_a_noisy_plateau_is_not_called_softened() {
-        let mut noise = Noise::new(11);
-        let (mut softened, mut false_alarms) = (0, 0);
-        for _ in 0..200 {
-            let peaked: Vec<f64> = (0..400)
-                .map(|i| {
-                    let i = i as f64;
-                    1000.0 * (1.0 - (-i / 8.0).exp()) - 60.0 * ((i - 60.0) / 20.0).clamp(0.0, 1.0)
-                })
-                .collect();
-            softened += usize::from(run(&noise.add(&peaked, 20.0), &RULE).unwrap().softened);
-            let flat: Vec<f64> = (0..400).map(|i| 1000.0 * (1.0 - (-(i as f64) / 25.0).exp())).collect();
-            false_alarms += usize::from(run(&noise.add(&flat, 50.0), &RULE).unwrap().softened);
+    fn softening_rates_on_noisy_plateaus_and_drops() {
+        let flat: Vec<f64> = (0..400).map(|i| 1000.0 * (1.0 - (-(i as f64) / 25.0).exp())).collect();
+        let peaked: Vec<f64> = (0..400)
+            .map(|i| {
+                let i = i as f64;
+                1000.0 * (1.0 - (-i / 8.0).exp()) - 60.0 * ((i - 60.0) / 20.0).clamp(0.0, 1.0)
+            })
+            .collect();
+        const SEEDS: usize = 5000;
+        for (sds, false_alarm, found) in [(3.0, 0.0172, 0.950), (4.0, 0.0056, 0.764)] {
+            let rule = YieldRule { softening_sds: sds, ..RULE };
+            let mut noise = Noise::new(99);
+            let (mut alarms, mut hits) = (0usize, 0usize);
+            for _ in 0..SEEDS {
+                alarms += usize::from(run(&noise.add(&flat, 50.0), &rule).unwrap().softened);
+                hits += usize::from(run(&noise.add(&peaked, 20.0), &rule).unwrap().softened);
+            }
+            let (fa, pw) = (alarms as f64 / SEEDS as f64, hits as f64 / SEEDS as f64);
+            eprintln!("{sds} SDs: {:.2} % of flat plateaus softened, {:.1} % of 6 % drops found", 100.0 * fa, 100.0 * pw);
+            let within = |rate: f64, p: f64| (rate - p).abs() <= 3.0 * (p * (1.0 - p) / SEEDS as f64).sqrt();
+            assert!(within(fa, false_alarm), "{sds} SDs: false alarms {fa} against {false_alarm}");
+            assert!(within(pw, found), "{sds} SDs: found {pw} against {found}");
         }
-        assert!(softened >= 180, "softening found in {softened} of 200");
-        assert!(false_alarms <= 12, "a flat plateau called softened {false_alarms} times in 200");
     }
 
     /// Window noise comparable to the drop is flagged: after the ramp the

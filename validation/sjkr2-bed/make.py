@@ -6,11 +6,10 @@ compressibility test only, under four conditions:
     c30-nofill conditioning as shipped, cohesion off while filling and settling
     c0-fill    no conditioning (cycles = 0), cohesion on while filling
     c0-nofill  no conditioning, cohesion off while filling and settling
-and the same four made cohesionless (model none) as the reference.
-Run each with
+(the cohesionless reference is validation/seed-scatter-smoke/). Run each with
     ft4cal run --runner liggghts --scene DIR/NAME.toml --out DIR/NAME
 (two at a time on two cores) and tabulate with summarize.py DIR."""
-import os, re, sys
+import os, sys
 
 repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 out = sys.argv[1] if len(sys.argv) > 1 else "/tmp/sjkr2-bed"
@@ -20,19 +19,13 @@ for needle in ['model = "sjkr2"', "cycles = 1 ", 'tests = ["shear", "compress", 
     assert needle in base, needle
 base = base.replace('tests = ["shear", "compress", "wallfric"]', 'tests = ["compress"]')
 base = base.replace("stage_timeout_s = 900.0", "stage_timeout_s = 5400.0")
-for model in ["sjkr2", "none"]:
-    for cond in ["c30", "c0"]:
-        for fill in ["fill", "nofill"]:
-            if model == "none" and fill == "nofill":
-                continue  # no cohesion to switch off
-            s = base
-            if cond == "c0":
-                s = s.replace("cycles = 1 ", "cycles = 0 ")
-            if model == "none":
-                s = s.replace('model = "sjkr2"', 'model = "none"')
-                s = re.sub(r"\ncohesion_energy_density\s*=.*", "\n", s)
-            if fill == "nofill":
-                s = s.replace('model = "sjkr2"', 'model = "sjkr2"\nduring_fill = false')
-            name = f"{model}-{cond}-{fill}" if model == "sjkr2" else f"none-{cond}"
-            open(os.path.join(out, name + ".toml"), "w").write(s)
-            print(name)
+for cond in ["c30", "c0"]:
+    for fill in ["fill", "nofill"]:
+        s = base
+        if cond == "c0":
+            s = s.replace("cycles = 1 ", "cycles = 0 ")
+        if fill == "nofill":
+            s = s.replace('model = "sjkr2"', 'model = "sjkr2"\nduring_fill = false')
+        name = f"sjkr2-{cond}-{fill}"
+        open(os.path.join(out, name + ".toml"), "w").write(s)
+        print(name)

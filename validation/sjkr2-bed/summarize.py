@@ -4,7 +4,7 @@ the tested bed, its solid fraction, the compressibility at each step, and
 the share of the 15 kPa compressibility reached by 1 kPa."""
 import json, os, sys
 d = sys.argv[1] if len(sys.argv) > 1 else "/tmp/sjkr2-bed"
-names = ["none-c0", "none-c30", "sjkr2-c0-fill", "sjkr2-c0-nofill", "sjkr2-c30-fill", "sjkr2-c30-nofill"]
+names = ["sjkr2-c0-fill", "sjkr2-c0-nofill", "sjkr2-c30-fill", "sjkr2-c30-nofill"]
 print("| run | cohesion | conditioning | cohesion while filling | particles | bulk density [kg/m³] | solid fraction | CPS at 1 / 4 / 15 kPa [%] | share by 1 kPa | wall time [min] |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 for n in names:
@@ -17,7 +17,7 @@ for n in names:
         print(f"| {n} | {r['status']}: {r.get('message', '')} | | | | | | | | |")
         continue
     model, cond = n.split("-")[0], n.split("-")[1]
-    fill = "–" if model == "none" else ("no" if n.endswith("nofill") else "yes")
+    fill = "no" if n.endswith("nofill") else "yes"
     rho = r["responses"]["bulk_density"]
     curve = [p["percent"] for p in r["details"]["compress"]["curve"]["points"]]
     wall = sum(s["wall_time_s"] for s in r["stages"]) / 60

@@ -58,17 +58,6 @@ def published_eval(resp, x):
     return y
 
 
-def our_term(resp, term):
-    """Our coefficient of a published term (names translated; either order)."""
-    want = sorted(term.split("*"))
-    for t, c in resp["terms"].items():
-        if t == "1" and term == "1":
-            return c
-        if t != "1" and sorted(short[f] for f in t.split("*")) == want:
-            return c
-    return 0.0
-
-
 runs = {r["run"]: r for r in design["runs"]}
 factorial = [r for r in rows if not runs[int(r["run"])]["center"]]
 centre = [r for r in rows if runs[int(r["run"])]["center"]]
@@ -103,7 +92,7 @@ for resp in published["responses"]:
     mine = next((r for r in ours["responses"] if r["name"] == key), None)
     if mine is None:
         continue
-    pub = {key_of("*".join(to_ours[f] for f in t.split("*")) if t != "1" else "1"): c for t, c in resp["terms"].items()}
+    pub = {() if t == "1" else tuple(sorted(to_ours[f] for f in t.split("*"))): c for t, c in resp["terms"].items()}
     fit = mine.get("fit", {})
     s = fit.get("residual_sd")
     k = scale if key in stress_keys else 1.0

@@ -89,7 +89,7 @@ pub struct ShearTest {
     /// A yield point is `softened` (a peak of incipient failure, even when
     /// the deck stopped on a plateau) when its last two window means lie
     /// this many window-noise SDs, and the plateau band, below the maximum
-    /// **\[decision\]** (3: 2.2 % of noisy flat plateaus pass for softened,
+    /// **\[decision\]** (3: 1.7 % of noisy flat plateaus pass for softened,
     /// 95 % of 6 % drops are found; `responses::yield_rule`).
     pub softening_sds: f64,
     /// Relaxation after pre-shear, in windows at constant σ_pre without rotation.
