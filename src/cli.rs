@@ -116,8 +116,14 @@ pub struct DesignArgs {
     /// Number of centre points appended after the factorial runs.
     #[arg(long)]
     pub center: Option<usize>,
+    /// Repeats of each factorial run, each with its own seed (default 1).
+    #[arg(long)]
+    pub replicates: Option<usize>,
+    /// Base seed: replicate r (centre point c) runs on SEED + r − 1 (SEED + c − 1); default 1, a scene's default seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Read factors and design from a study file instead.
-    #[arg(long, conflicts_with_all = ["factors", "generators", "runs", "center"])]
+    #[arg(long, conflicts_with_all = ["factors", "generators", "runs", "center", "replicates", "seed"])]
     pub study: Option<PathBuf>,
     /// Output: text, csv (one row per run) or json (the design document).
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]

@@ -15,7 +15,8 @@ pub fn design_from_args(a: &DesignArgs) -> anyhow::Result<Design> {
     if a.factors.is_empty() {
         anyhow::bail!("no factors: give --factor NAME=LOW:HIGH (repeat per factor) or --study FILE");
     }
-    Ok(Design::from_spec(a.factors.clone(), a.runs, &a.generators, a.center.unwrap_or(0))?)
+    let d = Design::from_spec(a.factors.clone(), a.runs, &a.generators, a.center.unwrap_or(0))?;
+    Ok(d.replicated(a.replicates.unwrap_or(1), a.seed.unwrap_or(ft4cal::doe::design::DEFAULT_SEED))?)
 }
 
 pub fn run(a: &DesignArgs) -> anyhow::Result<()> {
@@ -34,12 +35,12 @@ pub fn run(a: &DesignArgs) -> anyhow::Result<()> {
 fn csv_table(d: &Design) -> anyhow::Result<String> {
     let names = d.names();
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["run".to_string(), "center".to_string()];
+    let mut header = vec!["run".to_string(), "center".to_string(), "replicate".to_string(), "seed".to_string()];
     header.extend(names.iter().cloned());
     header.extend(names.iter().map(|n| format!("{n}_coded")));
     w.write_record(&header)?;
     for r in d.runs() {
-        let mut row = vec![r.run.to_string(), r.center.to_string()];
+        let mut row = vec![r.run.to_string(), r.center.to_string(), r.replicate.to_string(), r.seed.to_string()];
         row.extend(d.physical(&r).iter().map(|v| v.to_string()));
         row.extend(r.coded.iter().map(|x| format!("{}", *x as i64)));
         w.write_record(&row)?;
@@ -53,7 +54,11 @@ fn text(d: &Design) -> String {
     let p = d.generators.len();
     let mut s = String::new();
     let kind = if p == 0 { format!("full factorial 2^{k}") } else { format!("fractional factorial 2^({k}-{p})") };
-    s += &format!("{kind}: {} runs + {} centre point(s)\n", d.factorial_runs(), d.center_points);
+    if d.replicates > 1 {
+        s += &format!("{kind}: {} runs × {} replicates + {} centre point(s), seeds from {}\n", d.factorial_runs(), d.replicates, d.center_points, d.seed);
+    } else {
+        s += &format!("{kind}: {} runs + {} centre point(s)\n", d.factorial_runs(), d.center_points);
+    }
     for (i, f) in d.factors.iter().enumerate() {
         let role = if d.base_factors().contains(&i) { "base" } else { "generated" };
         s += &format!("  {} = {:<12} low {:>10}  high {:>10}  ({role})\n", ft4cal::doe::word::letter(i), f.name, sig(f.low, 6), sig(f.high, 6));
@@ -73,13 +78,13 @@ fn text(d: &Design) -> String {
     } else {
         s += "resolution: full (no effects aliased)\n";
     }
-    s += &format!("\n{:>4} {:>6}", "run", "centre");
+    s += &format!("\n{:>4} {:>6} {:>4} {:>6}", "run", "centre", "rep", "seed");
     for n in &names {
         s += &format!(" {:>12}", n);
     }
     s += "\n";
     for r in d.runs() {
-        s += &format!("{:>4} {:>6}", r.run, if r.center { "yes" } else { "" });
+        s += &format!("{:>4} {:>6} {:>4} {:>6}", r.run, if r.center { "yes" } else { "" }, r.replicate, r.seed);
         for (v, x) in d.physical(&r).iter().zip(&r.coded) {
             s += &format!(" {:>12}", format!("{} ({:+})", sig(*v, 4), *x as i64).replace("(+0)", "(0)"));
         }

@@ -10,6 +10,8 @@
 //! runs = 16                        # factorial runs; omit for the full factorial
 //! center = 1                       # centre points
 //! generators = ["E=ABCD"]          # optional; overrides the built-in choice
+//! replicates = 2                   # optional: each factorial run twice, own seeds
+//! seed = 7                         # optional: base seed (default: the scene's)
 //! [factors]                        # name = [low, high], in the scene's units
 //! young_pa = [20e6, 30e6]
 //! ```
@@ -43,6 +45,10 @@ struct DesignSection {
     center: usize,
     #[serde(default)]
     generators: Vec<String>,
+    /// Repeats of each factorial run, each with its own seed.
+    replicates: Option<usize>,
+    /// Base seed of the replicates (default: the scene's `seed`).
+    seed: Option<u64>,
 }
 
 /// A TOML table read in file order (`[factors]` order names the letters
@@ -111,9 +117,16 @@ impl Study {
             .transpose()
             .map_err(|m| ConfigError::invalid(path, "tests", m))?;
         let d = &raw.design;
-        let design = Design::from_spec(factors, d.runs, &d.generators, d.center)
-        .map_err(|e| ConfigError::invalid(path, "design", e.to_string()))?;
         let base = path.parent().unwrap_or(Path::new("."));
-        Ok(Study { path: path.to_path_buf(), scene: base.join(&raw.scene), tests, fixed: raw.fixed.0, design })
+        let scene = base.join(&raw.scene);
+        let design = Design::from_spec(factors, d.runs, &d.generators, d.center).map_err(|e| ConfigError::invalid(path, "design", e.to_string()))?;
+        // Seeds count from the scene's own seed unless the study names one,
+        // so a study without replicates runs every point as before.
+        let seed = match d.seed {
+            Some(s) => s,
+            None => crate::config::scene::Scene::load(&scene)?.seed,
+        };
+        let design = design.replicated(d.replicates.unwrap_or(1), seed).map_err(|e| ConfigError::invalid(path, "design", e.to_string()))?;
+        Ok(Study { path: path.to_path_buf(), scene, tests, fixed: raw.fixed.0, design })
     }
 }

@@ -37,10 +37,17 @@ pub enum DesignError {
 /// One run of the design, coded values in factor order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
-    /// 1-based run number in standard order; centre points come last.
+    /// 1-based run number: the factorial runs in standard order, once per
+    /// replicate, then the centre points.
     pub run: usize,
     pub center: bool,
     pub coded: Vec<f64>,
+    /// 1-based replicate of this design point: of the factorial run for a
+    /// factorial run, the centre point's own index for a centre point.
+    pub replicate: usize,
+    /// Random seed of this run's scene: the design's base seed for the first
+    /// replicate, base + r − 1 for replicate r (see [`Design::seed`]).
+    pub seed: u64,
 }
 
 /// A validated two-level design.
@@ -50,6 +57,13 @@ pub struct Design {
     /// `(generated factor, its word over base factors)`, in the order given.
     pub generators: Vec<(usize, Word)>,
     pub center_points: usize,
+    /// Times each factorial run is repeated, each repeat with its own seed
+    /// (≥ 1). Centre points are repeated by `center_points` alone.
+    pub replicates: usize,
+    /// Base seed: replicate r of a run (centre point c) takes seed
+    /// `seed + r − 1` (`seed + c − 1`), so an unreplicated design with one
+    /// centre point runs every point on `seed`, as before replicates existed.
+    pub seed: u64,
 }
 
 impl Design {
@@ -70,7 +84,7 @@ impl Design {
             raw.push((target, word, g.clone()));
         }
         let resolved = resolve_generators(&raw)?;
-        let design = Design { factors, generators: resolved, center_points };
+        let design = Design { factors, generators: resolved, center_points, replicates: 1, seed: DEFAULT_SEED };
         design.check_distinct_columns()?;
         if design.base_factors().len() > 16 || center_points > 1000 {
             return Err(DesignError::TooLarge(format!(
@@ -129,6 +143,20 @@ impl Design {
             table.iter().map(|s| s.to_string()).collect()
         };
         Design::new(factors, &generators, center_points)
+    }
+
+    /// The same design with each factorial run repeated `replicates` times
+    /// and seeds counted from `seed`.
+    pub fn replicated(mut self, replicates: usize, seed: u64) -> Result<Design, DesignError> {
+        if replicates == 0 || replicates > MAX_REPLICATES {
+            return Err(DesignError::TooLarge(format!("replicates = {replicates}: give 1 to {MAX_REPLICATES} (1 = no replication)")));
+        }
+        if seed.checked_add((replicates.max(self.center_points) as u64).saturating_sub(1)).is_none() {
+            return Err(DesignError::TooLarge(format!("seed {seed}: too large to count {replicates} replicate seeds from")));
+        }
+        self.replicates = replicates;
+        self.seed = seed;
+        Ok(self)
     }
 
     pub fn names(&self) -> Vec<String> {
@@ -209,23 +237,28 @@ impl Design {
         self.generators.iter().map(|&(t, w)| format!("{}={}", names[t], w.name(&names))).collect()
     }
 
-    /// The runs: factorial runs in standard order, then centre points.
+    /// The runs: the factorial runs in standard order (replicate 1, then 2,
+    /// …), then the centre points.
     pub fn runs(&self) -> Vec<Run> {
         let k = self.factors.len();
         let base = self.base_factors();
-        let mut runs = Vec::with_capacity(self.factorial_runs() + self.center_points);
-        for r in 0..self.factorial_runs() {
-            let mut coded = vec![0.0; k];
-            for (bit, &f) in base.iter().enumerate() {
-                coded[f] = if (r >> bit) & 1 == 1 { 1.0 } else { -1.0 };
+        let nf = self.factorial_runs();
+        let seed = |r: usize| self.seed + r as u64 - 1;
+        let mut runs = Vec::with_capacity(nf * self.replicates + self.center_points);
+        for rep in 1..=self.replicates {
+            for r in 0..nf {
+                let mut coded = vec![0.0; k];
+                for (bit, &f) in base.iter().enumerate() {
+                    coded[f] = if (r >> bit) & 1 == 1 { 1.0 } else { -1.0 };
+                }
+                for &(t, w) in &self.generators {
+                    coded[t] = w.sign(&coded);
+                }
+                runs.push(Run { run: runs.len() + 1, center: false, coded, replicate: rep, seed: seed(rep) });
             }
-            for &(t, w) in &self.generators {
-                coded[t] = w.sign(&coded);
-            }
-            runs.push(Run { run: r + 1, center: false, coded });
         }
-        for c in 0..self.center_points {
-            runs.push(Run { run: self.factorial_runs() + c + 1, center: true, coded: vec![0.0; k] });
+        for c in 1..=self.center_points {
+            runs.push(Run { run: runs.len() + 1, center: true, coded: vec![0.0; k], replicate: c, seed: seed(c) });
         }
         runs
     }
@@ -251,6 +284,12 @@ impl Design {
         Ok(())
     }
 }
+
+/// Seed of a design that names none (the scene file's default seed).
+pub const DEFAULT_SEED: u64 = 1;
+
+/// Most replicates of one design.
+pub const MAX_REPLICATES: usize = 100;
 
 /// Roman numeral of a resolution (III, IV, V, …), as designs are named.
 pub fn roman(r: usize) -> String {
@@ -382,6 +421,26 @@ mod tests {
         assert_eq!(runs[7].coded, vec![1.0, 1.0, 1.0]);
         assert!(runs[8].center && runs[8].coded == vec![0.0; 3]);
         assert_eq!(d.resolution(), None);
+    }
+
+    /// 2² × 3 replicates + 2 centre points: the four factorial runs three
+    /// times in standard order (runs 1–12), replicate r on seed 40 + r − 1,
+    /// then the centre points on seeds 40 and 41.
+    #[test]
+    fn replicates_repeat_the_factorial_runs_with_their_own_seeds() {
+        let d = Design::new(factors(2), &[], 2).unwrap().replicated(3, 40).unwrap();
+        let runs = d.runs();
+        assert_eq!(runs.len(), 14);
+        assert_eq!(runs.iter().map(|r| r.run).collect::<Vec<_>>(), (1..=14).collect::<Vec<_>>());
+        for r in &runs[..12] {
+            assert_eq!(r.coded, runs[(r.run - 1) % 4].coded);
+            assert_eq!((r.replicate, r.seed), ((r.run - 1) / 4 + 1, 40 + (r.run as u64 - 1) / 4));
+        }
+        assert_eq!(runs[12..].iter().map(|r| (r.center, r.replicate, r.seed)).collect::<Vec<_>>(), [(true, 1, 40), (true, 2, 41)]);
+        // Unreplicated, one centre point: every run on the base seed.
+        assert!(Design::new(factors(3), &[], 1).unwrap().runs().iter().all(|r| r.seed == DEFAULT_SEED && r.replicate == 1));
+        assert!(Design::new(factors(2), &[], 0).unwrap().replicated(0, 1).unwrap_err().to_string().contains("give 1 to 100"));
+        assert!(Design::new(factors(2), &[], 0).unwrap().replicated(2, u64::MAX).is_err());
     }
 
     #[test]

@@ -23,14 +23,44 @@ pub struct DesignDoc {
     pub word_length_pattern: Vec<usize>,
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// Repeats of each factorial run (1 in design files written before
+    /// replicates).
+    #[serde(default = "one")]
+    pub replicates: usize,
+}
+
+fn one() -> usize {
+    1
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunDoc {
     pub run: usize,
     pub center: bool,
+    /// Replicate of the design point (1 = the first; centre points count
+    /// their own); absent in design files written before replicates.
+    #[serde(default = "one")]
+    pub replicate: usize,
+    /// Seed of the run's scene; absent in design files written before
+    /// replicates (the scene's seed was used).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
     pub coded: Map<String, Value>,
     pub physical: Map<String, Value>,
+}
+
+impl RunDoc {
+    /// Is `new` the same design point as `self` (read from an existing
+    /// sweep directory)? A run recorded without a seed (written before
+    /// replicates) ran on the scene's seed, which is the seed of a first
+    /// replicate now.
+    pub fn same_point(&self, new: &RunDoc) -> bool {
+        let seed_ok = match self.seed {
+            Some(s) => new.seed == Some(s),
+            None => new.replicate == 1,
+        };
+        self.run == new.run && self.center == new.center && self.coded == new.coded && self.physical == new.physical && self.replicate == new.replicate && seed_ok
+    }
 }
 
 impl DesignDoc {
@@ -47,6 +77,8 @@ impl DesignDoc {
             .map(|r| RunDoc {
                 run: r.run,
                 center: r.center,
+                replicate: r.replicate,
+                seed: Some(r.seed),
                 coded: names.iter().zip(&r.coded).map(|(n, &x)| (n.clone(), Value::from(x as i64))).collect(),
                 physical: names.iter().zip(d.physical(r)).map(|(n, v)| (n.clone(), Value::from(v))).collect(),
             })
@@ -61,6 +93,7 @@ impl DesignDoc {
             ranges: d.factors.iter().map(|f| (f.name.clone(), Value::from(vec![f.low, f.high]))).collect(),
             word_length_pattern: d.word_length_pattern(),
             warnings: warnings(d),
+            replicates: d.replicates,
         }
     }
 

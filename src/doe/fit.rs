@@ -12,6 +12,7 @@
 use super::factor::Factor;
 use super::lenth::{Lenth, lenth};
 use super::linalg;
+use super::noise::{self, LackOfFit, Noise, NoiseSource, PureError};
 use super::word::Word;
 use serde::Serialize;
 
@@ -91,11 +92,23 @@ pub struct Curvature {
     pub center_mean: f64,
     pub factorial_mean: f64,
     pub difference: f64,
-    /// Standard error of the difference from the fit's residual scatter
-    /// (`None` without residual degrees of freedom).
+    /// Standard error of the difference, s·√(1/n_f + 1/n_c), from pure
+    /// error when it exists, else the fit's residual scatter (`None`
+    /// without either).
     pub standard_error: Option<f64>,
+    /// Which scatter `standard_error` rests on.
+    pub noise_source: Option<NoiseSource>,
     /// |difference| > t(1−α/2; df)·standard_error.
     pub significant: Option<bool>,
+}
+
+/// Standard errors of the fitted coefficients.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoefficientErrors {
+    /// The scatter s they rest on (SE_j = s·√((XᵀX)⁻¹)_jj).
+    pub noise: Noise,
+    /// Term name (`"1"` the intercept) → standard error, model order.
+    pub terms: indexmap::IndexMap<String, f64>,
 }
 
 /// Mean response at −1, 0 and +1 of one factor (main-effects plot data).
@@ -142,6 +155,19 @@ pub struct ResponseFit {
     pub adj_r2: Option<f64>,
     pub relative_prediction_error: Option<f64>,
     pub residual_sd: Option<f64>,
+    /// Repeated runs' scatter, when any design point was run twice.
+    pub pure_error: Option<PureError>,
+    /// The model's lack of fit against pure error.
+    pub lack_of_fit: Option<LackOfFit>,
+    /// Σ of squared leave-one-out residuals.
+    pub press: Option<f64>,
+    /// Mean |leave-one-out residual| / |y|: the in-sample
+    /// `relative_prediction_error` with each run predicted without itself.
+    pub prediction_error_loo: Option<f64>,
+    pub standard_errors: Option<CoefficientErrors>,
+    /// Sampling covariance of the coefficients (`"1"` first, then
+    /// `term_names`): s²·(XᵀX)⁻¹ with s from `standard_errors.noise`.
+    pub covariance: Option<super::model::Covariance>,
     pub curvature: Option<Curvature>,
     pub main_effects: Vec<MainEffect>,
     pub interactions: Vec<Interaction>,
@@ -152,12 +178,12 @@ pub fn fit_response(name: &str, factors: &[Factor], obs: &[Observation], opts: &
     let names: Vec<String> = factors.iter().map(|f| f.name.clone()).collect();
     check_observations(name, factors.len(), obs)?;
     let candidates = opts.terms.clone().unwrap_or_else(|| main_effects_and_interactions(factors.len()));
-    let Terms { estimable, aliases, inestimable } = estimable_terms(&candidates, obs, &names);
-    // Effects on the factorial runs alone. Estimable over all runs is not
-    // enough: centre runs only carry the intercept, so a term constant on
-    // the surviving factorial runs (after failures) looks estimable and
-    // would make this fit rank-deficient.
+    // Terms are judged on the factorial runs alone: centre runs carry only
+    // the intercept, so a term constant on the surviving factorial runs
+    // (after failures) would be "estimated" from the centre points, which
+    // measure curvature, not that effect.
     let fact: Vec<Observation> = obs.iter().filter(|o| o.is_factorial()).cloned().collect();
+    let Terms { estimable, aliases, inestimable } = estimable_terms(&candidates, &fact, &names);
     let effects_fit = if independent(&fact, &estimable) { least_squares(&fact, &estimable) } else { None };
     let effect_values: Vec<f64> = effects_fit.as_ref().map(|c| c[1..].iter().map(|b| 2.0 * b).collect()).unwrap_or_default();
     let lenth_result = if effect_values.len() == estimable.len() { lenth(&effect_values, opts.alpha) } else { None };
@@ -178,6 +204,23 @@ pub fn fit_response(name: &str, factors: &[Factor], obs: &[Observation], opts: &
     let residual_sd = (df > 0.0).then(|| (ss_res / df).sqrt());
     let nonzero: Vec<f64> = obs.iter().filter(|o| o.y != 0.0).map(|o| ((predict(o) - o.y) / o.y).abs()).collect();
     let relative_prediction_error = (!nonzero.is_empty()).then(|| nonzero.iter().sum::<f64>() / nonzero.len() as f64);
+
+    // Noise: pure error, lack of fit, leave-one-out and standard errors.
+    let df_res = obs.len().saturating_sub(kept.len() + 1);
+    let cols = design_columns(obs, &kept);
+    let c = linalg::inverse(&linalg::gram(&cols));
+    let ys: Vec<f64> = obs.iter().map(|o| o.y).collect();
+    let residuals: Vec<f64> = obs.iter().map(|o| o.y - predict(o)).collect();
+    let loo = c.as_ref().and_then(|c| noise::leave_one_out(&cols, c, &ys, &residuals));
+    let pure_error = noise::pure_error(obs);
+    let lack_of_fit = pure_error.as_ref().and_then(|pe| noise::lack_of_fit(ss_res, df_res, pe));
+    let noise_estimate = noise::choose_noise(pure_error.as_ref(), residual_sd, df_res);
+    let all_names: Vec<String> = std::iter::once("1".to_string()).chain(kept.iter().map(|w| w.name(&names))).collect();
+    let standard_errors = c.as_ref().zip(noise_estimate).map(|(c, n)| CoefficientErrors { noise: n, terms: all_names.iter().cloned().zip(noise::standard_errors(c, &n)).collect() });
+    let covariance = c.as_ref().zip(noise_estimate).map(|(c, n)| super::model::Covariance {
+        terms: all_names.clone(),
+        matrix: c.iter().map(|r| r.iter().map(|v| v * n.sd * n.sd).collect()).collect(),
+    });
 
     let effects = estimable
         .iter()
@@ -202,7 +245,13 @@ pub fn fit_response(name: &str, factors: &[Factor], obs: &[Observation], opts: &
         adj_r2,
         relative_prediction_error,
         residual_sd,
-        curvature: curvature(obs, residual_sd, df, opts.alpha),
+        pure_error,
+        lack_of_fit,
+        press: loo.as_ref().map(|l| l.press),
+        prediction_error_loo: loo.and_then(|l| l.relative_error),
+        standard_errors,
+        covariance,
+        curvature: curvature(obs, noise_estimate, opts.alpha),
         main_effects: main_effects(&names, obs),
         interactions: interactions(&names, obs),
     })
@@ -256,7 +305,7 @@ fn estimable_terms(candidates: &[Word], obs: &[Observation], names: &[String]) -
     for &w in candidates {
         let col = column(w);
         if same_up_to_sign(&col, &ones).is_some() {
-            inestimable.push(format!("{} (aliased with the intercept)", w.name(names)));
+            inestimable.push(format!("{} (constant on the factorial runs present: aliased with the intercept; centre points would measure curvature, not this effect)", w.name(names)));
             continue;
         }
         match reps.iter().position(|(_, c)| same_up_to_sign(&col, c).is_some()) {
@@ -277,7 +326,7 @@ fn estimable_terms(candidates: &[Word], obs: &[Observation], names: &[String]) -
         if keep {
             estimable.push(*w);
         } else {
-            inestimable.push(format!("{} (linear combination of earlier terms for the runs present)", w.name(names)));
+            inestimable.push(format!("{} (linear combination of earlier terms on the factorial runs present)", w.name(names)));
         }
     }
     Terms { estimable, aliases, inestimable }
@@ -375,19 +424,21 @@ fn mean_of(obs: &[Observation], pick: impl Fn(&Observation) -> bool) -> Option<f
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
-fn curvature(obs: &[Observation], residual_sd: Option<f64>, df: f64, alpha: f64) -> Option<Curvature> {
+/// Centre mean minus factorial mean, tested with t(1 − α/2; df) on the
+/// noise (pure error when there is any, else the residuals).
+fn curvature(obs: &[Observation], noise: Option<Noise>, alpha: f64) -> Option<Curvature> {
     let nc = obs.iter().filter(|o| o.is_center()).count() as f64;
     let nf = obs.iter().filter(|o| o.is_factorial()).count() as f64;
     let center_mean = mean_of(obs, Observation::is_center)?;
     let factorial_mean = mean_of(obs, Observation::is_factorial)?;
     let difference = center_mean - factorial_mean;
-    let standard_error = residual_sd.map(|s| s * (1.0 / nf + 1.0 / nc).sqrt());
-    let significant = standard_error.and_then(|se| {
+    let standard_error = noise.map(|n| n.sd * (1.0 / nf + 1.0 / nc).sqrt());
+    let significant = noise.zip(standard_error).and_then(|(n, se)| {
         use statrs::distribution::{ContinuousCDF, StudentsT};
-        let t = StudentsT::new(0.0, 1.0, df).ok()?.inverse_cdf(1.0 - alpha / 2.0);
+        let t = StudentsT::new(0.0, 1.0, n.df as f64).ok()?.inverse_cdf(1.0 - alpha / 2.0);
         Some(difference.abs() > t * se)
     });
-    Some(Curvature { center_mean, factorial_mean, difference, standard_error, significant })
+    Some(Curvature { center_mean, factorial_mean, difference, standard_error, noise_source: noise.map(|n| n.source), significant })
 }
 
 fn main_effects(names: &[String], obs: &[Observation]) -> Vec<MainEffect> {
@@ -481,27 +532,67 @@ mod tests {
     }
 
     /// 2³ with every x0 = −1 run failed and two centre runs: over all runs
-    /// x0 is estimable (the centres separate it from the intercept), but on
-    /// the four factorial runs left it is constant. No effects are computed
-    /// from that rank-deficient set; the model still fits from all runs.
+    /// x0 looks estimable (the centres separate it from the intercept), but
+    /// on the four factorial runs left it is constant, so its "estimate"
+    /// would be centre-point curvature. It is refused with that reason; x1
+    /// is still fitted.
     #[test]
-    fn effects_need_full_rank_on_the_factorial_runs() {
+    fn terms_constant_on_the_factorial_runs_are_refused() {
         let d = Design::new(factors(3), &[], 2).unwrap();
-        let obs: Vec<Observation> = observe(&d, |x| 1.0 + 0.5 * x[0] - x[1])
+        let obs: Vec<Observation> = observe(&d, |x| 1.0 + 0.5 * x[0] - x[1] + 0.3 * x[0] * x[0])
             .into_iter()
             .filter(|o| !(o.is_factorial() && o.coded[0] < 0.0))
             .collect();
         let opts = FitOptions { terms: Some(vec![Word::factor(0), Word::factor(1)]), selection: Selection::All, ..Default::default() };
         let fit = fit_response("y", &d.factors, &obs, &opts).unwrap();
-        assert!(fit.effects.is_empty(), "{:?}", fit.effects);
-        // The rank test itself: deficient on the factorial runs, full on all.
-        // (faer's QR on the deficient set returns non-finite values, which
-        // `least_squares` turns into None: the old path failed safe only by
-        // that accident.)
+        assert_eq!(fit.term_names, vec!["x1"]);
+        assert!(fit.inestimable.iter().any(|t| t.starts_with("x0 (constant on the factorial runs present") && t.contains("curvature")), "{:?}", fit.inestimable);
+        assert!((coef(&fit, "x1") + 1.0).abs() < 1e-12);
         let terms = [Word::factor(0), Word::factor(1)];
         let fact: Vec<Observation> = obs.iter().filter(|o| o.is_factorial()).cloned().collect();
         assert!(!independent(&fact, &terms) && independent(&obs, &terms));
-        assert!((coef(&fit, "x0") - 0.5).abs() < 1e-12 && (coef(&fit, "x1") + 1.0).abs() < 1e-12);
+    }
+
+    /// 2³ × 2 replicates + 2 centre points, y = 1 + x0 + d where the
+    /// deviations d are ±δ_p on the two replicates of point p and ±0.05 on
+    /// the centres. By hand: each pair contributes 2δ² to SS_pe (df 1), so
+    /// SS_pe = 2Σδ² + 2·0.05² on 9 df; the main-effects model fits every
+    /// pair's mean and the centre mean exactly (the pair means are 1 + x0,
+    /// the centre mean 1), so SS_res = SS_pe and the lack of fit, on
+    /// 18 − 4 − 9 = 5 df, is 0. The columns are orthogonal: SE(c0) =
+    /// s_pe/√18, SE(c_i) = s_pe/√16 (centre rows are 0 in them).
+    #[test]
+    fn replicated_design_gives_pure_error_lack_of_fit_and_standard_errors() {
+        let d = Design::new(factors(3), &[], 2).unwrap().replicated(2, 1).unwrap();
+        let delta = [0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08];
+        let obs: Vec<Observation> = d
+            .runs()
+            .into_iter()
+            .map(|r| {
+                let dev = if r.center { 0.05 } else { delta[(r.run - 1) % 8] };
+                let sign = if r.replicate == 1 { 1.0 } else { -1.0 };
+                Observation { run: r.run, y: 1.0 + r.coded[0] + sign * dev, coded: r.coded }
+            })
+            .collect();
+        let opts = FitOptions { terms: Some(vec![Word::factor(0), Word::factor(1), Word::factor(2)]), ..Default::default() };
+        let fit = fit_response("y", &d.factors, &obs, &opts).unwrap();
+        let ss_pe = 2.0 * delta.iter().map(|x| x * x).sum::<f64>() + 2.0 * 0.05 * 0.05;
+        let pe = fit.pure_error.as_ref().unwrap();
+        assert_eq!((pe.df, pe.repeated_points), (9, 9));
+        assert!((pe.ss - ss_pe).abs() < 1e-14, "{} vs {ss_pe}", pe.ss);
+        let lof = fit.lack_of_fit.as_ref().unwrap();
+        assert_eq!(lof.df, 5);
+        assert!(lof.ss < 1e-14 && lof.f.unwrap() < 1e-10 && lof.p.unwrap() > 0.999_999, "{lof:?}");
+        let e = fit.standard_errors.as_ref().unwrap();
+        assert_eq!((e.noise.source, e.noise.df), (NoiseSource::PureError, 9));
+        let s = (ss_pe / 9.0).sqrt();
+        assert!((e.terms["1"] - s / 18f64.sqrt()).abs() < 1e-14 && (e.terms["x2"] - s / 4.0).abs() < 1e-14, "{e:?}");
+        let cov = fit.covariance.as_ref().unwrap();
+        assert_eq!(cov.terms, ["1", "x0", "x1", "x2"]);
+        assert!((cov.matrix[1][1] - s * s / 16.0).abs() < 1e-15 && cov.matrix[1][2].abs() < 1e-15);
+        assert_eq!(fit.curvature.as_ref().unwrap().noise_source, Some(NoiseSource::PureError));
+        // PRESS ≥ the residual sum of squares (each run predicted without itself).
+        assert!(fit.press.unwrap() > ss_pe && fit.prediction_error_loo.unwrap() > fit.relative_prediction_error.unwrap());
     }
 
     #[test]

@@ -115,21 +115,29 @@ impl SweepFit {
     /// The fits as one CSV table: `response,term,coefficient`, one row per
     /// term (`1` the intercept), then one row per quality figure with the
     /// figure's name as the term (`r2`, `adj_r2`,
-    /// `relative_prediction_error`; empty where undefined).
+    /// `relative_prediction_error`, `prediction_error_loo`, `press`,
+    /// `pure_error_sd`, `lack_of_fit_p`; empty where undefined). A fourth
+    /// column holds each coefficient's standard error.
     pub fn to_csv(&self) -> String {
         let mut w = csv::Writer::from_writer(Vec::new());
-        let row = |w: &mut csv::Writer<Vec<u8>>, r: &str, t: &str, v: Option<f64>| {
-            w.write_record([r, t, &v.map_or(String::new(), |v| v.to_string())]).expect("in-memory CSV");
+        let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+        let row = |w: &mut csv::Writer<Vec<u8>>, r: &str, t: &str, v: Option<f64>, se: Option<f64>| {
+            w.write_record([r, t, &cell(v), &cell(se)]).expect("in-memory CSV");
         };
-        w.write_record(["response", "term", "coefficient"]).expect("in-memory CSV");
+        w.write_record(["response", "term", "coefficient", "standard_error"]).expect("in-memory CSV");
         for f in &self.fits {
-            row(&mut w, &f.name, "1", Some(f.intercept));
+            let se = |t: &str| f.standard_errors.as_ref().and_then(|e| e.terms.get(t).copied());
+            row(&mut w, &f.name, "1", Some(f.intercept), se("1"));
             for (n, (_, c)) in f.term_names.iter().zip(&f.terms) {
-                row(&mut w, &f.name, n, Some(*c));
+                row(&mut w, &f.name, n, Some(*c), se(n));
             }
-            row(&mut w, &f.name, "r2", Some(f.r2));
-            row(&mut w, &f.name, "adj_r2", f.adj_r2);
-            row(&mut w, &f.name, "relative_prediction_error", f.relative_prediction_error);
+            row(&mut w, &f.name, "r2", Some(f.r2), None);
+            row(&mut w, &f.name, "adj_r2", f.adj_r2, None);
+            row(&mut w, &f.name, "relative_prediction_error", f.relative_prediction_error, None);
+            row(&mut w, &f.name, "prediction_error_loo", f.prediction_error_loo, None);
+            row(&mut w, &f.name, "press", f.press, None);
+            row(&mut w, &f.name, "pure_error_sd", f.pure_error.as_ref().map(|p| p.sd), None);
+            row(&mut w, &f.name, "lack_of_fit_p", f.lack_of_fit.as_ref().and_then(|l| l.p), None);
         }
         String::from_utf8(w.into_inner().expect("in-memory CSV")).expect("CSV of UTF-8 strings")
     }
@@ -151,7 +159,7 @@ fn entry(f: &ResponseFit, res: &SweepResults) -> ResponseEntry {
     let missing: Vec<usize> = res.missing.iter().filter(|(k, _)| k.as_str() == f.name).map(|(_, r)| *r).collect();
     let mut details = serde_json::to_value(f).unwrap_or(Value::Null);
     if let Value::Object(m) = &mut details {
-        for k in ["name", "intercept", "term_names", "r2", "adj_r2", "relative_prediction_error"] {
+        for k in ["name", "intercept", "term_names", "r2", "adj_r2", "relative_prediction_error", "pure_error", "lack_of_fit", "press", "prediction_error_loo", "covariance"] {
             m.remove(k);
         }
         m.insert("excluded_runs".into(), json!(res.excluded.iter().map(|(r, _)| r).collect::<Vec<_>>()));
@@ -162,7 +170,17 @@ fn entry(f: &ResponseFit, res: &SweepResults) -> ResponseEntry {
         name: f.name.clone(),
         unit: ResponseKey::parse(&f.name).map(|k| k.unit().to_string()),
         terms,
-        quality: Some(Quality { r2: Some(f.r2), adj_r2: f.adj_r2, relative_prediction_error: f.relative_prediction_error }),
+        quality: Some(Quality {
+            r2: Some(f.r2),
+            adj_r2: f.adj_r2,
+            relative_prediction_error: f.relative_prediction_error,
+            pure_error: f.pure_error.clone(),
+            lack_of_fit: f.lack_of_fit.clone(),
+            press: f.press,
+            prediction_error_loo: f.prediction_error_loo,
+            noise: f.standard_errors.as_ref().map(|e| e.noise),
+            covariance: f.covariance.clone(),
+        }),
         fit: Some(details),
     }
 }
@@ -175,6 +193,14 @@ pub fn summary(f: &ResponseFit) -> String {
         s += &format!(" {} {}·{n}", if *c < 0.0 { "-" } else { "+" }, sig(c.abs(), 4));
     }
     s += &format!("\n  terms: {}\n", f.selection);
+    if let Some(e) = &f.standard_errors {
+        let source = match e.noise.source {
+            crate::doe::noise::NoiseSource::PureError => "pure error",
+            crate::doe::noise::NoiseSource::Residual => "residuals",
+        };
+        let list: Vec<String> = e.terms.iter().map(|(t, v)| format!("{t} {}", sig(*v, 3))).collect();
+        s += &format!("  standard errors (from {source}, s = {} on {} df): {}\n", sig(e.noise.sd, 4), e.noise.df, list.join(", "));
+    }
     for g in &f.aliases {
         s += &format!("  aliased: {} = {}\n", g.term, g.aliases.join(" = "));
     }
@@ -189,6 +215,17 @@ pub fn summary(f: &ResponseFit) -> String {
         opt(f.adj_r2),
         opt(f.relative_prediction_error)
     );
+    if let Some(l) = &f.lack_of_fit {
+        let verdict = match l.p {
+            Some(p) if p < 0.05 => format!("p = {}: the model misses more than the noise", sig(p, 3)),
+            Some(p) => format!("p = {}: no lack of fit beyond the noise", sig(p, 3)),
+            None => "no test: the repeats gave identical values (same seed?)".to_string(),
+        };
+        s += &format!("  lack of fit: SS {} on {} df, F {} ({verdict})\n", sig(l.ss, 4), l.df, opt(l.f));
+    }
+    if f.press.is_some() {
+        s += &format!("  leave-one-out: PRESS {}, relative prediction error {}\n", opt(f.press), opt(f.prediction_error_loo));
+    }
     if let Some(c) = &f.curvature {
         let verdict = match c.significant {
             Some(true) => ", significant: the linear+interaction model misses curvature",

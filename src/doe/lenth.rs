@@ -4,7 +4,9 @@
 //! With m effect estimates c_i: s0 = 1.5·median|c_i|; the pseudo standard
 //! error PSE = 1.5·median{|c_i| : |c_i| < 2.5·s0}; the margin of error
 //! ME = t(1 − α/2; d)·PSE with d = m/3 degrees of freedom. Effects with
-//! |c_i| > ME are called active at level α.
+//! |c_i| > ME are called active at level α. The simultaneous margin of
+//! error SME = t(γ; d)·PSE with γ = (1 + (1 − α)^(1/m))/2 bounds all m
+//! effects at once (experiment-wise level α); it is reported beside ME.
 
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
@@ -13,6 +15,9 @@ use statrs::distribution::{ContinuousCDF, StudentsT};
 pub struct Lenth {
     pub pse: f64,
     pub margin_of_error: f64,
+    /// SME: the margin that all m inactive effects stay under together with
+    /// probability 1 − α.
+    pub simultaneous_margin_of_error: f64,
     pub alpha: f64,
     pub degrees_of_freedom: f64,
     /// Per effect: is |effect| > ME?
@@ -42,9 +47,11 @@ pub fn lenth(effects: &[f64], alpha: f64) -> Option<Lenth> {
     let mut trimmed: Vec<f64> = abs.iter().copied().filter(|&a| a < 2.5 * s0).collect();
     let pse = 1.5 * median(&mut trimmed);
     let d = m as f64 / 3.0;
-    let t = StudentsT::new(0.0, 1.0, d).ok()?.inverse_cdf(1.0 - alpha / 2.0);
-    let me = t * pse;
-    Some(Lenth { pse, margin_of_error: me, alpha, degrees_of_freedom: d, active: abs.iter().map(|&a| a > me && a > 0.0).collect() })
+    let student = StudentsT::new(0.0, 1.0, d).ok()?;
+    let me = student.inverse_cdf(1.0 - alpha / 2.0) * pse;
+    let gamma = (1.0 + (1.0 - alpha).powf(1.0 / m as f64)) / 2.0;
+    let sme = student.inverse_cdf(gamma) * pse;
+    Some(Lenth { pse, margin_of_error: me, simultaneous_margin_of_error: sme, alpha, degrees_of_freedom: d, active: abs.iter().map(|&a| a > me && a > 0.0).collect() })
 }
 
 #[cfg(test)]
@@ -64,6 +71,13 @@ mod tests {
         let t = l.margin_of_error / l.pse;
         assert!((t - 3.4198).abs() < 1e-3, "t = {t}");
         assert_eq!(l.active, vec![false, false, false, false, false, false, false, true]);
+        // γ = (1 + 0.95^(1/8))/2 = 0.9968044; t(γ; 8/3) = 7.89099 (scipy
+        // 1.17.1, stats.t.ppf).
+        let t_sim = l.simultaneous_margin_of_error / l.pse;
+        assert!((t_sim - 7.89099).abs() < 1e-3, "t = {t_sim}");
+        // m = 15 (a 16-run design): 5.21865 by scipy, Lenth's Table 1 5.22.
+        let l = lenth(&[1.0; 15], 0.05).unwrap();
+        assert!((l.simultaneous_margin_of_error / l.pse - 5.21865).abs() < 1e-3);
     }
 
     #[test]

@@ -76,6 +76,19 @@ pub fn solve(rows: &[Vec<f64>], b: &[f64]) -> Option<Vec<f64>> {
     x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
+/// Inverse of the square matrix with rows `rows` (LU with partial
+/// pivoting, one solve per unit column); `None` when it is singular.
+pub fn inverse(rows: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
+    let m = rows.len();
+    let cols: Vec<Vec<f64>> = (0..m).map(|j| solve(rows, &(0..m).map(|i| if i == j { 1.0 } else { 0.0 }).collect::<Vec<_>>())).collect::<Option<_>>()?;
+    Some((0..m).map(|i| (0..m).map(|j| cols[j][i]).collect()).collect())
+}
+
+/// The Gram matrix AᵀA of the matrix with columns `cols`.
+pub fn gram(cols: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    cols.iter().map(|a| cols.iter().map(|b| a.iter().zip(b).map(|(x, y)| x * y).sum()).collect()).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -104,5 +117,18 @@ mod tests {
         let c = least_squares(&[vec![1.0; 3], vec![0.0, 1.0, 2.0]], &[1.0, 3.0, 5.0]).unwrap();
         assert!((c[0] - 1.0).abs() < 1e-14 && (c[1] - 2.0).abs() < 1e-14, "{c:?}");
         assert!(least_squares(&[vec![1.0], vec![2.0]], &[1.0]).is_none(), "fewer rows than columns");
+    }
+
+    /// By hand: [[2, 1], [1, 1]]⁻¹ = [[1, −1], [−1, 2]]; the Gram matrix of
+    /// columns (1, 1), (0, 1) is [[2, 1], [1, 1]].
+    #[test]
+    fn inverse_and_gram_by_hand() {
+        let g = gram(&[vec![1.0, 1.0], vec![0.0, 1.0]]);
+        assert_eq!(g, vec![vec![2.0, 1.0], vec![1.0, 1.0]]);
+        let inv = inverse(&g).unwrap();
+        for (r, want) in inv.iter().zip([[1.0, -1.0], [-1.0, 2.0]]) {
+            assert!(r.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-14), "{inv:?}");
+        }
+        assert!(inverse(&[vec![1.0, 2.0], vec![2.0, 4.0]]).is_none());
     }
 }

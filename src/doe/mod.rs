@@ -14,6 +14,7 @@ pub mod inversion;
 pub mod lenth;
 pub mod linalg;
 pub mod model;
+pub mod noise;
 pub mod results;
 pub mod standard;
 pub mod word;

@@ -49,7 +49,35 @@ pub struct ResponseEntry {
 pub struct Quality {
     pub r2: Option<f64>,
     pub adj_r2: Option<f64>,
+    /// In-sample mean |ŷ − y|/|y| (the study's figure).
     pub relative_prediction_error: Option<f64>,
+    /// `{df, ss, sd}` of repeated runs (replicates, centre points).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pure_error: Option<super::noise::PureError>,
+    /// `{df, ss, f, p}`: the lack-of-fit F-test against pure error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lack_of_fit: Option<super::noise::LackOfFit>,
+    /// Σ of squared leave-one-out residuals.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub press: Option<f64>,
+    /// Mean |leave-one-out residual|/|y|: each run predicted without itself.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prediction_error_loo: Option<f64>,
+    /// The noise behind the coefficients' errors: `{source, sd, df}`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<super::noise::Noise>,
+    /// Sampling covariance of the coefficients, s²·(XᵀX)⁻¹.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub covariance: Option<Covariance>,
+}
+
+/// A covariance matrix over named coefficients (`"1"` the intercept).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Covariance {
+    pub terms: Vec<String>,
+    /// Row-major, `terms.len()` × `terms.len()`.
+    pub matrix: Vec<Vec<f64>>,
 }
 
 /// One validated response equation.

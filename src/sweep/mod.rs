@@ -79,7 +79,8 @@ pub fn study_scene(study: &Study, base: &Scene) -> Result<Scene, SweepError> {
     Ok(base)
 }
 
-/// The scene of every design point: the study scene with the factors set.
+/// The scene of every design point: the study scene with the factors and
+/// the run's seed set.
 pub fn point_scenes(study: &Study, base: &Scene) -> Result<Vec<(usize, Scene)>, SweepError> {
     let d = &study.design;
     let base = study_scene(study, base)?;
@@ -87,6 +88,7 @@ pub fn point_scenes(study: &Study, base: &Scene) -> Result<Vec<(usize, Scene)>, 
         .iter()
         .map(|r| {
             let mut s = base.clone();
+            s.seed = r.seed;
             for (f, v) in d.factors.iter().zip(d.physical(r)) {
                 s.set_parameter(&f.name, v).map_err(|e| match e {
                     ConfigError::Invalid { message, .. } => ConfigError::invalid(&study.path, format!("factors.{}", f.name), format!("{message} (at design point {}, value {v})", r.run)),

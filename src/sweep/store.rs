@@ -33,10 +33,11 @@ impl Store {
         if path.exists() {
             let text = std::fs::read_to_string(&path).map_err(|e| SweepError::Io { path: path.clone(), source: e })?;
             let old: DesignDoc = serde_json::from_str(&text).map_err(|e| SweepError::Store { path: path.clone(), message: format!("not a design document ({e})") })?;
-            if old.factors != design.factors || old.ranges != design.ranges || old.runs != design.runs {
+            let same_runs = old.runs.len() == design.runs.len() && old.runs.iter().zip(&design.runs).all(|(o, n)| o.same_point(n));
+            if old.factors != design.factors || old.ranges != design.ranges || !same_runs {
                 return Err(SweepError::Store {
                     path,
-                    message: "this directory holds a sweep of a different design (factors, ranges or runs changed); use a new --out directory or remove this one".into(),
+                    message: "this directory holds a sweep of a different design (factors, ranges, runs, replicates or seeds changed); use a new --out directory or remove this one".into(),
                 });
             }
         } else {
@@ -79,7 +80,8 @@ impl Store {
 
     /// Rebuild `results.csv` from the finished points, atomically.
     /// Columns: `run`, factors (physical), every response key, `status`
-    /// (`ok`, `failed`, `pending`), then `wall_time_s`, `particles`, `message`.
+    /// (`ok`, `failed`, `pending`), `replicate`, `seed`, then `wall_time_s`,
+    /// `particles`, `message`.
     pub fn write_results(&self) -> Result<(), SweepError> {
         let path = self.dir.join("results.csv");
         let err = |m: String| SweepError::Store { path: path.clone(), message: m };
@@ -87,22 +89,26 @@ impl Store {
         let mut header: Vec<String> = vec!["run".into()];
         header.extend(self.design.factors.iter().cloned());
         header.extend(ResponseKey::ALL.iter().map(|k| k.as_str().to_string()));
-        header.extend(["status", "wall_time_s", "particles", "message"].map(String::from));
+        header.extend(["status", "replicate", "seed", "wall_time_s", "particles", "message"].map(String::from));
         w.write_record(&header).map_err(|e| err(e.to_string()))?;
         for r in &self.design.runs {
             let mut row = vec![r.run.to_string()];
             row.extend(self.design.factors.iter().map(|f| r.physical.get(f).map_or(String::new(), |v| v.to_string())));
+            let replicate_and_seed = [r.replicate.to_string(), r.seed.map_or(String::new(), |s| s.to_string())];
             match self.state(r.run) {
                 PointState::Finished(o) => {
                     row.extend(ResponseKey::ALL.iter().map(|k| o.responses.get(k).map_or(String::new(), |v| v.to_string())));
                     row.push(if o.is_complete() { "ok".into() } else { "failed".into() });
+                    row.extend(replicate_and_seed);
                     row.push(format!("{:.1}", o.provenance.wall_time_s));
                     row.push(o.provenance.particle_count.to_string());
                     row.push(o.failures.iter().map(|f| format!("{}: {} {}", f.stage, f.kind, f.message)).collect::<Vec<_>>().join("; "));
                 }
                 _ => {
                     row.extend(ResponseKey::ALL.iter().map(|_| String::new()));
-                    row.extend(["pending".to_string(), String::new(), String::new(), String::new()]);
+                    row.push("pending".to_string());
+                    row.extend(replicate_and_seed);
+                    row.extend([String::new(), String::new(), String::new()]);
                 }
             }
             w.write_record(&row).map_err(|e| err(e.to_string()))?;

@@ -62,8 +62,35 @@ fn csv_design_from_a_study_file() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap(), "run,center,young_pa,diameter_m,friction,restitution,young_pa_coded,diameter_m_coded,friction_coded,restitution_coded");
+    assert_eq!(lines.next().unwrap(), "run,center,replicate,seed,young_pa,diameter_m,friction,restitution,young_pa_coded,diameter_m_coded,friction_coded,restitution_coded");
     assert_eq!(lines.count(), 17);
+}
+
+/// A study with replicates = 2 and two centre points on the smoke scene
+/// (seed 4242): replicate r and centre point c run on 4242 + r − 1 and
+/// 4242 + c − 1, in the design document and in the point scenes.
+#[test]
+fn replicated_study_gives_each_run_its_seed() {
+    let dir = tempfile::tempdir().unwrap();
+    let study_path = dir.path().join("study.toml");
+    let scene = repo("examples/scenes/smoke.toml");
+    std::fs::write(&study_path, format!("scene = {:?}\n[design]\nreplicates = 2\ncenter = 2\n[factors]\nfriction = [0.10, 0.15]\n", scene.to_str().unwrap())).unwrap();
+    let doc = json_stdout(&["design", "--study", study_path.to_str().unwrap(), "--format", "json"]);
+    let got: Vec<(i64, bool, i64, i64)> = doc["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["run"].as_i64().unwrap(), r["center"].as_bool().unwrap(), r["replicate"].as_i64().unwrap(), r["seed"].as_i64().unwrap()))
+        .collect();
+    assert_eq!(got, [(1, false, 1, 4242), (2, false, 1, 4242), (3, false, 2, 4243), (4, false, 2, 4243), (5, true, 1, 4242), (6, true, 2, 4243)]);
+    assert_eq!(doc["replicates"], 2);
+    let study = ft4cal::config::Study::load(&study_path).unwrap();
+    let base = ft4cal::config::scene::Scene::load(&study.scene).unwrap();
+    let points = ft4cal::sweep::point_scenes(&study, &base).unwrap();
+    let seeds: Vec<u64> = points.iter().map(|(_, s)| s.seed).collect();
+    assert_eq!(seeds, [4242, 4242, 4243, 4243, 4242, 4243]);
+    assert_eq!(points[2].1.material.friction, 0.10);
+    assert_eq!(points[3].1.material.friction, 0.15);
 }
 
 /// A sweep directory with synthetic responses y = f(coded x), one failed run.
