@@ -128,9 +128,26 @@ fn validate(base: &Scene, params: &IndexMap<String, f64>, runner: &PointRunner, 
 /// `report.md`: parameters at the optimum, targets against predictions and
 /// the validation run, what is out of reach, cautions, failed stages.
 pub fn report(material: &str, inv: &InversionReport, val: &RunRecord) -> String {
-    let mut s = format!("# Calibration for {material}\n\n## Parameters at the optimum\n\n| factor | value | coded |\n|---|---|---|\n");
-    for (name, v) in &inv.physical {
-        s += &format!("| {name} | {} | {:+.3} |\n", sig(*v, 5), inv.coded.get(name).copied().unwrap_or(f64::NAN));
+    let mut s = format!("# Calibration for {material}\n\n## Parameters at the optimum\n\n");
+    match &inv.uncertainty {
+        Some(u) => {
+            s += &format!("| factor | value | coded | median of draws | {:.0} % interval |\n|---|---|---|---|---|\n", 100.0 * u.level);
+            for (name, v) in &inv.physical {
+                let i = &u.parameters[name];
+                s += &format!("| {name} | {} | {:+.3} | {} | {} … {} |\n", sig(*v, 5), inv.coded.get(name).copied().unwrap_or(f64::NAN), sig(i.median, 4), sig(i.low, 4), sig(i.high, 4));
+            }
+            s += &format!("\nIntervals: {} ({} draws); {:.0} % of the draws ended on a bound.\n", u.method, u.draws, 100.0 * u.on_bounds);
+            for c in &u.cautions {
+                s += &format!("\nCaution: {c}.\n");
+            }
+        }
+        None => {
+            s += "| factor | value | coded |\n|---|---|---|\n";
+            for (name, v) in &inv.physical {
+                s += &format!("| {name} | {} | {:+.3} |\n", sig(*v, 5), inv.coded.get(name).copied().unwrap_or(f64::NAN));
+            }
+            s += "\nNo intervals: the model carries no noise (no repeated runs and no residual degrees of freedom).\n";
+        }
     }
     s += "\n## Responses\n\n| response | target | predicted | validation run | validation vs prediction |\n|---|---|---|---|---|\n";
     for (key, t) in &inv.target {

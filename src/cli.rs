@@ -275,9 +275,19 @@ pub struct InvertArgs {
     /// the fitted range; at most its width beyond it on each side). Repeat.
     #[arg(long = "bound", value_name = "NAME=LOW:HIGH")]
     pub bounds: Vec<Factor>,
-    /// Seed of the multi-start points.
+    /// Seed of the multi-start points and of the uncertainty draws.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// SD of one simulated response, KEY=SD in the response's unit, for the
+    /// uncertainty draws (replaces the model file's noise). Repeat.
+    #[arg(long = "noise", value_name = "KEY=SD")]
+    pub noise: Vec<ft4cal::doe::inversion::NoiseSd>,
+    /// Uncertainty draws, each re-inverted (0: no uncertainty).
+    #[arg(long, default_value_t = 400)]
+    pub draws: usize,
+    /// Central probability of the reported parameter intervals.
+    #[arg(long, default_value_t = 0.90)]
+    pub level: f64,
     /// Output: text or json (the inversion document).
     #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
     pub format: ReportFormat,

@@ -4,13 +4,20 @@ use crate::cli::{InvertArgs, ReportFormat};
 use ft4cal::config::Targets;
 use ft4cal::doe::inversion::InvertRequest;
 use ft4cal::doe::model::{Model, ModelFile};
+use ft4cal::doe::uncertainty::UncertaintyOptions;
 
 pub fn run(a: &InvertArgs) -> anyhow::Result<()> {
     let raw: ModelFile = ft4cal::config::load_json(&a.model)?;
     let model = Model::from_file(&a.model, &raw)?;
     let targets = Targets::load(&a.targets)?;
     let material = targets.material(&a.targets, &a.material)?;
-    let req = InvertRequest { responses: a.responses.clone(), weights: a.weights.clone(), bounds: a.bounds.clone(), seed: a.seed };
+    let uncertainty = (a.draws > 0).then(|| UncertaintyOptions {
+        draws: a.draws,
+        level: a.level,
+        seed: a.seed,
+        noise: a.noise.iter().map(|n| (n.key.as_str().to_string(), n.sd)).collect(),
+    });
+    let req = InvertRequest { responses: a.responses.clone(), weights: a.weights.clone(), bounds: a.bounds.clone(), seed: a.seed, uncertainty };
     let (report, warnings) = ft4cal::doe::inversion::run(&raw, &model, material, &req)?;
     for w in &warnings {
         eprintln!("warning: {w}");

@@ -8,6 +8,7 @@ use super::factor::Factor;
 use super::invert::{InvertError, InvertOptions, Inversion, Target, invert};
 use super::linalg;
 use super::model::{Model, ModelFile};
+use super::uncertainty::{Uncertainty, UncertaintyError, UncertaintyOptions, bootstrap};
 use crate::config::targets::Material;
 use crate::responses::ResponseKey;
 use crate::util::sig;
@@ -26,14 +27,36 @@ impl std::str::FromStr for Weight {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Weight, String> {
-        let (k, v) = s.split_once('=').ok_or_else(|| format!("`{s}`: expected KEY=W, e.g. compressibility=2"))?;
-        let key: ResponseKey = k.parse()?;
-        let weight: f64 = v.trim().parse().map_err(|_| format!("`{s}`: `{v}` is not a number"))?;
-        if !(weight.is_finite() && weight >= 0.0) {
-            return Err(format!("`{s}`: a weight must be a finite number ≥ 0"));
-        }
+        let (key, weight) = key_value(s, "KEY=W, e.g. compressibility=2", "a weight")?;
         Ok(Weight { key, weight })
     }
+}
+
+/// `KEY=SD`: the scatter of one simulated response, in the response's unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoiseSd {
+    pub key: ResponseKey,
+    pub sd: f64,
+}
+
+impl std::str::FromStr for NoiseSd {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<NoiseSd, String> {
+        let (key, sd) = key_value(s, "KEY=SD, e.g. pre_shear_stress=0.05 (in the response's unit)", "an SD")?;
+        Ok(NoiseSd { key, sd })
+    }
+}
+
+/// `KEY=V` with a response key and a finite V ≥ 0 (`what` names V).
+fn key_value(s: &str, expected: &str, what: &str) -> Result<(ResponseKey, f64), String> {
+    let (k, v) = s.split_once('=').ok_or_else(|| format!("`{s}`: expected {expected}"))?;
+    let key: ResponseKey = k.parse()?;
+    let value: f64 = v.trim().parse().map_err(|_| format!("`{s}`: `{v}` is not a number"))?;
+    if !(value.is_finite() && value >= 0.0) {
+        return Err(format!("`{s}`: {what} must be a finite number ≥ 0"));
+    }
+    Ok((key, value))
 }
 
 /// Widest extrapolation a bound may reach, in coded units.
@@ -48,13 +71,15 @@ pub struct InvertRequest {
     pub weights: Vec<Weight>,
     /// Search bounds in physical units; unnamed factors keep their fitted range.
     pub bounds: Vec<Factor>,
-    /// Seed of the multi-start points.
+    /// Seed of the multi-start points and of the uncertainty draws.
     pub seed: u64,
+    /// The bootstrap of the optimum's uncertainty; `None` skips it.
+    pub uncertainty: Option<UncertaintyOptions>,
 }
 
 impl Default for InvertRequest {
     fn default() -> Self {
-        InvertRequest { responses: None, weights: Vec::new(), bounds: Vec::new(), seed: 1 }
+        InvertRequest { responses: None, weights: Vec::new(), bounds: Vec::new(), seed: 1, uncertainty: Some(UncertaintyOptions::default()) }
     }
 }
 
@@ -71,6 +96,8 @@ pub enum InversionError {
     Nothing(String),
     #[error(transparent)]
     Invert(#[from] InvertError),
+    #[error(transparent)]
+    Uncertainty(UncertaintyError),
 }
 
 /// The search that found the optimum.
@@ -107,6 +134,10 @@ pub struct InversionReport {
     pub search: Search,
     /// Warnings about the fits behind the matched responses.
     pub fit_cautions: Vec<String>,
+    /// Confidence region of the optimum (docs/doe.md#parameter-uncertainty);
+    /// `null` when the model carries no noise or it was not asked for.
+    #[serde(default)]
+    pub uncertainty: Option<Uncertainty>,
 }
 
 /// Invert `model` (read from `raw`) for `material`; also returns the
@@ -119,7 +150,19 @@ pub fn run(raw: &ModelFile, model: &Model, material: &Material, req: &InvertRequ
     let search = Search { starts_evaluated: inv.starts_evaluated, starts_polished: inv.starts_polished, seconds: t0.elapsed().as_secs_f64() };
     let fit_cautions = fit_cautions(raw, &chosen);
     warnings.extend(fit_cautions.iter().cloned());
-    Ok((report(&material.name, model, &chosen, &bounds, &inv, search, fit_cautions), warnings))
+    let mut rep = report(&material.name, model, &chosen, &bounds, &inv, search, fit_cautions);
+    if let Some(u) = &req.uncertainty {
+        let u = UncertaintyOptions { seed: req.seed, ..u.clone() };
+        match bootstrap(model, &chosen, &bounds, &inv.coded, &u) {
+            Ok(x) => {
+                warnings.extend(x.cautions.iter().cloned());
+                rep.uncertainty = Some(x);
+            }
+            Err(e @ UncertaintyError::NoNoise(_)) => warnings.push(e.to_string()),
+            Err(e) => return Err(InversionError::Uncertainty(e)),
+        }
+    }
+    Ok((rep, warnings))
 }
 
 /// The targets of the objective, in the material's key order (or the
@@ -284,6 +327,7 @@ fn report(material: &str, model: &Model, chosen: &[Target], bounds: &[(f64, f64)
         free_directions: free_directions(inv, bounds),
         search,
         fit_cautions,
+        uncertainty: None,
     }
 }
 
@@ -305,6 +349,16 @@ impl InversionReport {
                 model.factors.len(),
                 self.free_directions
             );
+        }
+        if let Some(u) = &self.uncertainty {
+            s += &format!("\n  {:.0} % intervals from {} draws ({}):\n", 100.0 * u.level, u.draws, u.method);
+            for (name, i) in &u.parameters {
+                s += &format!("  {:<14} median {:>12}   [{:>12}, {:>12}]\n", name, sig(i.median, 4), sig(i.low, 4), sig(i.high, 4));
+            }
+            s += &format!("  draws with a parameter on a bound: {:.0} %\n", 100.0 * u.on_bounds);
+            for c in &u.cautions {
+                s += &format!("  caution: {c}\n");
+            }
         }
         s += &format!("\n  {:<28} {:>10} {:>10} {:>9}  {:>22}\n", "response [unit]", "target", "predicted", "rel.dev", "reachable in bounds");
         for (key, t) in &self.target {

@@ -44,11 +44,13 @@ pub struct InvertOptions {
     /// Starts polished by the local method (best objective first).
     pub polished: usize,
     pub seed: u64,
+    /// Starts tried before the vertices and the sample (e.g. a nearby optimum).
+    pub starts: Vec<Vec<f64>>,
 }
 
 impl Default for InvertOptions {
     fn default() -> Self {
-        InvertOptions { random_starts: 256, polished: 12, seed: 1 }
+        InvertOptions { random_starts: 256, polished: 12, seed: 1, starts: Vec::new() }
     }
 }
 
@@ -148,7 +150,8 @@ pub fn invert(model: &Model, targets: &[Target], bounds: &[(f64, f64)], opts: &I
 /// Box vertices (for k ≤ 10), the box centre, and a Latin-hypercube sample.
 fn start_points(bounds: &[(f64, f64)], opts: &InvertOptions) -> Vec<Vec<f64>> {
     let k = bounds.len();
-    let mut pts = vec![bounds.iter().map(|(l, h)| 0.5 * (l + h)).collect::<Vec<_>>()];
+    let mut pts: Vec<Vec<f64>> = opts.starts.iter().filter(|x| x.len() == k).map(|x| x.iter().zip(bounds).map(|(v, (l, h))| v.clamp(*l, *h)).collect()).collect();
+    pts.push(bounds.iter().map(|(l, h)| 0.5 * (l + h)).collect());
     if k <= 10 {
         for v in 0..(1u64 << k) {
             pts.push(bounds.iter().enumerate().map(|(i, b)| if v & (1 << i) != 0 { b.1 } else { b.0 }).collect());
@@ -246,6 +249,7 @@ mod tests {
             unit: None,
             intercept: c0,
             terms: (0..4).map(|i| (Word::factor(i), lin[i])).chain([(Word(0b11), ab)]).collect(),
+            noise: Default::default(),
         };
         Model {
             factors: (0..4).map(|i| Factor::new(format!("x{i}"), 0.0, 1.0).unwrap()).collect(),

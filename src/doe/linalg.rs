@@ -84,6 +84,26 @@ pub fn inverse(rows: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
     Some((0..m).map(|i| (0..m).map(|j| cols[j][i]).collect()).collect())
 }
 
+/// Lower Cholesky factor L (L Lᵀ = A) of the symmetric matrix with rows
+/// `rows`. A semi-definite A (a zero variance) is factored after adding
+/// 1e-12 of its largest diagonal to the diagonal; `None` when it is not
+/// positive semi-definite.
+pub fn cholesky(rows: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
+    let m = rows.len();
+    if rows.iter().any(|r| r.len() != m) {
+        return None;
+    }
+    let top = (0..m).map(|i| rows[i][i]).fold(0.0f64, f64::max);
+    for jitter in [0.0, 1e-12 * top] {
+        let a = Mat::<f64>::from_fn(m, m, |i, j| rows[i][j] + if i == j { jitter } else { 0.0 });
+        if let Ok(llt) = a.llt(faer::Side::Lower) {
+            let l = llt.L();
+            return Some((0..m).map(|i| (0..m).map(|j| if j <= i { l[(i, j)] } else { 0.0 }).collect()).collect());
+        }
+    }
+    None
+}
+
 /// The Gram matrix AᵀA of the matrix with columns `cols`.
 pub fn gram(cols: &[Vec<f64>]) -> Vec<Vec<f64>> {
     cols.iter().map(|a| cols.iter().map(|b| a.iter().zip(b).map(|(x, y)| x * y).sum()).collect()).collect()
@@ -130,5 +150,10 @@ mod tests {
             assert!(r.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-14), "{inv:?}");
         }
         assert!(inverse(&[vec![1.0, 2.0], vec![2.0, 4.0]]).is_none());
+        // [[4, 2], [2, 2]] = L Lᵀ with L = [[2, 0], [1, 1]].
+        let l = cholesky(&[vec![4.0, 2.0], vec![2.0, 2.0]]).unwrap();
+        assert!((l[0][0] - 2.0).abs() < 1e-14 && (l[1][0] - 1.0).abs() < 1e-14 && (l[1][1] - 1.0).abs() < 1e-14 && l[0][1] == 0.0, "{l:?}");
+        assert!(cholesky(&[vec![1.0, 2.0], vec![2.0, 1.0]]).is_none(), "indefinite");
+        assert!(cholesky(&[vec![1.0, 0.0], vec![0.0, 0.0]]).is_some(), "a zero variance is semi-definite");
     }
 }

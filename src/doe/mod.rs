@@ -17,6 +17,7 @@ pub mod model;
 pub mod noise;
 pub mod results;
 pub mod standard;
+pub mod uncertainty;
 pub mod word;
 
 pub use design::{Design, DesignError, Run};

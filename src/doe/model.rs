@@ -88,6 +88,21 @@ pub struct Equation {
     pub intercept: f64,
     /// Non-intercept terms: factor word → coefficient.
     pub terms: Vec<(Word, f64)>,
+    /// What the fit knows about this equation's noise (nothing for a
+    /// hand-written equation).
+    pub noise: EquationNoise,
+}
+
+/// The noise of a fitted equation, from the model file's `quality`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EquationNoise {
+    /// Covariance of `[intercept, terms…]` in the equation's term order.
+    pub covariance: Option<Vec<Vec<f64>>>,
+    /// SD of one simulated response about the equation (`quality.noise.sd`,
+    /// in the response's unit).
+    pub sd: Option<f64>,
+    /// Degrees of freedom of that SD (`quality.noise.df`); `None`: known.
+    pub df: Option<usize>,
 }
 
 impl Equation {
@@ -200,13 +215,56 @@ impl Model {
                 terms.push((w, c));
             }
             let intercept = intercept.ok_or_else(|| ConfigError::invalid(path, format!("{rkey}.terms"), "the intercept `\"1\"` is missing"))?;
-            equations.push(Equation { name: r.name.clone(), unit: r.unit.clone(), intercept, terms });
+            let quality = r.quality.as_ref();
+            let covariance = quality
+                .and_then(|q| q.covariance.as_ref())
+                .map(|c| ordered_covariance(c, &terms, &names))
+                .transpose()
+                .map_err(|m| ConfigError::invalid(path, format!("{rkey}.quality.covariance"), m))?;
+            let sd = quality.and_then(|q| q.noise).map(|n| n.sd);
+            let df = quality.and_then(|q| q.noise).map(|n| n.df).filter(|&d| d > 0);
+            if let Some(sd) = sd
+                && !(sd.is_finite() && sd >= 0.0)
+            {
+                return Err(ConfigError::invalid(path, format!("{rkey}.quality.noise.sd"), format!("must be a finite number ≥ 0, got {sd}")));
+            }
+            equations.push(Equation { name: r.name.clone(), unit: r.unit.clone(), intercept, terms, noise: EquationNoise { covariance, sd, df } });
         }
         if equations.is_empty() {
             return Err(ConfigError::invalid(path, "responses", "the model has no responses"));
         }
         Ok(Model { factors, units: raw.factors.iter().map(|f| f.unit.clone()).collect(), equations })
     }
+}
+
+/// A covariance over named coefficients reordered to `[intercept, terms…]`;
+/// its names must be exactly `"1"` and the equation's terms, its matrix
+/// square, finite and symmetric with a non-negative diagonal.
+fn ordered_covariance(c: &Covariance, terms: &[(Word, f64)], names: &[String]) -> Result<Vec<Vec<f64>>, String> {
+    let n = terms.len() + 1;
+    if c.terms.len() != n || c.matrix.len() != n || c.matrix.iter().any(|r| r.len() != n) {
+        return Err(format!("needs {n} terms (\"1\" and the equation's) and a {n} × {n} matrix, got {} terms and {} rows", c.terms.len(), c.matrix.len()));
+    }
+    let mut index = Vec::with_capacity(n);
+    for t in &c.terms {
+        let i = if t.trim() == "1" { Some(0) } else { parse_term(t, names).ok().and_then(|w| terms.iter().position(|(u, _)| *u == w)).map(|i| i + 1) };
+        match i {
+            Some(i) if !index.contains(&i) => index.push(i),
+            _ => return Err(format!("term `{t}` is not one of the equation's terms, or is given twice")),
+        }
+    }
+    let mut m = vec![vec![0.0; n]; n];
+    for (a, row) in c.matrix.iter().enumerate() {
+        for (b, &v) in row.iter().enumerate() {
+            m[index[a]][index[b]] = v;
+        }
+    }
+    for a in 0..n {
+        if !(m[a][a].is_finite() && m[a][a] >= 0.0) || (0..n).any(|b| !m[a][b].is_finite() || (m[a][b] - m[b][a]).abs() > 1e-9 * (m[a][a] * m[b][b]).sqrt().max(1e-300)) {
+            return Err("must be finite and symmetric with a non-negative diagonal".into());
+        }
+    }
+    Ok(m)
 }
 
 /// Parse a term name: factor names joined by `*`, in any order.
@@ -231,7 +289,7 @@ mod tests {
 
     fn eq() -> Equation {
         // y = 1 + 2 x0 − 3 x1 + 0.5 x0 x1
-        Equation { name: "y".into(), unit: None, intercept: 1.0, terms: vec![(Word(1), 2.0), (Word(2), -3.0), (Word(3), 0.5)] }
+        Equation { name: "y".into(), unit: None, intercept: 1.0, terms: vec![(Word(1), 2.0), (Word(2), -3.0), (Word(3), 0.5)], noise: EquationNoise::default() }
     }
 
     #[test]

@@ -150,6 +150,60 @@ fn fit_recovers_coefficients_excludes_failed_runs_and_draws_figures() {
     }
 }
 
+/// A replicated synthetic sweep fitted by `fit` carries its noise into the
+/// model file, and `invert` turns it into intervals: reproducible for one
+/// seed, containing the optimum. Without noise there is no interval, and
+/// the warning says why; `--noise` supplies it.
+#[test]
+fn invert_reports_parameter_intervals_from_the_fits_noise() {
+    let dir = tempfile::tempdir().unwrap();
+    let factors = vec![Factor::new("young_pa", 20e6, 30e6).unwrap(), Factor::new("friction", 0.1, 0.15).unwrap()];
+    let d = Design::new(factors, &[], 3).unwrap().replicated(3, 1).unwrap();
+    std::fs::write(dir.path().join("design.json"), serde_json::to_string(&DesignDoc::new(&d)).unwrap()).unwrap();
+    let mut csv = String::from("run,young_pa,friction,pre_shear_stress,compressibility,status\n");
+    for r in d.runs() {
+        let p = d.physical(&r);
+        // Deterministic "noise" that differs between replicates.
+        let wobble = ((r.run * 7919) % 13) as f64 / 13.0 - 0.5;
+        let tau = 1.6 + 0.2 * r.coded[1] + 0.01 * r.coded[0] + 0.04 * wobble;
+        let comp = 4.0 - 0.4 * r.coded[0] - 0.1 * r.coded[1] + 0.1 * wobble;
+        csv += &format!("{},{},{},{tau},{comp},ok\n", r.run, p[0], p[1]);
+    }
+    std::fs::write(dir.path().join("results.csv"), csv).unwrap();
+    let model = dir.path().join("model.json");
+    let out = ft4cal().args(["fit", "--results", dir.path().to_str().unwrap(), "--select", "all", "--out", model.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let m: Value = serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    let q = &m["responses"][0]["quality"];
+    assert_eq!(q["noise"]["source"], "pure_error");
+    assert_eq!(q["pure_error"]["df"], 2 * 4 + 2, "3 replicates of 4 points, 3 centre points");
+    assert!(q["lack_of_fit"]["p"].is_number() && q["covariance"]["terms"][0] == "1");
+    let targets = dir.path().join("t.toml");
+    std::fs::write(&targets, "[[material]]\nname = \"P\"\npre_shear_stress = 1.65\ncompressibility = 4.1\n").unwrap();
+    let args = ["invert", "--model", model.to_str().unwrap(), "--targets", targets.to_str().unwrap(), "--material", "P", "--format", "json", "--draws", "100"];
+    let v = json_stdout(&args);
+    let u = &v["uncertainty"];
+    assert_eq!(u["draws"], 100);
+    for f in ["young_pa", "friction"] {
+        let (lo, hi, x) = (u["parameters"][f]["low"].as_f64().unwrap(), u["parameters"][f]["high"].as_f64().unwrap(), v["physical"][f].as_f64().unwrap());
+        assert!(lo < hi && lo <= x && x <= hi, "{f}: {lo} … {hi} around {x}");
+    }
+    assert!((u["correlation"]["friction"]["friction"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert_eq!(json_stdout(&args)["uncertainty"], *u, "same seed, same draws");
+    // The published equations carry no noise.
+    let published = repo("examples/data/published-model.json");
+    let lacto = repo("examples/data/lactohale.toml");
+    let base = ["invert", "--model", published.to_str().unwrap(), "--targets", lacto.to_str().unwrap(), "--material", "Lactohale 200", "--format", "json"];
+    let out = ft4cal().args(base).output().unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no interval can be computed"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(serde_json::from_slice::<Value>(&out.stdout).unwrap()["uncertainty"].is_null());
+    let with_noise = json_stdout(&[&base[..], &["--noise", "pre_shear_stress=0.05", "--noise", "compressibility=0.15"]].concat());
+    assert!(with_noise["uncertainty"]["parameters"]["mu"]["low"].is_number());
+    let bad = ft4cal().args([&base[..], &["--noise", "pre_shear_stress=-1"]].concat()).output().unwrap();
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("finite number ≥ 0"));
+}
+
 #[test]
 fn fit_with_fixed_terms() {
     let dir = tempfile::tempdir().unwrap();
