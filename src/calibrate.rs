@@ -30,6 +30,8 @@ pub enum CalibrateError {
     Fit(#[from] FitSweepError),
     #[error(transparent)]
     Inversion(#[from] InversionError),
+    #[error(transparent)]
+    Figure(#[from] crate::report::figures::FigureError),
     #[error("validation run: {0}")]
     Engine(#[from] EngineError),
     #[error("setting `{name}` = {value} for the validation run: {source}")]
@@ -90,6 +92,12 @@ pub fn calibrate(req: &CalibrateRequest, runner: &PointRunner, sweep_opts: &Swee
     let inversion_text = inversion.to_text(&model);
     let p = out.join("inversion.json");
     write_atomic(&p, serde_json::to_string_pretty(&inversion).expect("report serializes").as_bytes()).map_err(io(&p))?;
+    if let Some(u) = &inversion.uncertainty {
+        let optimum: Vec<(String, f64)> = inversion.physical.iter().map(|(k, v)| (k.clone(), *v)).collect();
+        if optimum.len() >= 2 {
+            crate::report::figures::uncertainty_pairs(&out.join("uncertainty.svg"), u, &optimum)?;
+        }
+    }
 
     say("[5/5] validation run at the optimum");
     let base = study_scene(study, &Scene::load(&study.scene)?)?;
@@ -137,6 +145,9 @@ pub fn report(material: &str, inv: &InversionReport, val: &RunRecord) -> String 
                 s += &format!("| {name} | {} | {:+.3} | {} | {} … {} |\n", sig(*v, 5), inv.coded.get(name).copied().unwrap_or(f64::NAN), sig(i.median, 4), sig(i.low, 4), sig(i.high, 4));
             }
             s += &format!("\nIntervals: {} ({} draws); {:.0} % of the draws ended on a bound.\n", u.method, u.draws, 100.0 * u.on_bounds);
+            if inv.physical.len() >= 2 {
+                s += "\n![Parameter draws, in pairs; the optimum is the red cross](uncertainty.svg)\n";
+            }
             for c in &u.cautions {
                 s += &format!("\nCaution: {c}.\n");
             }

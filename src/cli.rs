@@ -122,8 +122,11 @@ pub struct DesignArgs {
     /// Base seed: replicate r (centre point c) runs on SEED + r − 1 (SEED + c − 1); default 1, a scene's default seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Append fold-over runs: `all` (every sign switched, de-aliases a resolution-III design's main effects) or a factor name (that factor's signs).
+    #[arg(long, value_name = "all|NAME")]
+    pub foldover: Option<String>,
     /// Read factors and design from a study file instead.
-    #[arg(long, conflicts_with_all = ["factors", "generators", "runs", "center", "replicates", "seed"])]
+    #[arg(long, conflicts_with_all = ["factors", "generators", "runs", "center", "replicates", "seed", "foldover"])]
     pub study: Option<PathBuf>,
     /// Output: text, csv (one row per run) or json (the design document).
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]

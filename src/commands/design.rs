@@ -16,7 +16,11 @@ pub fn design_from_args(a: &DesignArgs) -> anyhow::Result<Design> {
         anyhow::bail!("no factors: give --factor NAME=LOW:HIGH (repeat per factor) or --study FILE");
     }
     let d = Design::from_spec(a.factors.clone(), a.runs, &a.generators, a.center.unwrap_or(0))?;
-    Ok(d.replicated(a.replicates.unwrap_or(1), a.seed.unwrap_or(ft4cal::doe::design::DEFAULT_SEED))?)
+    let d = d.replicated(a.replicates.unwrap_or(1), a.seed.unwrap_or(ft4cal::doe::design::DEFAULT_SEED))?;
+    Ok(match &a.foldover {
+        Some(on) => d.folded_over(on)?,
+        None => d,
+    })
 }
 
 pub fn run(a: &DesignArgs) -> anyhow::Result<()> {
@@ -35,12 +39,12 @@ pub fn run(a: &DesignArgs) -> anyhow::Result<()> {
 fn csv_table(d: &Design) -> anyhow::Result<String> {
     let names = d.names();
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["run".to_string(), "center".to_string(), "replicate".to_string(), "seed".to_string()];
+    let mut header = vec!["run".to_string(), "center".to_string(), "replicate".to_string(), "seed".to_string(), "folded".to_string()];
     header.extend(names.iter().cloned());
     header.extend(names.iter().map(|n| format!("{n}_coded")));
     w.write_record(&header)?;
     for r in d.runs() {
-        let mut row = vec![r.run.to_string(), r.center.to_string(), r.replicate.to_string(), r.seed.to_string()];
+        let mut row = vec![r.run.to_string(), r.center.to_string(), r.replicate.to_string(), r.seed.to_string(), r.folded.to_string()];
         row.extend(d.physical(&r).iter().map(|v| v.to_string()));
         row.extend(r.coded.iter().map(|x| format!("{}", *x as i64)));
         w.write_record(&row)?;
@@ -63,8 +67,13 @@ fn text(d: &Design) -> String {
         let role = if d.base_factors().contains(&i) { "base" } else { "generated" };
         s += &format!("  {} = {:<12} low {:>10}  high {:>10}  ({role})\n", ft4cal::doe::word::letter(i), f.name, sig(f.low, 6), sig(f.high, 6));
     }
+    if let Some(f) = d.foldover {
+        s += &format!("fold-over on {}: {} more runs after the centre points\n", f.name(&names), d.factorial_runs() * d.replicates);
+    }
     if p > 0 {
-        s += &format!("generators: {}\n", d.generator_names().join(", "));
+        s += &format!("generators{}: {}\n", if d.foldover.is_some() { " (of the first half)" } else { "" }, d.generator_names().join(", "));
+    }
+    if !d.defining_relation().is_empty() {
         let dr: Vec<String> = d.defining_relation().iter().map(|w| format!("{} ({})", w.name(&names), w.letters())).collect();
         s += &format!("defining relation: I = {}\n", dr.join(" = "));
         s += &format!("resolution: {}\n", roman(d.resolution().unwrap_or(0)));
@@ -84,7 +93,7 @@ fn text(d: &Design) -> String {
     }
     s += "\n";
     for r in d.runs() {
-        s += &format!("{:>4} {:>6} {:>4} {:>6}", r.run, if r.center { "yes" } else { "" }, r.replicate, r.seed);
+        s += &format!("{:>4} {:>6} {:>4} {:>6}", r.run, if r.center { "yes" } else if r.folded { "fold" } else { "" }, r.replicate, r.seed);
         for (v, x) in d.physical(&r).iter().zip(&r.coded) {
             s += &format!(" {:>12}", format!("{} ({:+})", sig(*v, 4), *x as i64).replace("(+0)", "(0)"));
         }

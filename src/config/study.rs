@@ -12,6 +12,7 @@
 //! generators = ["E=ABCD"]          # optional; overrides the built-in choice
 //! replicates = 2                   # optional: each factorial run twice, own seeds
 //! seed = 7                         # optional: base seed (default: the scene's)
+//! foldover = "all"                 # optional: fold-over runs appended ("all" or a factor)
 //! [factors]                        # name = [low, high], in the scene's units
 //! young_pa = [20e6, 30e6]
 //! ```
@@ -49,6 +50,8 @@ struct DesignSection {
     replicates: Option<usize>,
     /// Base seed of the replicates (default: the scene's `seed`).
     seed: Option<u64>,
+    /// Fold-over runs appended: `all` or a factor name.
+    foldover: Option<String>,
 }
 
 /// A TOML table read in file order (`[factors]` order names the letters
@@ -127,6 +130,10 @@ impl Study {
             None => crate::config::scene::Scene::load(&scene)?.seed,
         };
         let design = design.replicated(d.replicates.unwrap_or(1), seed).map_err(|e| ConfigError::invalid(path, "design", e.to_string()))?;
+        let design = match &d.foldover {
+            Some(on) => design.folded_over(on).map_err(|e| ConfigError::invalid(path, "design.foldover", e.to_string()))?,
+            None => design,
+        };
         Ok(Study { path: path.to_path_buf(), scene, tests, fixed: raw.fixed.0, design })
     }
 }

@@ -32,6 +32,8 @@ pub enum DesignError {
     NotIndependent(String),
     #[error("{runs} runs: {message}")]
     BadRunCount { runs: usize, message: String },
+    #[error("foldover {0}")]
+    BadFoldover(String),
 }
 
 /// One run of the design, coded values in factor order.
@@ -48,6 +50,39 @@ pub struct Run {
     /// Random seed of this run's scene: the design's base seed for the first
     /// replicate, base + r − 1 for replicate r (see [`Design::seed`]).
     pub seed: u64,
+    /// A run of the fold-over half (see [`Foldover`]).
+    pub folded: bool,
+}
+
+/// A fold-over: every factorial run again with the signs of all factors
+/// (`All`) or of one factor switched. The folded runs come after the
+/// centre points, so a finished sweep of the original design is a prefix
+/// of the augmented one. The combined design keeps the defining words the
+/// fold leaves unchanged: the even-length ones (`All`, which de-aliases a
+/// resolution-III design's main effects from two-factor interactions), or
+/// those without the factor (which frees that factor and its interactions).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Foldover {
+    All,
+    Factor(usize),
+}
+
+impl Foldover {
+    /// Does the fold switch the sign of the column of `w`?
+    pub fn flips(self, w: Word) -> bool {
+        match self {
+            Foldover::All => w.len() % 2 == 1,
+            Foldover::Factor(i) => w.contains(i),
+        }
+    }
+
+    /// `all` or the factor's name.
+    pub fn name(self, names: &[String]) -> String {
+        match self {
+            Foldover::All => "all".into(),
+            Foldover::Factor(i) => names[i].clone(),
+        }
+    }
 }
 
 /// A validated two-level design.
@@ -64,6 +99,8 @@ pub struct Design {
     /// `seed + r − 1` (`seed + c − 1`), so an unreplicated design with one
     /// centre point runs every point on `seed`, as before replicates existed.
     pub seed: u64,
+    /// Fold-over runs appended after the centre points, if any.
+    pub foldover: Option<Foldover>,
 }
 
 impl Design {
@@ -84,7 +121,7 @@ impl Design {
             raw.push((target, word, g.clone()));
         }
         let resolved = resolve_generators(&raw)?;
-        let design = Design { factors, generators: resolved, center_points, replicates: 1, seed: DEFAULT_SEED };
+        let design = Design { factors, generators: resolved, center_points, replicates: 1, seed: DEFAULT_SEED, foldover: None };
         design.check_distinct_columns()?;
         if design.base_factors().len() > 16 || center_points > 1000 {
             return Err(DesignError::TooLarge(format!(
@@ -159,6 +196,19 @@ impl Design {
         Ok(self)
     }
 
+    /// The same design augmented by a fold-over on `on`: `all`, or a
+    /// factor's name (or letter).
+    pub fn folded_over(mut self, on: &str) -> Result<Design, DesignError> {
+        let names = self.names();
+        let fold = if on.trim() == "all" {
+            Foldover::All
+        } else {
+            Foldover::Factor(factor_ref(on.trim(), &names).ok_or_else(|| DesignError::BadFoldover(format!("`{on}`: give `all` or a factor name ({})", names.join(", "))))?)
+        };
+        self.foldover = Some(fold);
+        Ok(self)
+    }
+
     pub fn names(&self) -> Vec<String> {
         self.factors.iter().map(|f| f.name.clone()).collect()
     }
@@ -183,11 +233,13 @@ impl Design {
     }
 
     /// Every non-identity word of the defining relation (all products of the
-    /// defining words), sorted by length then letters.
+    /// defining words), sorted by length then letters. With a fold-over,
+    /// only the words whose sign it leaves unchanged.
     pub fn defining_relation(&self) -> Vec<Word> {
         let gens = self.defining_words();
         let mut words: Vec<Word> = (1u64..(1 << gens.len()))
             .map(|mask| (0..gens.len()).filter(|i| mask & (1 << i) != 0).fold(Word::IDENTITY, |acc, i| acc.times(gens[i])))
+            .filter(|w| self.foldover.is_none_or(|f| !f.flips(*w)))
             .collect();
         sort_words(&mut words);
         words
@@ -238,7 +290,7 @@ impl Design {
     }
 
     /// The runs: the factorial runs in standard order (replicate 1, then 2,
-    /// …), then the centre points.
+    /// …), then the centre points, then the fold-over runs in the same order.
     pub fn runs(&self) -> Vec<Run> {
         let k = self.factors.len();
         let base = self.base_factors();
@@ -254,11 +306,18 @@ impl Design {
                 for &(t, w) in &self.generators {
                     coded[t] = w.sign(&coded);
                 }
-                runs.push(Run { run: runs.len() + 1, center: false, coded, replicate: rep, seed: seed(rep) });
+                runs.push(Run { run: runs.len() + 1, center: false, coded, replicate: rep, seed: seed(rep), folded: false });
             }
         }
+        let factorial: Vec<Run> = runs.clone();
         for c in 1..=self.center_points {
-            runs.push(Run { run: runs.len() + 1, center: true, coded: vec![0.0; k], replicate: c, seed: seed(c) });
+            runs.push(Run { run: runs.len() + 1, center: true, coded: vec![0.0; k], replicate: c, seed: seed(c), folded: false });
+        }
+        if let Some(fold) = self.foldover {
+            for r in factorial {
+                let coded = r.coded.iter().enumerate().map(|(i, x)| if fold.flips(Word::factor(i)) { -x } else { *x }).collect();
+                runs.push(Run { run: runs.len() + 1, coded, folded: true, ..r });
+            }
         }
         runs
     }
@@ -441,6 +500,36 @@ mod tests {
         assert!(Design::new(factors(3), &[], 1).unwrap().runs().iter().all(|r| r.seed == DEFAULT_SEED && r.replicate == 1));
         assert!(Design::new(factors(2), &[], 0).unwrap().replicated(0, 1).unwrap_err().to_string().contains("give 1 to 100"));
         assert!(Design::new(factors(2), &[], 0).unwrap().replicated(2, u64::MAX).is_err());
+    }
+
+    /// 2^(3-1) with C = AB (I = ABC, resolution III), folded over on all
+    /// factors: the 4 folded runs are the other half, so the whole is the
+    /// 2³ (nothing aliased). Folded on A only: ABC contains A, so it drops
+    /// out too. 2^(5-2) III (D = AB, E = AC) folded on all keeps the
+    /// even word BCDE: resolution IV, main effects clear.
+    #[test]
+    fn foldovers_de_alias_and_follow_the_centre_points() {
+        let d = Design::new(factors(3), &gens(&["C=AB"]), 1).unwrap();
+        assert_eq!(d.resolution(), Some(3));
+        let f = d.clone().folded_over("all").unwrap();
+        let runs = f.runs();
+        assert_eq!(runs.len(), 9);
+        assert!(runs[4].center && !runs[4].folded && runs[5..].iter().all(|r| r.folded && !r.center));
+        for (a, b) in runs[..4].iter().zip(&runs[5..]) {
+            assert!(a.coded.iter().zip(&b.coded).all(|(x, y)| *x == -y));
+        }
+        let mut points: Vec<Vec<i64>> = runs.iter().filter(|r| !r.center).map(|r| r.coded.iter().map(|x| *x as i64).collect()).collect();
+        points.sort();
+        points.dedup();
+        assert_eq!(points.len(), 8, "the fold-over completes the 2³");
+        assert_eq!(f.resolution(), None);
+        let on_a = d.folded_over("A").unwrap();
+        assert_eq!(on_a.resolution(), None);
+        assert!(on_a.runs()[5..].iter().zip(&on_a.runs()[..4]).all(|(b, a)| b.coded[0] == -a.coded[0] && b.coded[1] == a.coded[1]));
+        let d5 = Design::new(factors(5), &gens(&["D=AB", "E=AC"]), 0).unwrap().folded_over("all").unwrap();
+        assert_eq!(d5.resolution(), Some(4));
+        assert!(!d5.main_effects_alias_interactions());
+        assert!(Design::new(factors(3), &[], 0).unwrap().folded_over("Z").unwrap_err().to_string().contains("give `all` or a factor name"));
     }
 
     #[test]

@@ -27,6 +27,9 @@ pub struct DesignDoc {
     /// replicates).
     #[serde(default = "one")]
     pub replicates: usize,
+    /// `all` or the factor whose signs the fold-over runs switch.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub foldover: Option<String>,
 }
 
 fn one() -> usize {
@@ -45,6 +48,9 @@ pub struct RunDoc {
     /// replicates (the scene's seed was used).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+    /// A run of the fold-over half.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub folded: bool,
     pub coded: Map<String, Value>,
     pub physical: Map<String, Value>,
 }
@@ -59,11 +65,17 @@ impl RunDoc {
             Some(s) => new.seed == Some(s),
             None => new.replicate == 1,
         };
-        self.run == new.run && self.center == new.center && self.coded == new.coded && self.physical == new.physical && self.replicate == new.replicate && seed_ok
+        self.run == new.run && self.center == new.center && self.coded == new.coded && self.physical == new.physical && self.replicate == new.replicate && self.folded == new.folded && seed_ok
     }
 }
 
 impl DesignDoc {
+    /// Does `new` extend this design (same factors and ranges, and this
+    /// design's runs as its first runs, e.g. a fold-over appended)?
+    pub fn is_prefix_of(&self, new: &DesignDoc) -> bool {
+        self.factors == new.factors && self.ranges == new.ranges && self.runs.len() <= new.runs.len() && self.runs.iter().zip(&new.runs).all(|(o, n)| o.same_point(n))
+    }
+
     pub fn new(d: &Design) -> DesignDoc {
         let names = d.names();
         let aliases = d
@@ -79,6 +91,7 @@ impl DesignDoc {
                 center: r.center,
                 replicate: r.replicate,
                 seed: Some(r.seed),
+                folded: r.folded,
                 coded: names.iter().zip(&r.coded).map(|(n, &x)| (n.clone(), Value::from(x as i64))).collect(),
                 physical: names.iter().zip(d.physical(r)).map(|(n, v)| (n.clone(), Value::from(v))).collect(),
             })
@@ -94,6 +107,7 @@ impl DesignDoc {
             word_length_pattern: d.word_length_pattern(),
             warnings: warnings(d),
             replicates: d.replicates,
+            foldover: d.foldover.map(|f| f.name(&names)),
         }
     }
 

@@ -68,6 +68,10 @@ pub struct Uncertainty {
     pub on_bounds: f64,
     /// Targets that do not determine a parameter, parameters that trade off.
     pub cautions: Vec<String>,
+    /// Every draw's optimum, physical units, factor order (for the figure;
+    /// not in the JSON).
+    #[serde(skip)]
+    pub samples: Vec<Vec<f64>>,
 }
 
 /// Why no interval can be computed.
@@ -208,7 +212,8 @@ fn summarise(model: &Model, targets: &[Target], sources: &[Source], bounds: &[(f
     if !resp.is_empty() {
         method += &format!("{} targets shifted by the response noise of {}", if coef.is_empty() { "" } else { ";" }, resp.join(", "));
     }
-    Uncertainty { method, draws: optima.len(), level: opts.level, parameters, correlation, on_bounds, cautions }
+    let samples = optima.iter().map(|x| model.factors.iter().zip(x).map(|(f, v)| f.physical(*v)).collect()).collect();
+    Uncertainty { method, draws: optima.len(), level: opts.level, parameters, correlation, on_bounds, cautions, samples }
 }
 
 /// Type-7 quantile of sorted `v` (linear between order statistics).

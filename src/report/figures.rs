@@ -99,8 +99,83 @@ pub fn half_normal(path: &Path, fit: &ResponseFit) -> Result<(), FigureError> {
                 .map_err(|e| e.to_string())?
                 .label(format!("Lenth ME (alpha = {})", l.alpha))
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
+            if l.simultaneous_margin_of_error < ymax {
+                let orange = RGBColor(230, 120, 0);
+                c.draw_series(LineSeries::new(vec![(0.0, l.simultaneous_margin_of_error), (xmax, l.simultaneous_margin_of_error)], orange.stroke_width(1)))
+                    .map_err(|e| e.to_string())?
+                    .label("Lenth SME")
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], orange));
+            }
             c.configure_series_labels().background_style(WHITE).border_style(BLACK).draw().map_err(|e| e.to_string())?;
         }
         Ok(())
     })
+}
+
+/// The uncertainty draws of an inversion: one scatter panel per pair of
+/// parameters (physical units), every draw's optimum in blue, the nominal
+/// optimum as a red cross, with the pair's correlation in the caption.
+pub fn uncertainty_pairs(path: &Path, u: &crate::doe::uncertainty::Uncertainty, optimum: &[(String, f64)]) -> Result<(), FigureError> {
+    let k = optimum.len();
+    if k < 2 || u.samples.is_empty() {
+        return Err(err(path, "needs two parameters and at least one draw"));
+    }
+    let pairs: Vec<(usize, usize)> = (0..k).flat_map(|i| (i + 1..k).map(move |j| (i, j))).collect();
+    let cols = pairs.len().min(3);
+    let rows = pairs.len().div_ceil(cols);
+    let range = |i: usize| {
+        let (lo, hi) = u.samples.iter().map(|x| x[i]).chain([optimum[i].1]).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        padded(lo, hi)
+    };
+    write_svg(path, (300 * cols as u32, 280 * rows as u32 + 40), |root| {
+        let root = root.titled(&format!("Parameter draws ({}, {:.0} % intervals in inversion.json)", u.draws, 100.0 * u.level), ("sans-serif", 16)).map_err(|e| e.to_string())?;
+        for (&(i, j), area) in pairs.iter().zip(root.split_evenly((rows, cols))) {
+            let r = u.correlation.get(&optimum[i].0).and_then(|m| m.get(&optimum[j].0)).copied().flatten();
+            let caption = format!("{} vs {} (r = {})", optimum[j].0, optimum[i].0, r.map_or("n/a".into(), |r| format!("{r:.2}")));
+            let mut c = ChartBuilder::on(&area)
+                .margin(8)
+                .caption(caption, ("sans-serif", 12))
+                .x_label_area_size(30)
+                .y_label_area_size(56)
+                .build_cartesian_2d(range(i), range(j))
+                .map_err(|e| e.to_string())?;
+            c.configure_mesh().x_labels(4).y_labels(4).x_desc(optimum[i].0.as_str()).y_desc(optimum[j].0.as_str()).draw().map_err(|e| e.to_string())?;
+            c.draw_series(u.samples.iter().map(|x| Circle::new((x[i], x[j]), 2, BLUE.mix(0.35).filled()))).map_err(|e| e.to_string())?;
+            c.draw_series(std::iter::once(Cross::new((optimum[i].1, optimum[j].1), 6, RED.stroke_width(2)))).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::doe::uncertainty::Uncertainty;
+
+    /// Three parameters give three panels, each captioned with its pair's
+    /// correlation, every draw a point and the optimum a cross.
+    #[test]
+    fn uncertainty_pairs_draw_every_pair() {
+        let names = ["a", "b", "c"];
+        let samples: Vec<Vec<f64>> = (0..50).map(|i| vec![i as f64, 2.0 * i as f64, (i % 7) as f64]).collect();
+        let corr = |x: &str, y: &str| if x == y || (x != "c" && y != "c") { Some(1.0) } else { None };
+        let u = Uncertainty {
+            method: "test".into(),
+            draws: 50,
+            level: 0.9,
+            parameters: Default::default(),
+            correlation: names.iter().map(|x| (x.to_string(), names.iter().map(|y| (y.to_string(), corr(x, y))).collect())).collect(),
+            on_bounds: 0.0,
+            cautions: Vec::new(),
+            samples,
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("u.svg");
+        let optimum: Vec<(String, f64)> = names.iter().map(|n| (n.to_string(), 3.0)).collect();
+        uncertainty_pairs(&path, &u, &optimum).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.contains("b vs a (r = 1.00)") && svg.contains("c vs a (r = n/a)") && svg.contains("c vs b"), "captions");
+        assert!(svg.matches("<circle").count() >= 150, "50 draws in each of 3 panels");
+        assert!(uncertainty_pairs(&path, &u, &optimum[..1]).is_err());
+    }
 }

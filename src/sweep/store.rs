@@ -30,19 +30,26 @@ impl Store {
     /// wrong.
     pub fn open(dir: &Path, design: DesignDoc) -> Result<Store, SweepError> {
         let path = dir.join("design.json");
+        let write = |design: &DesignDoc| -> Result<(), SweepError> {
+            let json = serde_json::to_string_pretty(design).map_err(|e| SweepError::Store { path: path.clone(), message: e.to_string() })?;
+            write_atomic(&path, json.as_bytes()).map_err(|e| SweepError::Io { path: path.clone(), source: e })
+        };
         if path.exists() {
             let text = std::fs::read_to_string(&path).map_err(|e| SweepError::Io { path: path.clone(), source: e })?;
             let old: DesignDoc = serde_json::from_str(&text).map_err(|e| SweepError::Store { path: path.clone(), message: format!("not a design document ({e})") })?;
-            let same_runs = old.runs.len() == design.runs.len() && old.runs.iter().zip(&design.runs).all(|(o, n)| o.same_point(n));
-            if old.factors != design.factors || old.ranges != design.ranges || !same_runs {
+            if !old.is_prefix_of(&design) {
                 return Err(SweepError::Store {
                     path,
-                    message: "this directory holds a sweep of a different design (factors, ranges, runs, replicates or seeds changed); use a new --out directory or remove this one".into(),
+                    message: "this directory holds a sweep of a different design (factors, ranges, runs, replicates or seeds changed, and its runs are not the first runs of the new design); use a new --out directory or remove this one".into(),
                 });
             }
+            if old.runs.len() < design.runs.len() || old != design {
+                // An augmented design (a fold-over appended): its first runs
+                // are the finished ones, which are kept.
+                write(&design)?;
+            }
         } else {
-            let json = serde_json::to_string_pretty(&design).map_err(|e| SweepError::Store { path: path.clone(), message: e.to_string() })?;
-            write_atomic(&path, json.as_bytes()).map_err(|e| SweepError::Io { path: path.clone(), source: e })?;
+            write(&design)?;
         }
         Ok(Store { dir: dir.to_path_buf(), design })
     }

@@ -62,7 +62,7 @@ fn csv_design_from_a_study_file() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap(), "run,center,replicate,seed,young_pa,diameter_m,friction,restitution,young_pa_coded,diameter_m_coded,friction_coded,restitution_coded");
+    assert_eq!(lines.next().unwrap(), "run,center,replicate,seed,folded,young_pa,diameter_m,friction,restitution,young_pa_coded,diameter_m_coded,friction_coded,restitution_coded");
     assert_eq!(lines.count(), 17);
 }
 
@@ -91,6 +91,24 @@ fn replicated_study_gives_each_run_its_seed() {
     assert_eq!(seeds, [4242, 4242, 4243, 4243, 4242, 4243]);
     assert_eq!(points[2].1.material.friction, 0.10);
     assert_eq!(points[3].1.material.friction, 0.15);
+}
+
+/// A sweep directory of a resolution-III design accepts the design with a
+/// fold-over appended (its runs are a prefix of the new ones) and rewrites
+/// design.json; a design whose first runs differ is refused.
+#[test]
+fn a_sweep_directory_takes_an_augmented_design() {
+    let dir = tempfile::tempdir().unwrap();
+    let factors: Vec<Factor> = ["a", "b", "c"].iter().map(|n| Factor::new(*n, 0.0, 1.0).unwrap()).collect();
+    let d = Design::new(factors.clone(), &["c=a*b".into()], 1).unwrap();
+    ft4cal::sweep::Store::open(dir.path(), DesignDoc::new(&d)).unwrap();
+    let folded = d.clone().folded_over("all").unwrap();
+    ft4cal::sweep::Store::open(dir.path(), DesignDoc::new(&folded)).unwrap();
+    let doc: DesignDoc = serde_json::from_str(&std::fs::read_to_string(dir.path().join("design.json")).unwrap()).unwrap();
+    assert_eq!((doc.runs.len(), doc.foldover.as_deref(), doc.resolution), (9, Some("all"), None));
+    let other = Design::new(factors, &["c=a*b".into()], 2).unwrap().replicated(2, 1).unwrap();
+    let e = ft4cal::sweep::Store::open(dir.path(), DesignDoc::new(&other)).err().expect("refused");
+    assert!(e.to_string().contains("different design"), "{e}");
 }
 
 /// A sweep directory with synthetic responses y = f(coded x), one failed run.
