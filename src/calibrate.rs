@@ -102,10 +102,35 @@ pub fn calibrate(req: &CalibrateRequest, runner: &PointRunner, sweep_opts: &Swee
     say("[5/5] validation run at the optimum");
     let base = study_scene(study, &Scene::load(&study.scene)?)?;
     let validation = validate(&base, &inversion.physical, runner, &out.join("validation"), say)?;
-    let report = report(&material.name, &inversion, &validation);
+    let report = report(&material.name, &inversion, &validation, &fit.fits);
     let p = out.join("report.md");
     write_atomic(&p, report.as_bytes()).map_err(io(&p))?;
     Ok(Calibration { sweep, fit, inversion, inversion_text, warnings, validation, report })
+}
+
+/// The fits behind the calibration: runs, in-sample and leave-one-out
+/// prediction errors, the noise the standard errors rest on, and the
+/// lack-of-fit verdict at 5 %.
+fn fit_table(fits: &[crate::doe::fit::ResponseFit]) -> String {
+    use crate::doe::noise::NoiseSource;
+    let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.1} %", 100.0 * v));
+    let mut s = String::from("\n## Fits\n\n| response | runs | R² | prediction error (in-sample) | prediction error (leave-one-out) | noise SD (source, df) | lack of fit |\n|---|---|---|---|---|---|---|\n");
+    for f in fits {
+        let noise = f.standard_errors.as_ref().map_or("-".to_string(), |e| {
+            let src = if e.noise.source == NoiseSource::PureError { "pure error" } else { "residuals" };
+            format!("{} ({src}, {})", sig(e.noise.sd, 3), e.noise.df)
+        });
+        let lof = match &f.lack_of_fit {
+            Some(l) => match l.p {
+                Some(p) if p < 0.05 => format!("p = {}: the model misses more than the noise", sig(p, 2)),
+                Some(p) => format!("p = {}: none beyond the noise", sig(p, 2)),
+                None => "no test (identical repeats)".into(),
+            },
+            None => "no test (no repeats, or no df left)".into(),
+        };
+        s += &format!("| {} | {} | {} | {} | {} | {noise} | {lof} |\n", f.name, f.runs_used.len(), sig(f.r2, 3), pct(f.relative_prediction_error), pct(f.prediction_error_loo));
+    }
+    s
 }
 
 /// Run the scene at the inversion's physical parameters, or reuse a finished
@@ -135,7 +160,7 @@ fn validate(base: &Scene, params: &IndexMap<String, f64>, runner: &PointRunner, 
 
 /// `report.md`: parameters at the optimum, targets against predictions and
 /// the validation run, what is out of reach, cautions, failed stages.
-pub fn report(material: &str, inv: &InversionReport, val: &RunRecord) -> String {
+pub fn report(material: &str, inv: &InversionReport, val: &RunRecord, fits: &[crate::doe::fit::ResponseFit]) -> String {
     let mut s = format!("# Calibration for {material}\n\n## Parameters at the optimum\n\n");
     match &inv.uncertainty {
         Some(u) => {
@@ -176,6 +201,7 @@ pub fn report(material: &str, inv: &InversionReport, val: &RunRecord) -> String 
     for c in &inv.fit_cautions {
         s += &format!("\nCaution: {c}.\n");
     }
+    s += &fit_table(fits);
     for f in &val.failures {
         s += &format!("\nValidation stage `{}` failed ({}): {}\n", f.stage, f.kind, f.message);
     }
@@ -186,4 +212,31 @@ pub fn report(material: &str, inv: &InversionReport, val: &RunRecord) -> String 
         val.provenance.particle_count
     );
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::doe::fit::{FitOptions, Observation, fit_response};
+    use crate::doe::{Design, Factor};
+
+    /// A replicated 2² fit with a curvature the model lacks: the table
+    /// names pure error as the noise and reports the lack of fit.
+    #[test]
+    fn the_fit_table_gives_noise_and_lack_of_fit() {
+        let f = vec![Factor::new("a", 0.0, 1.0).unwrap(), Factor::new("b", 0.0, 1.0).unwrap()];
+        let d = Design::new(f.clone(), &[], 3).unwrap().replicated(2, 1).unwrap();
+        let obs: Vec<Observation> = d
+            .runs()
+            .into_iter()
+            .map(|r| {
+                let wobble = if r.replicate % 2 == 0 { 0.01 } else { -0.01 };
+                Observation { run: r.run, y: 1.0 + r.coded[0] + if r.center { 0.5 } else { 0.0 } + wobble, coded: r.coded }
+            })
+            .collect();
+        let fit = fit_response("pre_shear_stress", &f, &obs, &FitOptions::default()).unwrap();
+        let t = fit_table(&[fit]);
+        assert!(t.contains("| pre_shear_stress | 11 |") && t.contains("(pure error, 6)"), "{t}");
+        assert!(t.contains("the model misses more than the noise"), "{t}");
+    }
 }
