@@ -205,6 +205,14 @@ impl Design {
         } else {
             Foldover::Factor(factor_ref(on.trim(), &names).ok_or_else(|| DesignError::BadFoldover(format!("`{on}`: give `all` or a factor name ({})", names.join(", "))))?)
         };
+        // A fold that flips no defining word repeats the design's points on
+        // the same seeds: identical runs that would pass for pure error.
+        if !self.defining_relation().iter().any(|w| fold.flips(*w)) {
+            return Err(DesignError::BadFoldover(format!(
+                "`{on}`: the fold-over would repeat this design's points (no defining word changes sign{}); fold a resolution-III design on `all`, or on a factor of a defining word",
+                if self.generators.is_empty() { ": a full factorial has none" } else { "" }
+            )));
+        }
         self.foldover = Some(fold);
         Ok(self)
     }
@@ -530,6 +538,10 @@ mod tests {
         assert_eq!(d5.resolution(), Some(4));
         assert!(!d5.main_effects_alias_interactions());
         assert!(Design::new(factors(3), &[], 0).unwrap().folded_over("Z").unwrap_err().to_string().contains("give `all` or a factor name"));
+        // Folds that change nothing are refused: a full factorial, and `all`
+        // on a resolution-IV design (every defining word even).
+        assert!(Design::new(factors(3), &[], 0).unwrap().folded_over("all").unwrap_err().to_string().contains("would repeat"));
+        assert!(Design::new(factors(4), &gens(&["D=ABC"]), 0).unwrap().folded_over("all").unwrap_err().to_string().contains("would repeat"));
     }
 
     #[test]

@@ -58,12 +58,12 @@ pub struct RunDoc {
 impl RunDoc {
     /// Is `new` the same design point as `self` (read from an existing
     /// sweep directory)? A run recorded without a seed (written before
-    /// replicates) ran on the scene's seed, which is the seed of a first
-    /// replicate now.
-    pub fn same_point(&self, new: &RunDoc) -> bool {
+    /// replicates) ran on the scene's seed `scene_seed`, so it matches only
+    /// a first replicate on that seed.
+    pub fn same_point(&self, new: &RunDoc, scene_seed: u64) -> bool {
         let seed_ok = match self.seed {
             Some(s) => new.seed == Some(s),
-            None => new.replicate == 1,
+            None => new.replicate == 1 && new.seed == Some(scene_seed),
         };
         self.run == new.run && self.center == new.center && self.coded == new.coded && self.physical == new.physical && self.replicate == new.replicate && self.folded == new.folded && seed_ok
     }
@@ -72,8 +72,9 @@ impl RunDoc {
 impl DesignDoc {
     /// Does `new` extend this design (same factors and ranges, and this
     /// design's runs as its first runs, e.g. a fold-over appended)?
-    pub fn is_prefix_of(&self, new: &DesignDoc) -> bool {
-        self.factors == new.factors && self.ranges == new.ranges && self.runs.len() <= new.runs.len() && self.runs.iter().zip(&new.runs).all(|(o, n)| o.same_point(n))
+    /// `scene_seed` is the seed runs recorded without one ran on.
+    pub fn is_prefix_of(&self, new: &DesignDoc, scene_seed: u64) -> bool {
+        self.factors == new.factors && self.ranges == new.ranges && self.runs.len() <= new.runs.len() && self.runs.iter().zip(&new.runs).all(|(o, n)| o.same_point(n, scene_seed))
     }
 
     pub fn new(d: &Design) -> DesignDoc {

@@ -94,6 +94,9 @@ pub fn cholesky(rows: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
         return None;
     }
     let top = (0..m).map(|i| rows[i][i]).fold(0.0f64, f64::max);
+    if top == 0.0 && rows.iter().flatten().all(|v| *v == 0.0) {
+        return Some(vec![vec![0.0; m]; m]);
+    }
     for jitter in [0.0, 1e-12 * top] {
         let a = Mat::<f64>::from_fn(m, m, |i, j| rows[i][j] + if i == j { jitter } else { 0.0 });
         if let Ok(llt) = a.llt(faer::Side::Lower) {
@@ -155,5 +158,6 @@ mod tests {
         assert!((l[0][0] - 2.0).abs() < 1e-14 && (l[1][0] - 1.0).abs() < 1e-14 && (l[1][1] - 1.0).abs() < 1e-14 && l[0][1] == 0.0, "{l:?}");
         assert!(cholesky(&[vec![1.0, 2.0], vec![2.0, 1.0]]).is_none(), "indefinite");
         assert!(cholesky(&[vec![1.0, 0.0], vec![0.0, 0.0]]).is_some(), "a zero variance is semi-definite");
+        assert_eq!(cholesky(&[vec![0.0; 2], vec![0.0; 2]]).unwrap(), vec![vec![0.0; 2]; 2], "an exact fit's zero covariance");
     }
 }

@@ -3,13 +3,14 @@
 //! This is a parametric bootstrap of the inversion. Each draw d = 1 … D does
 //! three things:
 //! - it draws every matched equation's noise scale: σ_d² = s²·ν/χ²_ν when
-//!   the fit's s rests on ν degrees of freedom (the posterior of σ² under a
-//!   flat prior: an s from few repeats is itself uncertain), else σ_d = s;
+//!   the fit's s rests on ν degrees of freedom (the posterior of σ² under
+//!   the Jeffreys prior p(σ) ∝ 1/σ: an s from few repeats is itself
+//!   uncertain), else σ_d = s;
 //! - it draws the coefficients b_d ~ N(b, (σ_d/s)²·Σ), from the fit's
 //!   covariance Σ = s²(XᵀX)⁻¹, as b + (σ_d/s)·L z with L Lᵀ = Σ;
 //! - it shifts every target by ε_d ~ N(0, σ_d²): σ is one simulated
-//!   response's scatter (pure error or residual SD, or `--noise KEY=SD`,
-//!   taken as known). The target is treated as one simulation's worth of
+//!   response's scatter (pure error or residual SD; or `--noise KEY=SD`,
+//!   taken as known and not rescaled). The target is treated as one simulation's worth of
 //!   evidence; give `--noise KEY=0` for a target known more precisely;
 //! - it inverts again, from the nominal optimum and a few fresh starts.
 //!
@@ -117,10 +118,10 @@ pub fn bootstrap(model: &Model, targets: &[Target], bounds: &[(f64, f64)], nomin
             None => None,
         };
         let given = opts.noise.iter().rev().find(|(k, _)| k == &t.response).map(|(_, s)| *s);
-        let sd = given.or(e.noise.sd);
-        // The scale's degrees of freedom, when the fit estimated it.
-        let df = if given.is_some() { None } else { e.noise.df };
-        sources.push(Source { chol, sd, df });
+        // The covariance rests on the fit's s (on df degrees of freedom)
+        // whatever SD the user gives for the target shift; a given SD is
+        // taken as known.
+        sources.push(Source { chol, sd: given.or(e.noise.sd), df: e.noise.df, sd_known: given.is_some() });
     }
     if sources.iter().all(|s| s.chol.is_none() && s.sd.is_none_or(|s| s == 0.0)) {
         return Err(UncertaintyError::NoNoise(targets.iter().map(|t| t.response.clone()).collect()));
@@ -147,7 +148,7 @@ pub fn bootstrap(model: &Model, targets: &[Target], bounds: &[(f64, f64)], nomin
                     }
                 }
                 if let Some(sd) = src.sd {
-                    st.value += scale * sd * z();
+                    st.value += if src.sd_known { 1.0 } else { scale } * sd * z();
                 }
             }
             let inv_opts = InvertOptions { random_starts: 16, polished: 3, seed: opts.seed.wrapping_add(d as u64), starts: vec![nominal.to_vec()] };
@@ -163,6 +164,8 @@ struct Source {
     chol: Option<Vec<Vec<f64>>>,
     sd: Option<f64>,
     df: Option<usize>,
+    /// `sd` was given by the user (`--noise`): not rescaled by the σ² draw.
+    sd_known: bool,
 }
 
 fn summarise(model: &Model, targets: &[Target], sources: &[Source], bounds: &[(f64, f64)], optima: &[Vec<f64>], opts: &UncertaintyOptions) -> Uncertainty {
@@ -205,6 +208,16 @@ fn summarise(model: &Model, targets: &[Target], sources: &[Source], bounds: &[(f
     let on_bounds = optima.iter().filter(|x| on(x)).count() as f64 / optima.len().max(1) as f64;
     let coef: Vec<&str> = targets.iter().zip(sources).filter(|(_, s)| s.chol.is_some()).map(|(t, _)| t.response.as_str()).collect();
     let resp: Vec<&str> = targets.iter().zip(sources).filter(|(_, s)| s.sd.is_some_and(|s| s > 0.0)).map(|(t, _)| t.response.as_str()).collect();
+    let exact: Vec<&str> = targets.iter().zip(sources).filter(|(_, s)| s.chol.is_none() && s.sd.is_none()).map(|(t, _)| t.response.as_str()).collect();
+    if !exact.is_empty() {
+        cautions.push(format!(
+            "{} carr{} no noise (no covariance, no `--noise`) and {} held exact: the intervals are too narrow by what {} would add",
+            exact.join(", "),
+            if exact.len() == 1 { "ies" } else { "y" },
+            if exact.len() == 1 { "is" } else { "are" },
+            if exact.len() == 1 { "it" } else { "they" }
+        ));
+    }
     let mut method = String::from("parametric bootstrap, each draw re-inverted (noise scale σ² ~ s²·ν/χ²_ν where the fit estimated s on ν df):");
     if !coef.is_empty() {
         method += &format!(" coefficients ~ N(fit, covariance) for {}", coef.join(", "));
@@ -255,8 +268,9 @@ mod tests {
     ///   times.
     ///
     /// Each parameter's 90 % interval must cover x* in ≥ 85 of 100 trials
-    /// (the bar; the binomial SD at 90 % is 3 trials) and, to be
-    /// honest rather than wide, in no more than 97.
+    /// (the bar; the binomial SD at 90 % is 3 trials). Parameters
+    /// the targets hardly determine are covered more often: their intervals
+    /// run into the bounds.
     #[test]
     fn intervals_cover_the_true_parameters_at_their_nominal_rate() {
         let truth = Model::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/data/published-model.json")).unwrap();

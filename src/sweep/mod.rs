@@ -104,7 +104,7 @@ pub fn point_scenes(study: &Study, base: &Scene) -> Result<Vec<(usize, Scene)>, 
 pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
     let base = Scene::load(&study.scene)?;
     let points = point_scenes(study, &base)?;
-    let store = Store::open(out, DesignDoc::new(&study.design))?;
+    let store = Store::open(out, DesignDoc::new(&study.design), base.seed)?;
     let mut summary = SweepSummary { total: points.len(), ..Default::default() };
     let mut todo = Vec::new();
     for (run, scene) in points {

@@ -28,7 +28,7 @@ impl Store {
     /// Open (or create) the store. An existing `design.json` must describe
     /// the same design, else the study changed and mixing results would be
     /// wrong.
-    pub fn open(dir: &Path, design: DesignDoc) -> Result<Store, SweepError> {
+    pub fn open(dir: &Path, design: DesignDoc, scene_seed: u64) -> Result<Store, SweepError> {
         let path = dir.join("design.json");
         let write = |design: &DesignDoc| -> Result<(), SweepError> {
             let json = serde_json::to_string_pretty(design).map_err(|e| SweepError::Store { path: path.clone(), message: e.to_string() })?;
@@ -37,7 +37,7 @@ impl Store {
         if path.exists() {
             let text = std::fs::read_to_string(&path).map_err(|e| SweepError::Io { path: path.clone(), source: e })?;
             let old: DesignDoc = serde_json::from_str(&text).map_err(|e| SweepError::Store { path: path.clone(), message: format!("not a design document ({e})") })?;
-            if !old.is_prefix_of(&design) {
+            if !old.is_prefix_of(&design, scene_seed) {
                 return Err(SweepError::Store {
                     path,
                     message: "this directory holds a sweep of a different design (factors, ranges, runs, replicates or seeds changed, and its runs are not the first runs of the new design); use a new --out directory or remove this one".into(),

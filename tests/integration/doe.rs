@@ -101,14 +101,23 @@ fn a_sweep_directory_takes_an_augmented_design() {
     let dir = tempfile::tempdir().unwrap();
     let factors: Vec<Factor> = ["a", "b", "c"].iter().map(|n| Factor::new(*n, 0.0, 1.0).unwrap()).collect();
     let d = Design::new(factors.clone(), &["c=a*b".into()], 1).unwrap();
-    ft4cal::sweep::Store::open(dir.path(), DesignDoc::new(&d)).unwrap();
+    ft4cal::sweep::Store::open(dir.path(), DesignDoc::new(&d), 1).unwrap();
     let folded = d.clone().folded_over("all").unwrap();
-    ft4cal::sweep::Store::open(dir.path(), DesignDoc::new(&folded)).unwrap();
+    ft4cal::sweep::Store::open(dir.path(), DesignDoc::new(&folded), 1).unwrap();
     let doc: DesignDoc = serde_json::from_str(&std::fs::read_to_string(dir.path().join("design.json")).unwrap()).unwrap();
     assert_eq!((doc.runs.len(), doc.foldover.as_deref(), doc.resolution), (9, Some("all"), None));
     let other = Design::new(factors, &["c=a*b".into()], 2).unwrap().replicated(2, 1).unwrap();
-    let e = ft4cal::sweep::Store::open(dir.path(), DesignDoc::new(&other)).err().expect("refused");
+    let e = ft4cal::sweep::Store::open(dir.path(), DesignDoc::new(&other), 1).err().expect("refused");
     assert!(e.to_string().contains("different design"), "{e}");
+    // A design file written before replicates (no seeds) ran on the scene's
+    // seed: it matches a study counting from that seed, not from another.
+    let legacy = dir.path().join("legacy");
+    std::fs::create_dir_all(&legacy).unwrap();
+    let mut old = DesignDoc::new(&d);
+    old.runs.iter_mut().for_each(|r| r.seed = None);
+    std::fs::write(legacy.join("design.json"), serde_json::to_string(&old).unwrap()).unwrap();
+    assert!(ft4cal::sweep::Store::open(&legacy, DesignDoc::new(&d.clone().replicated(1, 1).unwrap()), 1).is_ok());
+    assert!(ft4cal::sweep::Store::open(&legacy, DesignDoc::new(&d.clone().replicated(1, 7).unwrap()), 1).is_err());
 }
 
 /// A sweep directory with synthetic responses y = f(coded x), one failed run.

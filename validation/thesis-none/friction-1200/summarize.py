@@ -27,14 +27,21 @@ for case in ["conditioned", "unconditioned"]:
     res = [r for r in csv.DictReader(open(os.path.join(d, "results.csv"))) if r["status"] == "ok"]
     model = {r["name"]: r for r in json.load(open(os.path.join(d, "model.json")))["responses"]}
     print(f"\n## {case}: {len(res)} runs\n")
-    print("| response | μ = 0.10: mean ± SD | μ = 0.15: mean ± SD | friction coefficient ± SE (pure error) | Eq. 14/15 | pure-error SD (df) |")
-    print("|---|---|---|---|---|---|")
+    print("| response | μ = 0.10: mean ± SD | μ = 0.15: mean ± SD | friction coefficient ± SE (pure error) | SE paired by seed (df) | r of same-seed pairs | Eq. 14/15 | pure-error SD (df) |")
+    print("|---|---|---|---|---|---|---|---|")
     for k in KEYS:
-        lo = [float(r[k]) for r in res if float(r["friction"]) < 0.125]
-        hi = [float(r[k]) for r in res if float(r["friction"]) > 0.125]
+        lo_by = {r["seed"]: float(r[k]) for r in res if float(r["friction"]) < 0.125}
+        hi_by = {r["seed"]: float(r[k]) for r in res if float(r["friction"]) > 0.125}
+        seeds = sorted(set(lo_by) & set(hi_by))
+        lo, hi = [lo_by[x] for x in seeds], [hi_by[x] for x in seeds]
+        # Runs of one replicate share a seed: the paired SE treats the seed
+        # as a block (coefficient = mean difference / 2).
+        d = [b - a for a, b in zip(lo, hi)]
+        paired = statistics.stdev(d) / 2 / len(d) ** 0.5
+        r = statistics.correlation(lo, hi)
         m = model[k]
         se = m["fit"]["standard_errors"]
         pe = m["quality"]["pure_error"]
         pub = PUBLISHED.get(k)
         print(f"| {k} | {statistics.mean(lo):.4g} ± {statistics.stdev(lo):.2g} | {statistics.mean(hi):.4g} ± {statistics.stdev(hi):.2g} | "
-              f"{m['terms']['friction']:+.4g} ± {se['terms']['friction']:.2g} | {'+%g' % pub if pub else '-'} | {pe['sd']:.3g} ({pe['df']}) |")
+              f"{m['terms']['friction']:+.4g} ± {se['terms']['friction']:.2g} | {paired:.2g} ({len(d) - 1}) | {r:+.2f} | {'+%g' % pub if pub else '-'} | {pe['sd']:.3g} ({pe['df']}) |")
