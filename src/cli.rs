@@ -125,8 +125,11 @@ pub struct DesignArgs {
     /// Append fold-over runs: `all` (every sign switched, de-aliases a resolution-III design's main effects) or a factor name (that factor's signs).
     #[arg(long, value_name = "all|NAME")]
     pub foldover: Option<String>,
+    /// Seeds: per_replicate (default; the runs of one replicate share a seed) or per_run (every run its own).
+    #[arg(long, value_name = "per_replicate|per_run")]
+    pub seeds: Option<String>,
     /// Read factors and design from a study file instead.
-    #[arg(long, conflicts_with_all = ["factors", "generators", "runs", "center", "replicates", "seed", "foldover"])]
+    #[arg(long, conflicts_with_all = ["factors", "generators", "runs", "center", "replicates", "seed", "foldover", "seeds"])]
     pub study: Option<PathBuf>,
     /// Output: text, csv (one row per run) or json (the design document).
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]

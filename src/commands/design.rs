@@ -16,7 +16,10 @@ pub fn design_from_args(a: &DesignArgs) -> anyhow::Result<Design> {
         anyhow::bail!("no factors: give --factor NAME=LOW:HIGH (repeat per factor) or --study FILE");
     }
     let d = Design::from_spec(a.factors.clone(), a.runs, &a.generators, a.center.unwrap_or(0))?;
-    let d = d.replicated(a.replicates.unwrap_or(1), a.seed.unwrap_or(ft4cal::doe::design::DEFAULT_SEED))?;
+    let mut d = d.replicated(a.replicates.unwrap_or(1), a.seed.unwrap_or(ft4cal::doe::design::DEFAULT_SEED))?;
+    if let Some(s) = &a.seeds {
+        d.seeds = ft4cal::doe::design::SeedScheme::parse(s).map_err(anyhow::Error::msg)?;
+    }
     Ok(match &a.foldover {
         Some(on) => d.folded_over(on)?,
         None => d,

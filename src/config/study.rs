@@ -13,6 +13,7 @@
 //! replicates = 2                   # optional: each factorial run twice, own seeds
 //! seed = 7                         # optional: base seed (default: the scene's)
 //! foldover = "all"                 # optional: fold-over runs appended ("all" or a factor)
+//! seeds = "per_run"                # optional: every run its own seed (default per_replicate)
 //! [factors]                        # name = [low, high], in the scene's units
 //! young_pa = [20e6, 30e6]
 //! ```
@@ -52,6 +53,8 @@ struct DesignSection {
     seed: Option<u64>,
     /// Fold-over runs appended: `all` or a factor name.
     foldover: Option<String>,
+    /// `per_replicate` (default) or `per_run`.
+    seeds: Option<String>,
 }
 
 /// A TOML table read in file order (`[factors]` order names the letters
@@ -130,6 +133,10 @@ impl Study {
             None => crate::config::scene::Scene::load(&scene)?.seed,
         };
         let design = design.replicated(d.replicates.unwrap_or(1), seed).map_err(|e| ConfigError::invalid(path, "design", e.to_string()))?;
+        let mut design = design;
+        if let Some(scheme) = &d.seeds {
+            design.seeds = crate::doe::design::SeedScheme::parse(scheme).map_err(|m| ConfigError::invalid(path, "design.seeds", m))?;
+        }
         let design = match &d.foldover {
             Some(on) => design.folded_over(on).map_err(|e| ConfigError::invalid(path, "design.foldover", e.to_string()))?,
             None => design,

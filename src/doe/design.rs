@@ -101,6 +101,38 @@ pub struct Design {
     pub seed: u64,
     /// Fold-over runs appended after the centre points, if any.
     pub foldover: Option<Foldover>,
+    /// How runs get their seeds **\[decision\]**.
+    pub seeds: SeedScheme,
+}
+
+/// How the runs of a design get their seeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeedScheme {
+    /// Replicate r (centre point c) on seed S + r − 1 (S + c − 1): the runs
+    /// of one replicate share a seed (common random numbers). The default:
+    /// an unreplicated design runs every point on S, as before replicates.
+    #[default]
+    PerReplicate,
+    /// Run k on seed S + k − 1: every run independent, as the fit's
+    /// standard errors assume.
+    PerRun,
+}
+
+impl SeedScheme {
+    pub fn parse(s: &str) -> Result<SeedScheme, String> {
+        match s.trim() {
+            "per_replicate" | "per-replicate" => Ok(SeedScheme::PerReplicate),
+            "per_run" | "per-run" => Ok(SeedScheme::PerRun),
+            other => Err(format!("seeds `{other}`: accepted are `per_replicate` (the default) and `per_run`")),
+        }
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SeedScheme::PerReplicate => "per_replicate",
+            SeedScheme::PerRun => "per_run",
+        }
+    }
 }
 
 impl Design {
@@ -121,7 +153,7 @@ impl Design {
             raw.push((target, word, g.clone()));
         }
         let resolved = resolve_generators(&raw)?;
-        let design = Design { factors, generators: resolved, center_points, replicates: 1, seed: DEFAULT_SEED, foldover: None };
+        let design = Design { factors, generators: resolved, center_points, replicates: 1, seed: DEFAULT_SEED, foldover: None, seeds: SeedScheme::PerReplicate };
         design.check_distinct_columns()?;
         if design.base_factors().len() > 16 || center_points > 1000 {
             return Err(DesignError::TooLarge(format!(
@@ -303,7 +335,7 @@ impl Design {
         let k = self.factors.len();
         let base = self.base_factors();
         let nf = self.factorial_runs();
-        let seed = |r: usize| self.seed + r as u64 - 1;
+        let seed = |r: usize| self.seed.wrapping_add(r as u64 - 1);
         let mut runs = Vec::with_capacity(nf * self.replicates + self.center_points);
         for rep in 1..=self.replicates {
             for r in 0..nf {
@@ -325,6 +357,11 @@ impl Design {
             for r in factorial {
                 let coded = r.coded.iter().enumerate().map(|(i, x)| if fold.flips(Word::factor(i)) { -x } else { *x }).collect();
                 runs.push(Run { run: runs.len() + 1, coded, folded: true, ..r });
+            }
+        }
+        if self.seeds == SeedScheme::PerRun {
+            for r in &mut runs {
+                r.seed = seed(r.run);
             }
         }
         runs
@@ -508,6 +545,12 @@ mod tests {
         assert!(Design::new(factors(3), &[], 1).unwrap().runs().iter().all(|r| r.seed == DEFAULT_SEED && r.replicate == 1));
         assert!(Design::new(factors(2), &[], 0).unwrap().replicated(0, 1).unwrap_err().to_string().contains("give 1 to 100"));
         assert!(Design::new(factors(2), &[], 0).unwrap().replicated(2, u64::MAX).is_err());
+        // Per-run seeds: run k on 40 + k − 1, replicates kept.
+        let d = Design { seeds: SeedScheme::PerRun, ..Design::new(factors(2), &[], 2).unwrap().replicated(3, 40).unwrap() };
+        let runs = d.runs();
+        assert!(runs.iter().all(|r| r.seed == 40 + r.run as u64 - 1));
+        assert_eq!(runs[5].replicate, 2);
+        assert!(SeedScheme::parse("per_seed").unwrap_err().contains("per_run"));
     }
 
     /// 2^(3-1) with C = AB (I = ABC, resolution III), folded over on all

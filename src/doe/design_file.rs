@@ -30,6 +30,9 @@ pub struct DesignDoc {
     /// `all` or the factor whose signs the fold-over runs switch.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub foldover: Option<String>,
+    /// `per_replicate` or `per_run` (absent: per_replicate).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<String>,
 }
 
 fn one() -> usize {
@@ -109,6 +112,7 @@ impl DesignDoc {
             warnings: warnings(d),
             replicates: d.replicates,
             foldover: d.foldover.map(|f| f.name(&names)),
+            seeds: Some(d.seeds.as_str().to_string()),
         }
     }
 

@@ -91,6 +91,12 @@ fn replicated_study_gives_each_run_its_seed() {
     assert_eq!(seeds, [4242, 4242, 4243, 4243, 4242, 4243]);
     assert_eq!(points[2].1.material.friction, 0.10);
     assert_eq!(points[3].1.material.friction, 0.15);
+    // seeds = "per_run": every run its own seed, replicates kept.
+    std::fs::write(&study_path, format!("scene = {:?}\n[design]\nreplicates = 2\ncenter = 2\nseeds = \"per_run\"\n[factors]\nfriction = [0.10, 0.15]\n", scene.to_str().unwrap())).unwrap();
+    let study = ft4cal::config::Study::load(&study_path).unwrap();
+    let seeds: Vec<u64> = ft4cal::sweep::point_scenes(&study, &base).unwrap().iter().map(|(_, s)| s.seed).collect();
+    assert_eq!(seeds, [4242, 4243, 4244, 4245, 4246, 4247]);
+    assert_eq!(DesignDoc::new(&study.design).seeds.as_deref(), Some("per_run"));
 }
 
 /// A sweep directory of a resolution-III design accepts the design with a
