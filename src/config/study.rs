@@ -132,8 +132,7 @@ impl Study {
             Some(s) => s,
             None => crate::config::scene::Scene::load(&scene)?.seed,
         };
-        let design = design.replicated(d.replicates.unwrap_or(1), seed).map_err(|e| ConfigError::invalid(path, "design", e.to_string()))?;
-        let mut design = design;
+        let mut design = design.replicated(d.replicates.unwrap_or(1), seed).map_err(|e| ConfigError::invalid(path, "design", e.to_string()))?;
         if let Some(scheme) = &d.seeds {
             design.seeds = crate::doe::design::SeedScheme::parse(scheme).map_err(|m| ConfigError::invalid(path, "design.seeds", m))?;
         }

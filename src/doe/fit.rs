@@ -194,19 +194,19 @@ pub fn fit_response(name: &str, factors: &[Factor], obs: &[Observation], opts: &
     let coef = least_squares(obs, &kept).ok_or_else(|| FitError::NoData(name.into()))?;
     let predict = |o: &Observation| coef[0] + kept.iter().zip(&coef[1..]).map(|(w, c)| c * w.sign(&o.coded)).sum::<f64>();
     let n = obs.len() as f64;
-    let p = kept.len() as f64 + 1.0;
     let mean = obs.iter().map(|o| o.y).sum::<f64>() / n;
     let ss_tot: f64 = obs.iter().map(|o| (o.y - mean).powi(2)).sum();
     let ss_res: f64 = obs.iter().map(|o| (o.y - predict(o)).powi(2)).sum();
     let r2 = if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 1.0 };
-    let df = n - p;
+    // Residual degrees of freedom n − p (0 when saturated or short).
+    let df_res = obs.len().saturating_sub(kept.len() + 1);
+    let df = df_res as f64;
     let adj_r2 = (df > 0.0 && ss_tot > 0.0).then(|| 1.0 - (ss_res / df) / (ss_tot / (n - 1.0)));
     let residual_sd = (df > 0.0).then(|| (ss_res / df).sqrt());
     let nonzero: Vec<f64> = obs.iter().filter(|o| o.y != 0.0).map(|o| ((predict(o) - o.y) / o.y).abs()).collect();
     let relative_prediction_error = (!nonzero.is_empty()).then(|| nonzero.iter().sum::<f64>() / nonzero.len() as f64);
 
     // Noise: pure error, lack of fit, leave-one-out and standard errors.
-    let df_res = obs.len().saturating_sub(kept.len() + 1);
     let cols = design_columns(obs, &kept);
     let c = linalg::inverse(&linalg::gram(&cols));
     let ys: Vec<f64> = obs.iter().map(|o| o.y).collect();
@@ -216,10 +216,14 @@ pub fn fit_response(name: &str, factors: &[Factor], obs: &[Observation], opts: &
     let lack_of_fit = pure_error.as_ref().and_then(|pe| noise::lack_of_fit(ss_res, df_res, pe));
     let noise_estimate = noise::choose_noise(pure_error.as_ref(), residual_sd, df_res);
     let all_names: Vec<String> = std::iter::once("1".to_string()).chain(kept.iter().map(|w| w.name(&names))).collect();
-    let standard_errors = c.as_ref().zip(noise_estimate).map(|(c, n)| CoefficientErrors { noise: n, terms: all_names.iter().cloned().zip(noise::standard_errors(c, &n)).collect() });
     let covariance = c.as_ref().zip(noise_estimate).map(|(c, n)| super::model::Covariance {
         terms: all_names.clone(),
         matrix: c.iter().map(|r| r.iter().map(|v| v * n.sd * n.sd).collect()).collect(),
+    });
+    // SE_j = √Cov_jj.
+    let standard_errors = covariance.as_ref().zip(noise_estimate).map(|(cov, n)| CoefficientErrors {
+        noise: n,
+        terms: all_names.iter().cloned().zip((0..all_names.len()).map(|j| cov.matrix[j][j].max(0.0).sqrt())).collect(),
     });
 
     let effects = estimable

@@ -148,11 +148,6 @@ pub fn leave_one_out(cols: &[Vec<f64>], c: &[Vec<f64>], y: &[f64], residuals: &[
     Some(LeaveOneOut { press, relative_error })
 }
 
-/// SE of every coefficient (intercept first): `noise.sd`·√C_jj.
-pub fn standard_errors(c: &[Vec<f64>], noise: &Noise) -> Vec<f64> {
-    (0..c.len()).map(|j| noise.sd * c[j][j].max(0.0).sqrt()).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,7 +1,7 @@
 //! How uncertain a calibrated parameter set is (docs/doe.md#parameter-uncertainty).
 //!
 //! This is a parametric bootstrap of the inversion. Each draw d = 1 … D does
-//! three things:
+//! four things:
 //! - it draws every matched equation's noise scale: σ_d² = s²·ν/χ²_ν when
 //!   the fit's s rests on ν degrees of freedom (the posterior of σ² under
 //!   the Jeffreys prior p(σ) ∝ 1/σ: an s from few repeats is itself
@@ -171,12 +171,12 @@ struct Source {
 fn summarise(model: &Model, targets: &[Target], sources: &[Source], bounds: &[(f64, f64)], optima: &[Vec<f64>], opts: &UncertaintyOptions) -> Uncertainty {
     let names = model.names();
     let k = names.len();
-    let column = |i: usize| -> Vec<f64> { optima.iter().map(|x| x[i]).collect() };
+    let columns: Vec<Vec<f64>> = (0..k).map(|i| optima.iter().map(|x| x[i]).collect()).collect();
     let tail = (1.0 - opts.level) / 2.0;
     let mut parameters = IndexMap::new();
     let mut cautions = Vec::new();
     for (i, f) in model.factors.iter().enumerate() {
-        let mut v = column(i);
+        let mut v = columns[i].clone();
         v.sort_by(|a, b| a.total_cmp(b));
         let (lo, med, hi) = (quantile(&v, tail), quantile(&v, 0.5), quantile(&v, 1.0 - tail));
         let width = bounds[i].1 - bounds[i].0;
@@ -192,7 +192,7 @@ fn summarise(model: &Model, targets: &[Target], sources: &[Source], bounds: &[(f
     }
     let mut correlation: IndexMap<String, IndexMap<String, Option<f64>>> = IndexMap::new();
     for i in 0..k {
-        let row = (0..k).map(|j| (names[j].clone(), pearson(&column(i), &column(j)))).collect();
+        let row = (0..k).map(|j| (names[j].clone(), pearson(&columns[i], &columns[j]))).collect();
         correlation.insert(names[i].clone(), row);
     }
     for i in 0..k {

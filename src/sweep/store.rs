@@ -43,7 +43,7 @@ impl Store {
                     message: "this directory holds a sweep of a different design (factors, ranges, runs, replicates or seeds changed, and its runs are not the first runs of the new design); use a new --out directory or remove this one".into(),
                 });
             }
-            if old.runs.len() < design.runs.len() || old != design {
+            if old != design {
                 // An augmented design (a fold-over appended): its first runs
                 // are the finished ones, which are kept.
                 write(&design)?;
