@@ -8,6 +8,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use ft4cal::config::scene::TestKind;
 use ft4cal::doe::Factor;
 use ft4cal::doe::inversion::Weight;
+use ft4cal::plan::CvTarget;
 use ft4cal::responses::ResponseKey;
 use ft4cal::sweep::fidelity::Knob;
 use std::path::PathBuf;
@@ -39,6 +40,8 @@ pub enum Command {
     Crosscheck(CrosscheckArgs),
     /// Run time against error: a scene at lowered fidelity, one knob at a time.
     Fidelity(FidelityArgs),
+    /// Seed scatter at two bed sizes, and the particles × seeds that reach a precision.
+    Plan(PlanArgs),
 }
 
 /// Output of commands that print a table.
@@ -128,8 +131,11 @@ pub struct DesignArgs {
     /// Seeds: per_replicate (default; the runs of one replicate share a seed) or per_run (every run its own).
     #[arg(long, value_name = "per_replicate|per_run")]
     pub seeds: Option<String>,
+    /// Append the axial runs of a central composite design: each factor at coded ±ALPHA, the others at the centre (1: on the faces; (factorial runs)^(1/4): rotatable). `fit` then offers pure quadratic terms (NAME^2).
+    #[arg(long, value_name = "ALPHA")]
+    pub axial: Option<f64>,
     /// Read factors and design from a study file instead.
-    #[arg(long, conflicts_with_all = ["factors", "generators", "runs", "center", "replicates", "seed", "foldover", "seeds"])]
+    #[arg(long, conflicts_with_all = ["factors", "generators", "runs", "center", "replicates", "seed", "foldover", "seeds", "axial"])]
     pub study: Option<PathBuf>,
     /// Output: text, csv (one row per run) or json (the design document).
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
@@ -214,6 +220,38 @@ pub struct FidelityArgs {
     /// Output: text, csv (the rows of fidelity.csv) or json (the rows).
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     pub format: TableFormat,
+}
+
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// The scene (TOML) whose precision is planned.
+    #[arg(long)]
+    pub scene: PathBuf,
+    /// Engine that runs the scenes.
+    #[arg(long, value_enum)]
+    pub runner: RunnerArg,
+    /// A response and the coefficient of variation its seed mean should
+    /// reach, KEY=FRACTION (pre_shear_stress=0.03 for 3 %). Repeat per response.
+    #[arg(long = "cv", value_name = "KEY=FRACTION", required = true)]
+    pub cv: Vec<CvTarget>,
+    /// Bed sizes measured (the scene's `particles`), comma-separated, two or
+    /// more (default: the scene's and twice it).
+    #[arg(long, value_delimiter = ',')]
+    pub sizes: Option<Vec<usize>>,
+    /// Seeds per size: the scene's seed and the next ones.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(2..=1000))]
+    pub seeds: u32,
+    /// The options table lists 1 ..= this many seeds.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub max_seeds: u32,
+    /// Output directory: runs/n<particles>-s<seed>/, plan.json and plan.svg.
+    #[arg(long)]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub stages: StageArgs,
+    /// Output: text or json (plan.json).
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
 }
 
 #[derive(Debug, Args)]

@@ -22,6 +22,7 @@ pub mod engine;
 pub mod ft4;
 pub mod parse;
 pub mod pipeline;
+pub mod plan;
 pub mod report;
 pub mod responses;
 pub mod sweep;

@@ -20,8 +20,12 @@ pub fn design_from_args(a: &DesignArgs) -> anyhow::Result<Design> {
     if let Some(s) = &a.seeds {
         d.seeds = ft4cal::doe::design::SeedScheme::parse(s).map_err(anyhow::Error::msg)?;
     }
-    Ok(match &a.foldover {
+    let d = match &a.foldover {
         Some(on) => d.folded_over(on)?,
+        None => d,
+    };
+    Ok(match a.axial {
+        Some(alpha) => d.with_axial(alpha)?,
         None => d,
     })
 }
@@ -42,17 +46,22 @@ pub fn run(a: &DesignArgs) -> anyhow::Result<()> {
 fn csv_table(d: &Design) -> anyhow::Result<String> {
     let names = d.names();
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["run".to_string(), "center".to_string(), "replicate".to_string(), "seed".to_string(), "folded".to_string()];
+    let mut header = vec!["run".to_string(), "center".to_string(), "replicate".to_string(), "seed".to_string(), "folded".to_string(), "axial".to_string()];
     header.extend(names.iter().cloned());
     header.extend(names.iter().map(|n| format!("{n}_coded")));
     w.write_record(&header)?;
     for r in d.runs() {
-        let mut row = vec![r.run.to_string(), r.center.to_string(), r.replicate.to_string(), r.seed.to_string(), r.folded.to_string()];
+        let mut row = vec![r.run.to_string(), r.center.to_string(), r.replicate.to_string(), r.seed.to_string(), r.folded.to_string(), r.axial.to_string()];
         row.extend(d.physical(&r).iter().map(|v| v.to_string()));
-        row.extend(r.coded.iter().map(|x| format!("{}", *x as i64)));
+        row.extend(r.coded.iter().map(|&x| coded(x)));
         w.write_record(&row)?;
     }
     Ok(String::from_utf8(w.into_inner()?)?)
+}
+
+/// A coded level: `-1`, `0`, `1`, or α to 4 digits.
+fn coded(x: f64) -> String {
+    if x.fract() == 0.0 { format!("{}", x as i64) } else { sig(x, 4) }
 }
 
 fn text(d: &Design) -> String {
@@ -72,6 +81,9 @@ fn text(d: &Design) -> String {
     }
     if let Some(f) = d.foldover {
         s += &format!("fold-over on {}: {} more runs after the centre points\n", f.name(&names), d.factorial_runs() * d.replicates);
+    }
+    if let Some(alpha) = d.axial {
+        s += &format!("axial runs at coded ±{}: {} more runs at the end (fit offers NAME^2 terms)\n", sig(alpha, 4), 2 * k * d.replicates);
     }
     if p > 0 {
         s += &format!("generators{}: {}\n", if d.foldover.is_some() { " (of the first half)" } else { "" }, d.generator_names().join(", "));
@@ -96,9 +108,10 @@ fn text(d: &Design) -> String {
     }
     s += "\n";
     for r in d.runs() {
-        s += &format!("{:>4} {:>6} {:>4} {:>6}", r.run, if r.center { "yes" } else if r.folded { "fold" } else { "" }, r.replicate, r.seed);
+        s += &format!("{:>4} {:>6} {:>4} {:>6}", r.run, if r.center { "yes" } else if r.folded { "fold" } else if r.axial { "axial" } else { "" }, r.replicate, r.seed);
         for (v, x) in d.physical(&r).iter().zip(&r.coded) {
-            s += &format!(" {:>12}", format!("{} ({:+})", sig(*v, 4), *x as i64).replace("(+0)", "(0)"));
+            let sign = if *x > 0.0 { "+" } else { "" };
+            s += &format!(" {:>12}", format!("{} ({sign}{})", sig(*v, 4), coded(*x)));
         }
         s += "\n";
     }

@@ -7,6 +7,7 @@ mod fidelity;
 mod fit;
 mod gen_deck;
 mod invert;
+mod plan;
 mod run;
 mod sweep;
 
@@ -25,6 +26,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Calibrate(a) => calibrate::run(&a),
         Command::Crosscheck(a) => crosscheck::run(&a),
         Command::Fidelity(a) => fidelity::run(&a),
+        Command::Plan(a) => plan::run(&a),
     }
 }
 

@@ -14,6 +14,7 @@
 //! seed = 7                         # optional: base seed (default: the scene's)
 //! foldover = "all"                 # optional: fold-over runs appended ("all" or a factor)
 //! seeds = "per_run"                # optional: every run its own seed (default per_replicate)
+//! axial = 1.0                      # optional: axial runs at coded ±α appended (central composite)
 //! [factors]                        # name = [low, high], in the scene's units
 //! young_pa = [20e6, 30e6]
 //! ```
@@ -55,6 +56,8 @@ struct DesignSection {
     foldover: Option<String>,
     /// `per_replicate` (default) or `per_run`.
     seeds: Option<String>,
+    /// α of axial runs appended (a central composite design).
+    axial: Option<f64>,
 }
 
 /// A TOML table read in file order (`[factors]` order names the letters
@@ -138,6 +141,10 @@ impl Study {
         }
         let design = match &d.foldover {
             Some(on) => design.folded_over(on).map_err(|e| ConfigError::invalid(path, "design.foldover", e.to_string()))?,
+            None => design,
+        };
+        let design = match d.axial {
+            Some(a) => design.with_axial(a).map_err(|e| ConfigError::invalid(path, "design.axial", e.to_string()))?,
             None => design,
         };
         Ok(Study { path: path.to_path_buf(), scene, tests, fixed: raw.fixed.0, design })

@@ -34,6 +34,8 @@ pub enum DesignError {
     BadRunCount { runs: usize, message: String },
     #[error("foldover {0}")]
     BadFoldover(String),
+    #[error("axial {0}")]
+    BadAxial(String),
 }
 
 /// One run of the design, coded values in factor order.
@@ -52,6 +54,8 @@ pub struct Run {
     pub seed: u64,
     /// A run of the fold-over half (see [`Foldover`]).
     pub folded: bool,
+    /// An axial (star) run: one factor at ±α, the others at 0.
+    pub axial: bool,
 }
 
 /// A fold-over: every factorial run again with the signs of all factors
@@ -101,6 +105,8 @@ pub struct Design {
     pub seed: u64,
     /// Fold-over runs appended after the centre points, if any.
     pub foldover: Option<Foldover>,
+    /// α of the axial runs of a central composite design, appended last.
+    pub axial: Option<f64>,
     /// How runs get their seeds **\[decision\]**.
     pub seeds: SeedScheme,
 }
@@ -153,7 +159,7 @@ impl Design {
             raw.push((target, word, g.clone()));
         }
         let resolved = resolve_generators(&raw)?;
-        let design = Design { factors, generators: resolved, center_points, replicates: 1, seed: DEFAULT_SEED, foldover: None, seeds: SeedScheme::PerReplicate };
+        let design = Design { factors, generators: resolved, center_points, replicates: 1, seed: DEFAULT_SEED, foldover: None, axial: None, seeds: SeedScheme::PerReplicate };
         design.check_distinct_columns()?;
         if design.base_factors().len() > 16 || center_points > 1000 {
             return Err(DesignError::TooLarge(format!(
@@ -246,6 +252,20 @@ impl Design {
             )));
         }
         self.foldover = Some(fold);
+        Ok(self)
+    }
+
+    /// Append the 2k axial runs of a central composite design: each factor at
+    /// coded −α and +α with the others at 0, once per replicate, after every
+    /// other run (so a finished sweep of the factorial stays a prefix).
+    /// α = 1 puts them on the faces (inside the ranges); α = (2^(k−p))^(1/4)
+    /// makes a full design rotatable. At most [`MAX_AXIAL`], which already
+    /// reaches well outside the fitted ranges.
+    pub fn with_axial(mut self, alpha: f64) -> Result<Design, DesignError> {
+        if !(alpha.is_finite() && alpha > 0.0 && alpha <= MAX_AXIAL) {
+            return Err(DesignError::BadAxial(format!("{alpha}: α is the coded distance of the axial runs, a number in (0, {MAX_AXIAL}] (1: on the faces; rotatable: (factorial runs)^(1/4) = {})", sig_alpha(self.factorial_runs()))));
+        }
+        self.axial = Some(alpha);
         Ok(self)
     }
 
@@ -346,17 +366,28 @@ impl Design {
                 for &(t, w) in &self.generators {
                     coded[t] = w.sign(&coded);
                 }
-                runs.push(Run { run: runs.len() + 1, center: false, coded, replicate: rep, seed: seed(rep), folded: false });
+                runs.push(Run { run: runs.len() + 1, center: false, coded, replicate: rep, seed: seed(rep), folded: false, axial: false });
             }
         }
         let factorial: Vec<Run> = runs.clone();
         for c in 1..=self.center_points {
-            runs.push(Run { run: runs.len() + 1, center: true, coded: vec![0.0; k], replicate: c, seed: seed(c), folded: false });
+            runs.push(Run { run: runs.len() + 1, center: true, coded: vec![0.0; k], replicate: c, seed: seed(c), folded: false, axial: false });
         }
         if let Some(fold) = self.foldover {
             for r in factorial {
                 let coded = r.coded.iter().enumerate().map(|(i, x)| if fold.flips(Word::factor(i)) { -x } else { *x }).collect();
                 runs.push(Run { run: runs.len() + 1, coded, folded: true, ..r });
+            }
+        }
+        if let Some(alpha) = self.axial {
+            for rep in 1..=self.replicates {
+                for i in 0..k {
+                    for s in [-alpha, alpha] {
+                        let mut coded = vec![0.0; k];
+                        coded[i] = s;
+                        runs.push(Run { run: runs.len() + 1, center: false, coded, replicate: rep, seed: seed(rep), folded: false, axial: true });
+                    }
+                }
             }
         }
         if self.seeds == SeedScheme::PerRun {
@@ -391,6 +422,14 @@ impl Design {
 
 /// Seed of a design that names none (the scene file's default seed).
 pub const DEFAULT_SEED: u64 = 1;
+
+/// Largest α of axial runs (coded units).
+pub const MAX_AXIAL: f64 = 3.0;
+
+/// The rotatable α of `runs` factorial runs, to 3 decimals.
+fn sig_alpha(runs: usize) -> String {
+    format!("{:.3}", (runs as f64).powf(0.25))
+}
 
 /// Most replicates of one design.
 pub const MAX_REPLICATES: usize = 100;
@@ -512,6 +551,30 @@ mod tests {
 
     fn gens(g: &[&str]) -> Vec<String> {
         g.iter().map(|s| s.to_string()).collect()
+    }
+
+    /// Axial runs come last, 2k per replicate: factor i at −α then +α, the
+    /// others at 0, on their replicate's seed; the design file writes α as
+    /// a number and ±1/0 as integers, so a factorial sweep is a prefix.
+    #[test]
+    fn axial_runs_come_last_on_their_replicates_seeds() {
+        let d = Design::new(factors(2), &[], 1).unwrap().replicated(2, 10).unwrap().with_axial(1.5).unwrap();
+        let runs = d.runs();
+        assert_eq!(runs.len(), 4 * 2 + 1 + 4 * 2);
+        let axial: Vec<(Vec<f64>, usize, u64)> = runs.iter().filter(|r| r.axial).map(|r| (r.coded.clone(), r.replicate, r.seed)).collect();
+        assert_eq!(axial[..4], [(vec![-1.5, 0.0], 1, 10), (vec![1.5, 0.0], 1, 10), (vec![0.0, -1.5], 1, 10), (vec![0.0, 1.5], 1, 10)]);
+        assert_eq!(axial[4], (vec![-1.5, 0.0], 2, 11));
+        assert!(runs[..9].iter().all(|r| !r.axial) && runs[9..].iter().all(|r| r.axial && !r.center));
+        let doc = crate::doe::design_file::DesignDoc::new(&d);
+        assert_eq!(doc.axial, Some(1.5));
+        assert_eq!(doc.runs[9].coded["A"], serde_json::json!(-1.5));
+        assert_eq!(doc.runs[9].coded["B"], serde_json::json!(0));
+        let plain = crate::doe::design_file::DesignDoc::new(&Design::new(factors(2), &[], 1).unwrap().replicated(2, 10).unwrap());
+        assert!(plain.is_prefix_of(&doc, 10));
+        for bad in [0.0, -1.0, 3.5, f64::NAN] {
+            let e = Design::new(factors(2), &[], 1).unwrap().with_axial(bad).unwrap_err().to_string();
+            assert!(e.contains("rotatable") && e.contains("1.414"), "{bad}: {e}");
+        }
     }
 
     #[test]

@@ -33,10 +33,19 @@ pub struct DesignDoc {
     /// `per_replicate` or `per_run` (absent: per_replicate).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seeds: Option<String>,
+    /// α of the axial runs, when the design has them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial: Option<f64>,
 }
 
 fn one() -> usize {
     1
+}
+
+/// A coded level as JSON: an integer for −1, 0, +1 (as design files have
+/// always written them), else the number (axial runs at ±α).
+fn coded_value(x: f64) -> Value {
+    if x.fract() == 0.0 { Value::from(x as i64) } else { Value::from(x) }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -54,6 +63,9 @@ pub struct RunDoc {
     /// A run of the fold-over half.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub folded: bool,
+    /// An axial run of a central composite design.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub axial: bool,
     pub coded: Map<String, Value>,
     pub physical: Map<String, Value>,
 }
@@ -68,7 +80,7 @@ impl RunDoc {
             Some(s) => new.seed == Some(s),
             None => new.replicate == 1 && new.seed == Some(scene_seed),
         };
-        self.run == new.run && self.center == new.center && self.coded == new.coded && self.physical == new.physical && self.replicate == new.replicate && self.folded == new.folded && seed_ok
+        self.run == new.run && self.center == new.center && self.coded == new.coded && self.physical == new.physical && self.replicate == new.replicate && self.folded == new.folded && self.axial == new.axial && seed_ok
     }
 }
 
@@ -96,7 +108,8 @@ impl DesignDoc {
                 replicate: r.replicate,
                 seed: Some(r.seed),
                 folded: r.folded,
-                coded: names.iter().zip(&r.coded).map(|(n, &x)| (n.clone(), Value::from(x as i64))).collect(),
+                axial: r.axial,
+                coded: names.iter().zip(&r.coded).map(|(n, &x)| (n.clone(), coded_value(x))).collect(),
                 physical: names.iter().zip(d.physical(r)).map(|(n, v)| (n.clone(), Value::from(v))).collect(),
             })
             .collect();
@@ -113,6 +126,7 @@ impl DesignDoc {
             replicates: d.replicates,
             foldover: d.foldover.map(|f| f.name(&names)),
             seeds: Some(d.seeds.as_str().to_string()),
+            axial: d.axial,
         }
     }
 

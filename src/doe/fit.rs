@@ -13,6 +13,7 @@ use super::factor::Factor;
 use super::lenth::{Lenth, lenth};
 use super::linalg;
 use super::noise::{self, LackOfFit, Noise, NoiseSource, PureError};
+use super::term::Term;
 use super::word::Word;
 use serde::Serialize;
 
@@ -37,6 +38,12 @@ impl Observation {
     pub fn is_factorial(&self) -> bool {
         self.coded.iter().all(|x| (x.abs() - 1.0).abs() < 1e-9)
     }
+
+    /// Neither factorial nor centre: an axial run (or any other point off
+    /// the two levels).
+    pub fn is_axial(&self) -> bool {
+        !self.is_factorial() && !self.is_center()
+    }
 }
 
 /// How terms are chosen when the user does not fix them.
@@ -54,8 +61,9 @@ pub enum Selection {
 
 #[derive(Debug, Clone)]
 pub struct FitOptions {
-    /// Fixed model terms (non-intercept); `None` = main effects + 2FI with selection.
-    pub terms: Option<Vec<Word>>,
+    /// Fixed model terms (non-intercept); `None` = main effects + 2FI with
+    /// selection, and the pure quadratic terms when axial runs exist.
+    pub terms: Option<Vec<Term>>,
     pub selection: Selection,
     /// Significance level of Lenth's test and of the curvature test.
     pub alpha: f64,
@@ -143,7 +151,7 @@ pub struct ResponseFit {
     pub intercept: f64,
     /// Kept terms and coefficients (coded units), model order.
     #[serde(skip)]
-    pub terms: Vec<(Word, f64)>,
+    pub terms: Vec<(Term, f64)>,
     pub term_names: Vec<String>,
     pub selection: String,
     pub aliases: Vec<AliasGroup>,
@@ -177,22 +185,33 @@ pub struct ResponseFit {
 pub fn fit_response(name: &str, factors: &[Factor], obs: &[Observation], opts: &FitOptions) -> Result<ResponseFit, FitError> {
     let names: Vec<String> = factors.iter().map(|f| f.name.clone()).collect();
     check_observations(name, factors.len(), obs)?;
-    let candidates = opts.terms.clone().unwrap_or_else(|| main_effects_and_interactions(factors.len()));
+    let has_axial = obs.iter().any(Observation::is_axial);
+    let (candidates, squares): (Vec<Word>, Vec<usize>) = match &opts.terms {
+        Some(t) => (t.iter().filter_map(|t| t.word()).collect(), t.iter().filter_map(|t| if let Term::Square(i) = t { Some(*i) } else { None }).collect()),
+        None => (main_effects_and_interactions(factors.len()), if has_axial { (0..factors.len()).collect() } else { Vec::new() }),
+    };
     // Terms are judged on the factorial runs alone: centre runs carry only
     // the intercept, so a term constant on the surviving factorial runs
     // (after failures) would be "estimated" from the centre points, which
     // measure curvature, not that effect.
     let fact: Vec<Observation> = obs.iter().filter(|o| o.is_factorial()).cloned().collect();
-    let Terms { estimable, aliases, inestimable } = estimable_terms(&candidates, &fact, &names);
-    let effects_fit = if independent(&fact, &estimable) { least_squares(&fact, &estimable) } else { None };
+    let Terms { estimable, aliases, mut inestimable } = estimable_terms(&candidates, &fact, &names);
+    let factorial_terms: Vec<Term> = estimable.iter().map(|&w| Term::from(w)).collect();
+    let effects_fit = if independent(&fact, &factorial_terms) { least_squares(&fact, &factorial_terms) } else { None };
     let effect_values: Vec<f64> = effects_fit.as_ref().map(|c| c[1..].iter().map(|b| 2.0 * b).collect()).unwrap_or_default();
     let lenth_result = if effect_values.len() == estimable.len() { lenth(&effect_values, opts.alpha) } else { None };
-    let full_df = obs.len() as isize - 1 - estimable.len() as isize;
-    let (kept, selection) = select_terms(&estimable, lenth_result.as_ref(), full_df, opts);
+    let full_df = obs.len() as isize - 1 - estimable.len() as isize - squares.len() as isize;
+    let (kept, mut selection) = select_terms(&estimable, lenth_result.as_ref(), full_df, opts);
+    let mut kept: Vec<Term> = kept.into_iter().map(Term::from).collect();
+    if !squares.is_empty() {
+        let (with_squares, note) = quadratic_terms(obs, &kept, &squares, has_axial, opts, &names, &mut inestimable);
+        kept = with_squares;
+        selection = format!("{selection}; {note}");
+    }
 
     // 4. Final least squares on the kept, full-rank terms.
     let coef = least_squares(obs, &kept).ok_or_else(|| FitError::NoData(name.into()))?;
-    let predict = |o: &Observation| coef[0] + kept.iter().zip(&coef[1..]).map(|(w, c)| c * w.sign(&o.coded)).sum::<f64>();
+    let predict = |o: &Observation| coef[0] + kept.iter().zip(&coef[1..]).map(|(t, c)| c * t.value(&o.coded)).sum::<f64>();
     let n = obs.len() as f64;
     let mean = obs.iter().map(|o| o.y).sum::<f64>() / n;
     let ss_tot: f64 = obs.iter().map(|o| (o.y - mean).powi(2)).sum();
@@ -275,6 +294,61 @@ fn check_observations(name: &str, k: usize, obs: &[Observation]) -> Result<(), F
         }
     }
     Ok(())
+}
+
+/// Add the pure quadratic terms x_i² (i in `squares`) to `kept`: each one
+/// that is estimable on all runs (independent of the intercept and the
+/// terms before it), and, unless the user fixed them, significant: |b/SE| >
+/// t(1 − α/2; df) in the model with every estimable square, SE from the
+/// noise (pure error when it exists, else the residuals; every estimable
+/// square is kept when there is neither). Without axial runs every x_i² is
+/// the same column (1 on factorial runs, 0 at the centre): refused.
+fn quadratic_terms(obs: &[Observation], kept: &[Term], squares: &[usize], has_axial: bool, opts: &FitOptions, names: &[String], inestimable: &mut Vec<String>) -> (Vec<Term>, String) {
+    let mut terms = kept.to_vec();
+    if !has_axial {
+        inestimable.extend(squares.iter().map(|&i| format!("{} (no axial runs: on factorial and centre runs every square is the same column, the centre-point curvature; add `design --axial`)", Term::Square(i).name(names))));
+        return (terms, "no quadratic terms (no axial runs)".into());
+    }
+    for &i in squares {
+        let mut trial = terms.clone();
+        trial.push(Term::Square(i));
+        if independent(obs, &trial) && obs.len() > trial.len() {
+            terms = trial;
+        } else {
+            inestimable.push(format!("{} (not separable from the other terms on the runs present)", Term::Square(i).name(names)));
+        }
+    }
+    if opts.terms.is_some() {
+        return (terms, "quadratic terms fixed by the user".into());
+    }
+    let Some(coef) = least_squares(obs, &terms) else { return (kept.to_vec(), "no quadratic terms (too few runs)".into()) };
+    let cols = design_columns(obs, &terms);
+    let residual: f64 = obs.iter().map(|o| o.y - coef[0] - terms.iter().zip(&coef[1..]).map(|(t, c)| c * t.value(&o.coded)).sum::<f64>()).map(|e| e * e).sum();
+    let df_res = obs.len().saturating_sub(terms.len() + 1);
+    let residual_sd = (df_res > 0).then(|| (residual / df_res as f64).sqrt());
+    let (Some(n), Some(c)) = (noise::choose_noise(noise::pure_error(obs).as_ref(), residual_sd, df_res), linalg::inverse(&linalg::gram(&cols))) else {
+        return (terms, "every estimable quadratic term (no noise estimate to test them)".into());
+    };
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    let Some(t_crit) = StudentsT::new(0.0, 1.0, n.df as f64).ok().map(|t| t.inverse_cdf(1.0 - opts.alpha / 2.0)) else {
+        return (terms, "every estimable quadratic term (no noise estimate to test them)".into());
+    };
+    let mut out = kept.to_vec();
+    let mut verdicts = Vec::new();
+    for (j, t) in terms.iter().enumerate().skip(kept.len()) {
+        let se = n.sd * c[j + 1][j + 1].max(0.0).sqrt();
+        let ratio = coef[j + 1].abs() / se;
+        verdicts.push(format!("{} t = {}", t.name(names), crate::util::sig(ratio, 3)));
+        if ratio > t_crit {
+            out.push(*t);
+        }
+    }
+    let source = match n.source {
+        NoiseSource::PureError => "pure error",
+        NoiseSource::Residual => "residual",
+    };
+    let note = format!("quadratic terms kept when |t| > {} (t(1 - alpha/2; {} df, {source})): {}", crate::util::sig(t_crit, 4), n.df, verdicts.join(", "));
+    (out, note)
 }
 
 /// The k main effects, then every two-factor interaction (i < j).
@@ -406,19 +480,19 @@ fn same_up_to_sign(a: &[f64], b: &[f64]) -> Option<bool> {
 
 /// Are the intercept and the columns of `terms` linearly independent on
 /// the runs `rows`?
-fn independent(rows: &[Observation], terms: &[Word]) -> bool {
+fn independent(rows: &[Observation], terms: &[Term]) -> bool {
     let cols = design_columns(rows, terms);
     linalg::rank(&cols, RANK_TOLERANCE) == cols.len()
 }
 
-/// The intercept column and one ±1 column per term over `rows`.
-fn design_columns(rows: &[Observation], terms: &[Word]) -> Vec<Vec<f64>> {
-    std::iter::once(vec![1.0; rows.len()]).chain(terms.iter().map(|w| rows.iter().map(|o| w.sign(&o.coded)).collect())).collect()
+/// The intercept column and one column per term over `rows`.
+fn design_columns(rows: &[Observation], terms: &[Term]) -> Vec<Vec<f64>> {
+    std::iter::once(vec![1.0; rows.len()]).chain(terms.iter().map(|t| rows.iter().map(|o| t.value(&o.coded)).collect())).collect()
 }
 
 /// Least squares `[c0, c(terms)…]` by Householder QR; `None` with fewer
 /// observations than coefficients. The caller guarantees full rank.
-fn least_squares(obs: &[Observation], terms: &[Word]) -> Option<Vec<f64>> {
+fn least_squares(obs: &[Observation], terms: &[Term]) -> Option<Vec<f64>> {
     let y: Vec<f64> = obs.iter().map(|o| o.y).collect();
     linalg::least_squares(&design_columns(obs, terms), &y)
 }
@@ -479,6 +553,10 @@ mod tests {
     use crate::doe::Design;
     use rand::{Rng, SeedableRng};
 
+    fn terms(words: &[Word]) -> Vec<Term> {
+        words.iter().map(|&w| Term::from(w)).collect()
+    }
+
     fn factors(k: usize) -> Vec<Factor> {
         (0..k).map(|i| Factor::new(format!("x{i}"), -1.0, 1.0).unwrap()).collect()
     }
@@ -504,6 +582,51 @@ mod tests {
         assert!((coef(&fit, "x1*x3") + 0.07).abs() < 1e-12);
         assert!(coef(&fit, "x2*x3").abs() < 1e-12);
         assert!((fit.r2 - 1.0).abs() < 1e-12);
+    }
+
+    /// y = 3 + x0 − 2 x1 + 0.5 x0x1 + 1.5 x0² − 0.7 x1² on a rotatable
+    /// central composite design (2², one centre point, α = √2): the fixed
+    /// quadratic model recovers every coefficient to rounding.
+    #[test]
+    fn central_composite_recovers_a_quadratic_exactly() {
+        let d = Design::new(factors(2), &[], 1).unwrap().with_axial(2f64.sqrt()).unwrap();
+        let y = |x: &[f64]| 3.0 + x[0] - 2.0 * x[1] + 0.5 * x[0] * x[1] + 1.5 * x[0] * x[0] - 0.7 * x[1] * x[1];
+        let fixed = vec![Word(1).into(), Word(2).into(), Word(3).into(), Term::Square(0), Term::Square(1)];
+        let fit = fit_response("y", &d.factors, &observe(&d, y), &FitOptions { terms: Some(fixed), ..Default::default() }).unwrap();
+        assert_eq!(fit.term_names, ["x0", "x1", "x0*x1", "x0^2", "x1^2"]);
+        for (name, want) in [("x0", 1.0), ("x1", -2.0), ("x0*x1", 0.5), ("x0^2", 1.5), ("x1^2", -0.7)] {
+            assert!((coef(&fit, name) - want).abs() < 1e-12, "{name}: {}", coef(&fit, name));
+        }
+        assert!((fit.intercept - 3.0).abs() < 1e-12);
+        // Without --terms the squares are offered: both kept (no noise).
+        let auto = fit_response("y", &d.factors, &observe(&d, y), &FitOptions::default()).unwrap();
+        assert!(auto.term_names.contains(&"x0^2".to_string()) && auto.term_names.contains(&"x1^2".to_string()), "{:?} {}", auto.term_names, auto.selection);
+    }
+
+    /// Replicated CCD (2 replicates, 3 centre points, α = √2) with noise SD
+    /// 0.02: a real square (2.0 on x0²) has t ≈ 2/0.01 ≫ t(0.975; df) and is
+    /// kept; a null one (x1²) has |t| below it and is dropped, judged on
+    /// pure error.
+    #[test]
+    fn quadratic_terms_are_selected_on_pure_error() {
+        let d = Design::new(factors(2), &[], 3).unwrap().replicated(2, 1).unwrap().with_axial(2f64.sqrt()).unwrap();
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
+        let obs = observe(&d, |x| 1.0 + 0.5 * x[0] + 2.0 * x[0] * x[0] + 0.02 * (rng.random::<f64>() - 0.5) * 12f64.sqrt());
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions::default()).unwrap();
+        assert!(fit.term_names.contains(&"x0^2".to_string()), "{:?}: {}", fit.term_names, fit.selection);
+        assert!(!fit.term_names.contains(&"x1^2".to_string()), "{:?}: {}", fit.term_names, fit.selection);
+        assert!(fit.selection.contains("pure error"), "{}", fit.selection);
+        assert!((coef(&fit, "x0^2") - 2.0).abs() < 0.05, "{}", coef(&fit, "x0^2"));
+    }
+
+    #[test]
+    fn squares_without_axial_runs_are_refused() {
+        let d = Design::new(factors(2), &[], 2).unwrap();
+        let obs = observe(&d, |x| x[0] * x[0] + x[1]);
+        let opts = FitOptions { terms: Some(vec![Word(2).into(), Term::Square(0)]), ..Default::default() };
+        let fit = fit_response("y", &d.factors, &obs, &opts).unwrap();
+        assert_eq!(fit.term_names, ["x1"]);
+        assert!(fit.inestimable.iter().any(|t| t.starts_with("x0^2 (no axial runs")), "{:?}", fit.inestimable);
     }
 
     #[test]
@@ -547,14 +670,15 @@ mod tests {
             .into_iter()
             .filter(|o| !(o.is_factorial() && o.coded[0] < 0.0))
             .collect();
-        let opts = FitOptions { terms: Some(vec![Word::factor(0), Word::factor(1)]), selection: Selection::All, ..Default::default() };
+        let opts = FitOptions { terms: Some(terms(&[Word::factor(0), Word::factor(1)])), selection: Selection::All, ..Default::default() };
         let fit = fit_response("y", &d.factors, &obs, &opts).unwrap();
         assert_eq!(fit.term_names, vec!["x1"]);
         assert!(fit.inestimable.iter().any(|t| t.starts_with("x0 (constant on the factorial runs present") && t.contains("curvature")), "{:?}", fit.inestimable);
         assert!((coef(&fit, "x1") + 1.0).abs() < 1e-12);
-        let terms = [Word::factor(0), Word::factor(1)];
+        let words = [Word::factor(0), Word::factor(1)];
         let fact: Vec<Observation> = obs.iter().filter(|o| o.is_factorial()).cloned().collect();
-        assert!(!independent(&fact, &terms) && independent(&obs, &terms));
+        let t = terms(&words);
+        assert!(!independent(&fact, &t) && independent(&obs, &t));
     }
 
     /// 2³ × 2 replicates + 2 centre points, y = 1 + x0 + d where the
@@ -578,7 +702,7 @@ mod tests {
                 Observation { run: r.run, y: 1.0 + r.coded[0] + sign * dev, coded: r.coded }
             })
             .collect();
-        let opts = FitOptions { terms: Some(vec![Word::factor(0), Word::factor(1), Word::factor(2)]), ..Default::default() };
+        let opts = FitOptions { terms: Some(terms(&[Word::factor(0), Word::factor(1), Word::factor(2)])), ..Default::default() };
         let fit = fit_response("y", &d.factors, &obs, &opts).unwrap();
         let ss_pe = 2.0 * delta.iter().map(|x| x * x).sum::<f64>() + 2.0 * 0.05 * 0.05;
         let pe = fit.pure_error.as_ref().unwrap();
@@ -615,13 +739,13 @@ mod tests {
         let d = Design::new(factors(3), &[], 3).unwrap();
         let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
         let obs = observe(&d, |x| 1.0 + x[0] - 0.8 * x[1] * x[1] + 0.01 * (rng.random::<f64>() - 0.5));
-        let fit = fit_response("y", &d.factors, &obs, &FitOptions { terms: Some(vec![Word(1), Word(2), Word(4)]), ..Default::default() }).unwrap();
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions { terms: Some(terms(&[Word(1), Word(2), Word(4)])), ..Default::default() }).unwrap();
         let c = fit.curvature.unwrap();
         assert!((c.difference - 0.8).abs() < 0.02, "{c:?}");
         assert_eq!(c.significant, Some(true));
         // Without curvature the same test stays quiet.
         let obs = observe(&d, |x| 1.0 + x[0] + 0.01 * (rng.random::<f64>() - 0.5));
-        let fit = fit_response("y", &d.factors, &obs, &FitOptions { terms: Some(vec![Word(1), Word(2), Word(4)]), ..Default::default() }).unwrap();
+        let fit = fit_response("y", &d.factors, &obs, &FitOptions { terms: Some(terms(&[Word(1), Word(2), Word(4)])), ..Default::default() }).unwrap();
         assert_eq!(fit.curvature.unwrap().significant, Some(false));
     }
 

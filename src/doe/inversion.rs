@@ -49,7 +49,7 @@ impl std::str::FromStr for NoiseSd {
 }
 
 /// `KEY=V` with a response key and a finite V ≥ 0 (`what` names V).
-fn key_value(s: &str, expected: &str, what: &str) -> Result<(ResponseKey, f64), String> {
+pub fn key_value(s: &str, expected: &str, what: &str) -> Result<(ResponseKey, f64), String> {
     let (k, v) = s.split_once('=').ok_or_else(|| format!("`{s}`: expected {expected}"))?;
     let key: ResponseKey = k.parse()?;
     let value: f64 = v.trim().parse().map_err(|_| format!("`{s}`: `{v}` is not a number"))?;

@@ -248,7 +248,7 @@ mod tests {
             name: name.into(),
             unit: None,
             intercept: c0,
-            terms: (0..4).map(|i| (Word::factor(i), lin[i])).chain([(Word(0b11), ab)]).collect(),
+            terms: (0..4).map(|i| (Word::factor(i).into(), lin[i])).chain([(Word(0b11).into(), ab)]).collect(),
             noise: Default::default(),
         };
         Model {

@@ -17,9 +17,11 @@ pub mod model;
 pub mod noise;
 pub mod results;
 pub mod standard;
+pub mod term;
 pub mod uncertainty;
 pub mod word;
 
 pub use design::{Design, DesignError, Run};
 pub use factor::Factor;
+pub use term::Term;
 pub use word::Word;

@@ -1,9 +1,11 @@
 //! Response equations in coded units and the model file of docs/cli-and-files.md.
 //!
-//! `y = c0 + Σ ci·xi + Σ cij·xi·xj` (any product of distinct factors is
-//! accepted): a multilinear polynomial in the coded factors.
+//! `y = c0 + Σ ci·xi + Σ cij·xi·xj + Σ cii·xi²` (any product of distinct
+//! factors is accepted, and pure quadratic terms `NAME^2`): a polynomial in
+//! the coded factors, multilinear unless it has quadratic terms.
 
 use super::factor::Factor;
+pub use super::term::Term;
 use super::word::Word;
 use crate::config::ConfigError;
 use serde::{Deserialize, Serialize};
@@ -86,8 +88,8 @@ pub struct Equation {
     pub name: String,
     pub unit: Option<String>,
     pub intercept: f64,
-    /// Non-intercept terms: factor word → coefficient.
-    pub terms: Vec<(Word, f64)>,
+    /// Non-intercept terms → coefficient.
+    pub terms: Vec<(Term, f64)>,
     /// What the fit knows about this equation's noise (nothing for a
     /// hand-written equation).
     pub noise: EquationNoise,
@@ -108,30 +110,44 @@ pub struct EquationNoise {
 impl Equation {
     /// ŷ(x) at coded factors `x`.
     pub fn eval(&self, x: &[f64]) -> f64 {
-        self.intercept + self.terms.iter().map(|(w, c)| c * w.sign(x)).sum::<f64>()
+        self.intercept + self.terms.iter().map(|(t, c)| c * t.value(x)).sum::<f64>()
     }
 
-    /// ∂ŷ/∂x_i at `x` (coded units): Σ over terms containing i of c·Π_{j≠i} x_j.
+    /// ∂ŷ/∂x_i at `x` (coded units): Σ over terms containing i of c·∂term/∂x_i
+    /// (Π_{j≠i} x_j for a product, 2·x_i for x_i²).
     pub fn gradient(&self, x: &[f64]) -> Vec<f64> {
         let mut g = vec![0.0; x.len()];
-        for &(w, c) in &self.terms {
-            for i in w.factors() {
-                g[i] += c * w.times(Word::factor(i)).sign(x);
+        for &(t, c) in &self.terms {
+            for i in t.factors() {
+                g[i] += c * t.derivative(i, x);
             }
         }
         g
     }
 
+    /// Has the equation a pure quadratic term?
+    pub fn is_quadratic(&self) -> bool {
+        self.terms.iter().any(|(t, _)| matches!(t, Term::Square(_)))
+    }
+
     /// Smallest and largest ŷ over the box `bounds` (coded). A multilinear
     /// polynomial is linear in each coordinate separately, so its extremes on
     /// a box are attained at vertices: evaluating the 2^k vertices is exact.
+    /// With pure quadratic terms an extreme may lie inside: then a grid of
+    /// [`QUADRATIC_GRID_LEVELS`] levels per factor (3 beyond 5 factors) is
+    /// searched, which can miss an interior extreme by at most the
+    /// equation's change over one grid cell.
     pub fn range_over_box(&self, bounds: &[(f64, f64)]) -> (f64, f64) {
         let k = bounds.len();
+        let levels = if !self.is_quadratic() { 2 } else if k <= 5 { QUADRATIC_GRID_LEVELS } else { 3 };
         let mut x = vec![0.0; k];
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for v in 0..(1u64 << k) {
+        for v in 0..levels.pow(k as u32) {
+            let mut rest = v;
             for (i, b) in bounds.iter().enumerate() {
-                x[i] = if v & (1 << i) != 0 { b.1 } else { b.0 };
+                let level = rest % levels;
+                rest /= levels;
+                x[i] = b.0 + (b.1 - b.0) * level as f64 / (levels - 1) as f64;
             }
             let y = self.eval(&x);
             lo = lo.min(y);
@@ -140,6 +156,9 @@ impl Equation {
         (lo, hi)
     }
 }
+
+/// Levels per factor of [`Equation::range_over_box`]'s grid for quadratic equations.
+pub const QUADRATIC_GRID_LEVELS: usize = 11;
 
 /// A validated model: factors with their fitted ranges, and equations.
 #[derive(Debug, Clone, PartialEq)]
@@ -198,7 +217,7 @@ impl Model {
                 return Err(ConfigError::invalid(path, format!("{rkey}.unit"), format!("`{}` is reported in {}, not `{u}` (coefficients must be in that unit)", key, key.unit())));
             }
             let mut intercept = None;
-            let mut terms: Vec<(Word, f64)> = Vec::new();
+            let mut terms: Vec<(Term, f64)> = Vec::new();
             for (tname, v) in &r.terms {
                 let tkey = format!("{rkey}.terms.\"{tname}\"");
                 let c = v.as_f64().filter(|c| c.is_finite()).ok_or_else(|| ConfigError::invalid(path, &tkey, format!("coefficient must be a finite number, got {v}")))?;
@@ -240,7 +259,7 @@ impl Model {
 /// A covariance over named coefficients reordered to `[intercept, terms…]`;
 /// its names must be exactly `"1"` and the equation's terms, its matrix
 /// square, finite and symmetric with a non-negative diagonal.
-fn ordered_covariance(c: &Covariance, terms: &[(Word, f64)], names: &[String]) -> Result<Vec<Vec<f64>>, String> {
+fn ordered_covariance(c: &Covariance, terms: &[(Term, f64)], names: &[String]) -> Result<Vec<Vec<f64>>, String> {
     let n = terms.len() + 1;
     if c.terms.len() != n || c.matrix.len() != n || c.matrix.iter().any(|r| r.len() != n) {
         return Err(format!("needs {n} terms (\"1\" and the equation's) and a {n} × {n} matrix, got {} terms and {} rows", c.terms.len(), c.matrix.len()));
@@ -267,20 +286,25 @@ fn ordered_covariance(c: &Covariance, terms: &[(Word, f64)], names: &[String]) -
     Ok(m)
 }
 
-/// Parse a term name: factor names joined by `*`, in any order.
-pub fn parse_term(term: &str, names: &[String]) -> Result<Word, String> {
+/// Parse a term name: factor names joined by `*`, in any order, or one
+/// factor name followed by `^2` (a pure quadratic term).
+pub fn parse_term(term: &str, names: &[String]) -> Result<Term, String> {
+    let factor = |part: &str| names.iter().position(|n| n == part).ok_or_else(|| format!("unknown factor `{part}` in term `{term}`; factors are: {}", names.join(", ")));
+    if let Some((base, power)) = term.split_once('^') {
+        return match power.trim() {
+            "2" => Ok(Term::Square(factor(base.trim())?)),
+            _ => Err(format!("term `{term}`: only pure quadratic powers `NAME^2` are supported")),
+        };
+    }
     let mut w = Word::IDENTITY;
     for part in term.split('*').map(str::trim) {
-        let i = names
-            .iter()
-            .position(|n| n == part)
-            .ok_or_else(|| format!("unknown factor `{part}` in term `{term}`; factors are: {}", names.join(", ")))?;
+        let i = factor(part)?;
         if w.contains(i) {
             return Err(format!("factor `{part}` appears twice in term `{term}`"));
         }
         w = w.times(Word::factor(i));
     }
-    Ok(w)
+    Ok(Term::Product(w))
 }
 
 #[cfg(test)]
@@ -289,7 +313,22 @@ mod tests {
 
     fn eq() -> Equation {
         // y = 1 + 2 x0 − 3 x1 + 0.5 x0 x1
-        Equation { name: "y".into(), unit: None, intercept: 1.0, terms: vec![(Word(1), 2.0), (Word(2), -3.0), (Word(3), 0.5)], noise: EquationNoise::default() }
+        Equation { name: "y".into(), unit: None, intercept: 1.0, terms: vec![(Word(1).into(), 2.0), (Word(2).into(), -3.0), (Word(3).into(), 0.5)], noise: EquationNoise::default() }
+    }
+
+    /// y = 1 + x0 − 2 x1²: ∂y/∂x1 = −4 x1; on [−1, 1]² the maximum 2 is at
+    /// x1 = 0, inside the box, which the vertices alone would miss (they
+    /// give 0); the grid has x1 = 0 as a level.
+    #[test]
+    fn quadratic_terms_parse_evaluate_and_range_inside_the_box() {
+        let names = ["a".to_string(), "b".to_string()];
+        assert_eq!(parse_term("b^2", &names).unwrap(), Term::Square(1));
+        assert!(parse_term("b^3", &names).unwrap_err().contains("NAME^2"));
+        assert!(parse_term("c^2", &names).unwrap_err().contains("unknown factor `c`"));
+        let e = Equation { name: "y".into(), unit: None, intercept: 1.0, terms: vec![(Word(1).into(), 1.0), (Term::Square(1), -2.0)], noise: EquationNoise::default() };
+        assert_eq!(e.eval(&[0.5, 0.5]), 1.0 + 0.5 - 0.5);
+        assert_eq!(e.gradient(&[0.5, 0.5]), vec![1.0, -2.0]);
+        assert_eq!(e.range_over_box(&[(-1.0, 1.0), (-1.0, 1.0)]), (-2.0, 2.0));
     }
 
     #[test]

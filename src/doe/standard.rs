@@ -51,7 +51,7 @@ mod tests {
         let mut best: Option<Vec<usize>> = None;
         let mut idx: Vec<usize> = (0..p).collect();
         loop {
-            let mut d = Design { factors: factors(k), generators: Vec::new(), center_points: 0, replicates: 1, seed: 1, foldover: None, seeds: crate::doe::design::SeedScheme::PerReplicate };
+            let mut d = Design { factors: factors(k), generators: Vec::new(), center_points: 0, replicates: 1, seed: 1, foldover: None, axial: None, seeds: crate::doe::design::SeedScheme::PerReplicate };
             d.generators = idx.iter().enumerate().map(|(j, &w)| (base + j, Word(words[w]))).collect();
             let wlp = d.word_length_pattern();
             if best.as_ref().is_none_or(|b| wlp < *b) {

@@ -258,7 +258,7 @@ mod tests {
     use super::*;
     use crate::doe::fit::{FitOptions, Observation, fit_response};
     use crate::doe::model::{Covariance, EquationNoise, parse_term};
-    use crate::doe::{Design, Word};
+    use crate::doe::Design;
 
     /// Coverage on the published no-cohesion model. Each of 100 trials:
     /// - simulate the model plus Gaussian noise on a 2^4 × 2 + 3 design;
@@ -293,7 +293,7 @@ mod tests {
                         Observation { run: r.run, y: e.eval(&r.coded) + s * noise, coded: r.coded }
                     })
                     .collect();
-                let terms: Vec<Word> = e.terms.iter().map(|(w, _)| *w).collect();
+                let terms: Vec<crate::doe::Term> = e.terms.iter().map(|(w, _)| *w).collect();
                 let fit = fit_response(&e.name, &truth.factors, &obs, &FitOptions { terms: Some(terms), ..Default::default() }).unwrap();
                 let cov: &Covariance = fit.covariance.as_ref().unwrap();
                 e.intercept = fit.intercept;

@@ -1,4 +1,5 @@
 //! Tables and SVG figures.
 
 pub mod figures;
+pub mod plan_figure;
 pub mod run_figures;

@@ -62,7 +62,7 @@ fn csv_design_from_a_study_file() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap(), "run,center,replicate,seed,folded,young_pa,diameter_m,friction,restitution,young_pa_coded,diameter_m_coded,friction_coded,restitution_coded");
+    assert_eq!(lines.next().unwrap(), "run,center,replicate,seed,folded,axial,young_pa,diameter_m,friction,restitution,young_pa_coded,diameter_m_coded,friction_coded,restitution_coded");
     assert_eq!(lines.count(), 17);
 }
 
@@ -372,4 +372,37 @@ fn invert_warns_when_a_response_rests_on_too_few_runs() {
     assert!(cautions.iter().any(|c| c.contains("`pre_shear_stress` was fitted on 2 run(s)")), "{cautions:?}");
     assert!(cautions.iter().any(|c| c.contains("`pre_shear_stress` has aliased effects")), "{cautions:?}");
     assert!(!cautions.iter().any(|c| c.contains("`compressibility`")), "compressibility is well fitted: {cautions:?}");
+}
+
+/// A central composite sweep (`design --axial`): `fit` offers and keeps the
+/// square of a curved response, the model file carries it as `NAME^2` and
+/// loads back to the same equation.
+#[test]
+fn axial_runs_give_quadratic_terms_in_the_model_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let doc = json_stdout(&["design", "--factor", "friction=0.1:0.4", "--factor", "cohesion_energy_density=20000:90000", "--center", "3", "--axial", "1.414", "--format", "json"]);
+    assert_eq!((doc["axial"].as_f64(), doc["runs"].as_array().unwrap().len()), (Some(1.414), 4 + 3 + 4));
+    std::fs::write(dir.path().join("design.json"), doc.to_string()).unwrap();
+    let mut csv = String::from("run,friction,cohesion_energy_density,pre_shear_stress,status\n");
+    for r in doc["runs"].as_array().unwrap() {
+        let x: Vec<f64> = ["friction", "cohesion_energy_density"].iter().map(|n| r["coded"][n].as_f64().unwrap()).collect();
+        let p: Vec<f64> = ["friction", "cohesion_energy_density"].iter().map(|n| r["physical"][n].as_f64().unwrap()).collect();
+        let run = r["run"].as_u64().unwrap();
+        // Small deterministic scatter gives the centre points pure error.
+        let y = 2.0 + 0.3 * x[0] - 0.8 * x[0] * x[0] + 0.1 * x[1] + 1e-3 * (run as f64).sin();
+        csv += &format!("{run},{},{},{y},ok\n", p[0], p[1]);
+    }
+    std::fs::write(dir.path().join("results.csv"), csv).unwrap();
+    let model_path = dir.path().join("model.json");
+    let out = ft4cal().args(["fit", "--results", dir.path().to_str().unwrap(), "--out", model_path.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let m = Model::load(&model_path).unwrap();
+    let e = m.equation("pre_shear_stress").unwrap();
+    let square = ft4cal::doe::model::parse_term("friction^2", &m.names()).unwrap();
+    let c = e.terms.iter().find(|(t, _)| *t == square).map(|(_, c)| *c).expect("friction^2 kept");
+    assert!((c + 0.8).abs() < 0.01, "friction^2 = {c}");
+    assert!(!e.terms.iter().any(|(t, _)| *t == ft4cal::doe::model::parse_term("cohesion_energy_density^2", &m.names()).unwrap()), "the null square is dropped");
+    // The equation peaks inside the range, at x0 = 0.3/1.6.
+    let peak = e.eval(&[0.1875, 0.0]);
+    assert!(peak > e.eval(&[1.0, 0.0]) && peak > e.eval(&[-1.0, 0.0]));
 }

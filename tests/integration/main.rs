@@ -6,5 +6,6 @@ mod doe;
 mod helpers;
 mod parse;
 mod pipeline;
+mod plan;
 mod plugins;
 mod sweep;
