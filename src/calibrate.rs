@@ -134,23 +134,26 @@ fn fit_table(fits: &[crate::doe::fit::ResponseFit]) -> String {
 }
 
 /// Run the scene at the inversion's physical parameters, or reuse a finished
-/// run in `dir` made with the same parameters.
+/// run in `dir` with the same provenance key (parameters, scene, decks,
+/// tests, ranks, programs). A run with another key runs again in `dir`,
+/// reusing only the stages whose own key still matches.
 fn validate(base: &Scene, params: &IndexMap<String, f64>, runner: &PointRunner, dir: &Path, say: &dyn Fn(&str)) -> Result<RunRecord, CalibrateError> {
     let mut scene = base.clone();
     for (name, &value) in params {
         scene.set_parameter(name, value).map_err(|source| CalibrateError::Parameter { name: name.clone(), value, source })?;
     }
     let stamp = dir.join("parameters.json");
-    let old_params = std::fs::read_to_string(&stamp).ok().and_then(|t| serde_json::from_str::<IndexMap<String, f64>>(&t).ok());
     let old_run = std::fs::read_to_string(dir.join(crate::pipeline::RESPONSES_FILE)).ok().and_then(|t| serde_json::from_str::<RunRecord>(&t).ok());
-    if let (Some(old), Some(run)) = (old_params, old_run)
-        && &old == params
-    {
-        say(&format!("      reusing the finished validation run in {}", dir.display()));
-        return Ok(run);
-    }
-    if dir.exists() {
-        std::fs::remove_dir_all(dir).map_err(io(dir))?;
+    if let Some(run) = old_run {
+        let now = runner.inputs(&scene)?;
+        match &run.provenance.inputs {
+            Some(was) if *was == now => {
+                say(&format!("      reusing the finished validation run in {}", dir.display()));
+                return Ok(run);
+            }
+            Some(was) => say(&format!("      the validation run in {} was computed from other inputs ({}): running it again", dir.display(), was.differences(&now).join(", "))),
+            None => say(&format!("      the validation run in {} has no provenance key: running it again", dir.display())),
+        }
     }
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let out = runner.run_point(&scene, dir)?;

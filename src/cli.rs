@@ -254,6 +254,29 @@ pub struct PlanArgs {
     pub format: ReportFormat,
 }
 
+/// What a sweep does with finished points computed from other inputs.
+#[derive(Debug, Args, Clone, Copy)]
+pub struct ChangedArgs {
+    /// Run again the finished points whose inputs changed (scene, decks,
+    /// tests, ranks, ft4cal or LIGGGHTS binary); their stages are reused
+    /// where the stage's own inputs did not change.
+    #[arg(long, conflicts_with = "keep_changed")]
+    pub rerun_changed: bool,
+    /// Keep the results of finished points whose inputs changed, on purpose.
+    #[arg(long)]
+    pub keep_changed: bool,
+}
+
+impl From<ChangedArgs> for ft4cal::sweep::ChangedPoints {
+    fn from(a: ChangedArgs) -> Self {
+        match (a.rerun_changed, a.keep_changed) {
+            (true, _) => ft4cal::sweep::ChangedPoints::Rerun,
+            (_, true) => ft4cal::sweep::ChangedPoints::Keep,
+            _ => ft4cal::sweep::ChangedPoints::Refuse,
+        }
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// Study file (TOML).
@@ -270,6 +293,8 @@ pub struct SweepArgs {
     /// Run again the points whose previous attempt failed.
     #[arg(long)]
     pub retry_failed: bool,
+    #[command(flatten)]
+    pub changed: ChangedArgs,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -356,6 +381,8 @@ pub struct CalibrateArgs {
     pub out: PathBuf,
     #[command(flatten)]
     pub cores: CoreArgs,
+    #[command(flatten)]
+    pub changed: ChangedArgs,
 }
 
 #[derive(Debug, Args)]

@@ -32,6 +32,7 @@
 
 use crate::config::scene::Scene;
 use crate::deck::Manifest;
+use crate::engine::identity::{self, RunInputs};
 use crate::engine::{Engine, EngineError, Provenance, RunOptions, RunOutput, RunStatus, Runner, StageOutcome, schedule};
 use crate::ft4::{self, FinishedRun};
 use crate::responses::Bed;
@@ -49,6 +50,7 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
     let ranks = opts.ranks_for(scene);
     let plan = ft4::plan(scene, opts.tests.as_deref(), ranks)?;
     let engine = runner.engine(scene, &plan, ranks)?;
+    let inputs = inputs_of(scene, &plan.manifest, opts, engine.as_ref())?;
     engine.prepare(&plan, out_dir)?;
     let timeout = Duration::from_secs_f64(opts.stage_timeout_s.unwrap_or(scene.numerics.stage_timeout_s));
     let outcomes = schedule::run_stages(engine.as_ref(), &plan.manifest, opts, timeout, out_dir)?;
@@ -60,7 +62,9 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
     let mut warnings: Vec<String> = stages.iter().flat_map(|o| o.warnings.iter().cloned()).collect();
     warnings.extend(eval.warnings);
     let complete = failures.is_empty() && stages.iter().all(|o| o.is_ok());
-    let provenance = provenance(scene, &plan.manifest, engine.as_ref(), &outcomes, eval.details.bed.as_ref(), started.elapsed().as_secs_f64());
+    let mut provenance = provenance(scene, &plan.manifest, engine.as_ref(), &outcomes, eval.details.bed.as_ref(), started.elapsed().as_secs_f64());
+    provenance.key = Some(inputs.key());
+    provenance.inputs = Some(inputs);
     let output = RunOutput {
         status: if complete { RunStatus::Ok } else { RunStatus::Failed },
         responses: eval.responses,
@@ -74,6 +78,34 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
     let p = out_dir.join(RESPONSES_FILE);
     crate::util::write_atomic(&p, json.as_bytes()).map_err(|e| EngineError::io(&p, e))?;
     Ok(output)
+}
+
+/// What a run of `scene` with `runner` and `opts` would be computed from,
+/// without running it: the provenance key a finished run must carry to be
+/// reused (docs/cli-and-files.md#provenance-keys).
+pub fn run_inputs(scene: &Scene, runner: Runner, opts: &RunOptions) -> Result<RunInputs, EngineError> {
+    let ranks = opts.ranks_for(scene);
+    let plan = ft4::plan(scene, opts.tests.as_deref(), ranks)?;
+    let engine = runner.engine(scene, &plan, ranks)?;
+    inputs_of(scene, &plan.manifest, opts, engine.as_ref())
+}
+
+fn inputs_of(scene: &Scene, manifest: &Manifest, opts: &RunOptions, engine: &dyn Engine) -> Result<RunInputs, EngineError> {
+    let scene_json = serde_json::to_string(scene).expect("scene serializes");
+    let (version, sha) = identity::ft4cal_identity();
+    let tests = match &opts.tests {
+        Some(t) => t.iter().map(|t| t.as_str().to_string()).collect(),
+        None => scene.tests.iter().map(|t| t.as_str().to_string()).collect(),
+    };
+    Ok(RunInputs {
+        scene_sha256: crate::util::sha256_hex(scene_json.as_bytes()),
+        decks_sha256: manifest.deck_hash.clone(),
+        tests,
+        ranks: engine.ranks(),
+        ft4cal_version: version.into(),
+        ft4cal_sha256: sha,
+        program: identity::ProgramIdentity::of(engine.program()).map_err(|e| EngineError::io(engine.program(), e))?,
+    })
 }
 
 /// Where the numbers come from: engine, version (from the fill's banner),
@@ -110,5 +142,7 @@ fn provenance(
         ranks: engine.ranks(),
         scene: scene.source.display().to_string(),
         ft4cal_version: env!("CARGO_PKG_VERSION").into(),
+        inputs: None,
+        key: None,
     }
 }

@@ -14,6 +14,7 @@
 //! Adding an engine: one file implementing [`Engine`] and one line in
 //! [`Runner::engine`].
 
+pub mod identity;
 pub mod liggghts;
 pub mod output;
 pub mod process;

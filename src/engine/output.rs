@@ -146,6 +146,13 @@ pub struct Provenance {
     pub ranks: usize,
     pub scene: String,
     pub ft4cal_version: String,
+    /// What the run was computed from (absent in runs written before
+    /// provenance keys, which therefore match nothing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<super::identity::RunInputs>,
+    /// SHA-256 of `inputs`: the run's provenance key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub key: Option<String>,
 }
 
 /// How a stage ended.

@@ -1,6 +1,7 @@
 //! Reusing finished stages: every stage that finishes and passes its
 //! checks leaves `stage.json` (written atomically): its [`StageKey`] (deck
-//! and mesh hashes, program, ranks), its wall time and the SHA-256 of the
+//! and mesh hashes, the program and its engine libraries by content, ranks),
+//! its wall time and the SHA-256 of the
 //! outputs later work reads ([`Stage::outputs`]). A later run into the
 //! same folder reuses the stage when the key is the same, the outputs still
 //! hash the same and still pass the engine's checks.
@@ -22,6 +23,11 @@ pub struct StageKey {
     /// SHA-256 of every mesh of the plan (a deck names its mesh files only).
     pub meshes_sha256: Vec<String>,
     pub program: PathBuf,
+    /// The program and its engine libraries by content: a rebuilt plugin
+    /// driver or library reruns the stage (a stamp written before this was
+    /// recorded does not parse, so its stage reruns too).
+    #[serde(flatten)]
+    pub identity: super::identity::ProgramIdentity,
     pub ranks: usize,
 }
 

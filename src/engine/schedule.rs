@@ -37,10 +37,12 @@ pub fn run_stages(
     };
     let slots = (opts.jobs.max(1) / engine.ranks()).max(1);
     let meshes_sha256: Vec<String> = manifest.meshes.iter().map(|m| m.sha256.clone()).collect();
+    let identity = super::identity::ProgramIdentity::of(engine.program()).map_err(|e| EngineError::io(engine.program(), e))?;
     let key_of = |st: &Stage| StageKey {
         deck_sha256: st.sha256.clone(),
         meshes_sha256: meshes_sha256.clone(),
         program: engine.program().to_path_buf(),
+        identity: identity.clone(),
         ranks: engine.ranks(),
     };
     let mut done: BTreeMap<String, StageOutcome> = BTreeMap::new();

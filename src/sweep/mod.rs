@@ -39,6 +39,21 @@ pub enum SweepError {
     Store { path: PathBuf, message: String },
     #[error("design point {run}: {message}")]
     Point { run: usize, message: String },
+    #[error("{}: {message}", path.display())]
+    Changed { path: PathBuf, message: String },
+}
+
+/// What a sweep does with finished points whose inputs changed (their
+/// provenance key differs from the point's now).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ChangedPoints {
+    /// Stop before running anything, naming what changed (the default).
+    #[default]
+    Refuse,
+    /// Run them again (stages whose own key still matches are reused).
+    Rerun,
+    /// Keep their results on purpose.
+    Keep,
 }
 
 /// Options of a sweep beyond the study.
@@ -52,6 +67,8 @@ pub struct SweepOptions {
     pub retry_failed: bool,
     /// Show a progress bar on stderr.
     pub progress: bool,
+    /// Finished points computed from other inputs.
+    pub changed: ChangedPoints,
 }
 
 /// What a sweep did.
@@ -61,6 +78,8 @@ pub struct SweepSummary {
     pub already_done: usize,
     pub ran: usize,
     pub failed: Vec<usize>,
+    /// Finished points whose inputs changed, kept (`--keep-changed`) or run again (`--rerun-changed`).
+    pub changed: Vec<usize>,
 }
 
 /// The study's scene before any factor is set: the base scene with the
@@ -107,11 +126,41 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     let store = Store::open(out, DesignDoc::new(&study.design), base.seed)?;
     let mut summary = SweepSummary { total: points.len(), ..Default::default() };
     let mut todo = Vec::new();
+    let mut refused: Vec<String> = Vec::new();
     for (run, scene) in points {
         match store.state(run) {
-            PointState::Finished(o) if o.is_complete() || !opts.retry_failed => summary.already_done += 1,
+            PointState::Finished(o) => {
+                let now = runner.inputs(&scene).map_err(|e| SweepError::Point { run, message: e.to_string() })?;
+                let changed = match &o.provenance.inputs {
+                    Some(was) => was.differences(&now),
+                    None => vec!["(it was recorded before provenance keys)"],
+                };
+                if !changed.is_empty() {
+                    summary.changed.push(run);
+                    match opts.changed {
+                        ChangedPoints::Refuse => refused.push(format!("run {run}: {}", changed.join(", "))),
+                        ChangedPoints::Rerun => todo.push((run, scene)),
+                        ChangedPoints::Keep => summary.already_done += 1,
+                    }
+                } else if o.is_complete() || !opts.retry_failed {
+                    summary.already_done += 1;
+                } else {
+                    todo.push((run, scene));
+                }
+            }
             _ => todo.push((run, scene)),
         }
+    }
+    if !refused.is_empty() {
+        let shown = refused.iter().take(5).cloned().collect::<Vec<_>>().join("; ");
+        let more = if refused.len() > 5 { format!(" and {} more", refused.len() - 5) } else { String::new() };
+        return Err(SweepError::Changed {
+            path: out.to_path_buf(),
+            message: format!(
+                "{} finished point(s) were computed from other inputs than the study gives now: {shown}{more}. Start anew with another --out (or remove this directory), run them again with --rerun-changed, or keep their results on purpose with --keep-changed",
+                refused.len()
+            ),
+        });
     }
     store.write_results()?;
     if todo.is_empty() {

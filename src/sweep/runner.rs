@@ -19,6 +19,11 @@ impl PointRunner {
         self.runner.as_str()
     }
 
+    /// What `scene` would be computed from (its provenance key's inputs).
+    pub fn inputs(&self, scene: &Scene) -> Result<crate::engine::identity::RunInputs, EngineError> {
+        crate::pipeline::run_inputs(scene, self.runner, &self.options)
+    }
+
     /// Run `scene` into `dir` (writes `dir/responses.json`).
     pub fn run_point(&self, scene: &Scene, dir: &Path) -> Result<RunOutput, EngineError> {
         crate::pipeline::run_scene(scene, self.runner, &self.options, dir)

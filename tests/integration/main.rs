@@ -7,5 +7,6 @@ mod helpers;
 mod parse;
 mod pipeline;
 mod plan;
+mod provenance;
 mod plugins;
 mod sweep;

@@ -1,0 +1,87 @@
+//! Provenance keys with real LIGGGHTS: a stage reruns when the program's
+//! bytes change, and a sweep directory refuses finished points computed
+//! from other inputs (naming what changed) unless told to rerun or keep them.
+
+use crate::helpers::{ft4cal, require_program};
+use std::path::Path;
+use std::time::Duration;
+
+/// A LIGGGHTS wrapper script in `dir`; `tag` changes its bytes, not what it runs.
+fn wrapper(dir: &Path, tag: &str) {
+    let p = dir.join("liggghts-wrap");
+    std::fs::write(&p, format!("#!/bin/sh\n# {tag}\nexec liggghts \"$@\"\n")).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755)).unwrap();
+}
+
+/// 300 particles, unconditioned, compression only: seconds per run.
+const SCENE: &str = "tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[engine]\nliggghts = \"./liggghts-wrap\"\n";
+
+fn stderr_of(mut c: assert_cmd::Command, ok: bool) -> String {
+    let o = c.timeout(Duration::from_secs(900)).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.success(), ok, "{err}");
+    err
+}
+
+#[test]
+fn a_changed_program_reruns_its_stages() {
+    require_program("liggghts");
+    let dir = tempfile::tempdir().unwrap();
+    wrapper(dir.path(), "first");
+    let scene = dir.path().join("scene.toml");
+    std::fs::write(&scene, SCENE).unwrap();
+    let run = || {
+        let mut c = ft4cal();
+        c.args(["run", "--runner", "liggghts", "--scene"]).arg(&scene).arg("--out").arg(dir.path().join("run"));
+        stderr_of(c, true)
+    };
+    assert!(run().contains("fill: started"));
+    assert!(run().contains("fill: reused"), "same program: reused");
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("run/responses.json")).unwrap()).unwrap();
+    assert_eq!(r["provenance"]["key"].as_str().map(str::len), Some(64), "{}", r["provenance"]);
+    assert_eq!(r["provenance"]["inputs"]["tests"], serde_json::json!(["compress"]));
+    wrapper(dir.path(), "rebuilt");
+    let again = run();
+    assert!(again.contains("fill: started") && again.contains("compress: started"), "a rebuilt program reruns every stage: {again}");
+}
+
+#[test]
+fn a_sweep_refuses_points_from_other_inputs_unless_told() {
+    require_program("liggghts");
+    let dir = tempfile::tempdir().unwrap();
+    wrapper(dir.path(), "first");
+    std::fs::write(dir.path().join("scene.toml"), SCENE).unwrap();
+    let study = dir.path().join("study.toml");
+    std::fs::write(&study, "scene = \"scene.toml\"\n[design]\ncenter = 0\n[factors]\nfriction = [0.1, 0.2]\n").unwrap();
+    let out = dir.path().join("sweep");
+    let sweep = |extra: &[&str], ok: bool| {
+        let mut c = ft4cal();
+        c.args(["sweep", "--runner", "liggghts", "--jobs", "2", "--quiet", "--study"]).arg(&study).arg("--out").arg(&out).args(extra);
+        stderr_of(c, ok)
+    };
+    assert!(sweep(&[], true).contains("2 points, 0 already finished, 2 run now"));
+    assert!(sweep(&[], true).contains("2 points, 2 already finished, 0 run now"), "unchanged: reused");
+
+    // Each changed input is refused before anything runs, and named.
+    std::fs::write(dir.path().join("scene.toml"), SCENE.replace("[numerics]", "[compress]\nsteps_pa = [1000.0, 5000.0]\n[numerics]")).unwrap();
+    let e = sweep(&[], false);
+    assert!(e.contains("2 finished point(s) were computed from other inputs") && e.contains("the scene") && e.contains("the decks"), "{e}");
+    assert!(e.contains("--rerun-changed") && e.contains("--keep-changed") && e.contains("another --out"), "{e}");
+    std::fs::write(dir.path().join("scene.toml"), SCENE).unwrap();
+    let e = sweep(&["--ranks", "2"], false);
+    assert!(e.contains("the MPI ranks"), "{e}");
+    wrapper(dir.path(), "rebuilt");
+    let e = sweep(&[], false);
+    assert!(e.contains("the LIGGGHTS program") && !e.contains("the scene"), "{e}");
+    std::fs::write(&study, "scene = \"scene.toml\"\ntests = [\"compress\"]\n[fixed]\nrestitution = 0.5\n[design]\ncenter = 0\n[factors]\nfriction = [0.1, 0.2]\n").unwrap();
+    let e = sweep(&[], false);
+    assert!(e.contains("the scene"), "a study's [fixed] changes every point's scene: {e}");
+
+    // On purpose: kept as they are, or run again.
+    let kept = sweep(&["--keep-changed"], true);
+    assert!(kept.contains("2 already finished, 0 run now") && kept.contains("kept on purpose"), "{kept}");
+    let rerun = sweep(&["--rerun-changed"], true);
+    assert!(rerun.contains("0 already finished, 2 run now") && rerun.contains("run again"), "{rerun}");
+    assert!(sweep(&[], true).contains("2 already finished, 0 run now"), "rerun points carry the new key");
+}
