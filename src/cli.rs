@@ -401,8 +401,12 @@ pub struct CrosscheckArgs {
     pub liggghts: PathBuf,
     /// The ft4cal plugin driver for the sjkr3/sjkr_hys/hvdw/hsf scenarios
     /// (default: as `run` finds it: $FT4CAL_DRIVER, liggghts/build/liggghts-ft4,
-    /// liggghts-ft4 on PATH). Without it those scenarios are checked against
-    /// the formulas of docs/contact-law.md.
+    /// liggghts-ft4 on PATH). Without it those scenarios are refused, unless
+    /// --spec-formulas is given.
     #[arg(long)]
     pub plugin_driver: Option<PathBuf>,
 }
+    /// Check the sjkr3/sjkr_hys/hvdw/hsf scenarios against the formulas of
+    /// docs/contact-law.md alone, not in LIGGGHTS with the plugin driver.
+    #[arg(long, conflicts_with = "plugin_driver")]
+    pub spec_formulas: bool,

@@ -14,8 +14,14 @@ pub fn run(args: &CrosscheckArgs) -> anyhow::Result<()> {
         anyhow::ensure!(p.is_file(), "plugin driver {} does not exist (build it with liggghts/build-plugins.sh)", p.display());
     }
     // Same search as `ft4cal run` ($FT4CAL_DRIVER, the source tree, PATH).
-    let plugin_driver = args.plugin_driver.clone().or_else(ft4cal::engine::liggghts::find_driver);
-    let options = Options { liggghts: args.liggghts.clone(), plugin_driver, work_dir: work_dir.clone(), filter: args.filter.clone() };
+    let plugin_driver = if args.spec_formulas { None } else { args.plugin_driver.clone().or_else(ft4cal::engine::liggghts::find_driver) };
+    let options = Options {
+        liggghts: args.liggghts.clone(),
+        plugin_driver,
+        work_dir: work_dir.clone(),
+        filter: args.filter.clone(),
+        spec_formulas: args.spec_formulas,
+    };
     let results = crosscheck::run_all(&options).context("crosscheck");
     if temporary {
         let _ = std::fs::remove_dir_all(&work_dir);

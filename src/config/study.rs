@@ -104,6 +104,29 @@ pub struct Study {
     pub design: Design,
 }
 
+/// Every factor and fixed value names a scene parameter (canonical name or
+/// alias), and no parameter is named twice, under any of its names: a
+/// parameter is either fixed or varied, and varied once.
+fn check_parameter_names(path: &Path, factors: &[Factor], fixed: &[(String, f64)]) -> Result<(), ConfigError> {
+    use crate::config::scene::parameters;
+    let names = factors.iter().map(|f| ("factors", f.name.as_str())).chain(fixed.iter().map(|(n, _)| ("fixed", n.as_str())));
+    let mut seen: Vec<(&str, &str, &'static str)> = Vec::new();
+    for (table, name) in names {
+        let p = parameters::find(name)
+            .ok_or_else(|| ConfigError::invalid(path, format!("{table}.{name}"), format!("unknown parameter; accepted: {}", parameters::names())))?;
+        if let Some((t0, n0, _)) = seen.iter().find(|(_, _, key)| *key == p.key) {
+            let why = if *t0 == table { "varied once" } else { "either fixed or varied" };
+            return Err(ConfigError::invalid(
+                path,
+                format!("{table}.{name}"),
+                format!("is `{}` ({}), already given as `{t0}.{n0}`; a parameter is {why}", p.name, p.key),
+            ));
+        }
+        seen.push((table, name, p.key));
+    }
+    Ok(())
+}
+
 impl Study {
     pub fn load(path: &Path) -> Result<Study, ConfigError> {
         let raw: StudyFile = load_toml(path)?;
@@ -116,9 +139,7 @@ impl Study {
         if factors.is_empty() {
             return Err(ConfigError::invalid(path, "factors", "no factors; give at least one `name = [low, high]`"));
         }
-        if let Some((name, _)) = raw.fixed.0.iter().find(|(n, _)| factors.iter().any(|f| &f.name == n)) {
-            return Err(ConfigError::invalid(path, format!("fixed.{name}"), "is also a factor; a parameter is either fixed or varied"));
-        }
+        check_parameter_names(path, &factors, &raw.fixed.0)?;
         let tests = raw
             .tests
             .as_deref()

@@ -64,9 +64,7 @@ impl Targets {
             let mut values = BTreeMap::new();
             for (k, v) in pairs {
                 if let Some(v) = v {
-                    if !v.is_finite() {
-                        return Err(ConfigError::invalid(path, format!("{key}.{k}"), "must be a finite number"));
-                    }
+                    k.check_measured(v).map_err(|m| ConfigError::invalid(path, format!("{key}.{k}"), m))?;
                     values.insert(k, v);
                 }
             }

@@ -462,6 +462,6 @@ mod tests {
         }).collect();
         assert_eq!(labels, ["n1200-s7", "n1200-s8", "n600-s7", "n600-s8"]);
         let bad = PlanRequest { sizes: vec![10, 1200], ..req };
-        assert!(run_scenes(&s, &bad).unwrap_err().to_string().contains("at least 100"));
+        assert!(run_scenes(&s, &bad).unwrap_err().to_string().contains("in [100, "));
     }
 }

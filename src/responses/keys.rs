@@ -56,6 +56,25 @@ impl ResponseKey {
         }
     }
 
+    /// Is `v` a value an FT4 can measure for this response? Stresses,
+    /// slopes and densities are positive, a compressibility lies in
+    /// [0, 100) % and a wall friction angle in [0, 90)°; the yield intercept
+    /// (a fitted τ0, slightly negative for free-flowing powders) need only be
+    /// finite. `Err` says what is accepted.
+    pub fn check_measured(self, v: f64) -> Result<(), String> {
+        let (ok, accepted) = match self {
+            ResponseKey::PreShearStress | ResponseKey::YieldSlope | ResponseKey::BulkDensity => (v > 0.0, "a positive number"),
+            ResponseKey::YieldIntercept => (true, "a finite number"),
+            ResponseKey::Compressibility => ((0.0..100.0).contains(&v), "in [0, 100) %"),
+            ResponseKey::WallFrictionAngle => ((0.0..90.0).contains(&v), "in [0, 90) deg"),
+        };
+        if v.is_finite() && ok {
+            Ok(())
+        } else {
+            Err(format!("{v} {} must be {accepted}", self.unit()))
+        }
+    }
+
     /// Parse a canonical key; `None` for anything else.
     pub fn parse(s: &str) -> Option<ResponseKey> {
         ResponseKey::ALL.into_iter().find(|k| k.as_str() == s)
@@ -94,5 +113,17 @@ mod tests {
             assert_eq!(json, format!("\"{}\"", k.as_str()));
         }
         assert_eq!(ResponseKey::parse("tau0"), None);
+    }
+
+    #[test]
+    fn measured_values_outside_what_an_ft4_reads_are_refused() {
+        assert!(ResponseKey::PreShearStress.check_measured(1.6).is_ok());
+        assert!(ResponseKey::PreShearStress.check_measured(-1.6).unwrap_err().contains("-1.6 kPa must be a positive number"));
+        assert!(ResponseKey::YieldIntercept.check_measured(-0.01).is_ok());
+        assert!(ResponseKey::YieldIntercept.check_measured(f64::NAN).is_err());
+        assert!(ResponseKey::Compressibility.check_measured(0.0).is_ok());
+        assert!(ResponseKey::Compressibility.check_measured(100.0).is_err());
+        assert!(ResponseKey::WallFrictionAngle.check_measured(90.0).is_err());
+        assert!(ResponseKey::BulkDensity.check_measured(f64::INFINITY).is_err());
     }
 }

@@ -5,6 +5,8 @@ use crate::helpers::{ft4cal, repo, require_program};
 #[test]
 fn crosscheck_json_passes_at_the_stated_tolerances() {
     require_program("liggghts");
+    let driver = repo("liggghts/build/liggghts-ft4");
+    assert!(driver.is_file(), "{} is not built: run liggghts/install.sh (CI does)", driver.display());
     let work = tempfile::tempdir().unwrap();
     let out = ft4cal().args(["crosscheck", "--format", "json", "--work"]).arg(work.path()).output().unwrap();
     let stdout = String::from_utf8(out.stdout).unwrap();
@@ -22,16 +24,14 @@ fn crosscheck_json_passes_at_the_stated_tolerances() {
             );
         }
     }
-    // With the plugin driver built (CI: liggghts/install.sh), the plugin
-    // models run in LIGGGHTS too; every cohesive scenario is also checked
+    // The plugin models run in LIGGGHTS with the plugin driver (CI builds it
+    // with liggghts/install.sh); every cohesive scenario is also checked
     // against the formulas of docs/contact-law.md.
-    let driver = repo("liggghts/build/liggghts-ft4").is_file();
     for model in ["sjkr3", "sjkr_hys", "hvdw", "hsf"] {
         let mine: Vec<_> = scenarios.iter().filter(|s| s["name"].as_str().unwrap().starts_with(model)).collect();
         assert!(!mine.is_empty(), "no {model} scenario");
         for s in mine {
-            let expected = if driver { "liggghts_plugins" } else { "spec_formulas" };
-            assert_eq!(s["reference"], expected, "{s}");
+            assert_eq!(s["reference"], "liggghts_plugins", "{s}");
             assert!(s["max_rel_cohesion_spec_diff"].as_f64().unwrap() <= s["tolerance"].as_f64().unwrap(), "{s}");
         }
     }
@@ -59,4 +59,21 @@ fn missing_liggghts_is_reported_with_the_remedy() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("/nonexistent/liggghts") && err.contains("install"), "{err}");
+}
+
+/// The formula check of the plugin models is chosen only by its flag; it
+/// runs no LIGGGHTS and says so in every row.
+#[test]
+fn spec_formulas_is_chosen_by_its_flag_alone() {
+    let out = ft4cal().args(["crosscheck", "--filter", "sjkr3", "--spec-formulas", "--format", "json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = doc["scenarios"].as_array().unwrap();
+    assert!(!rows.is_empty());
+    for s in rows {
+        assert_eq!(s["reference"], "spec_formulas", "{s}");
+        assert!(s["tolerance_note"].as_str().unwrap().contains("--spec-formulas"), "{s}");
+    }
+    let both = ft4cal().args(["crosscheck", "--spec-formulas", "--plugin-driver", "/bin/true"]).output().unwrap();
+    assert!(!both.status.success(), "--spec-formulas with --plugin-driver must be refused");
 }

@@ -305,35 +305,41 @@ fn invert_reports_unknown_material_with_the_available_names() {
     assert!(err.contains("no material named \"Lactose X\"") && err.contains("\"Lactohale 100\""), "{err}");
 }
 
-/// Every file under tests/data/bad/ is refused with the message in its
-/// `.expected` sidecar. Studies go through `design --study`, targets through
-/// `invert --targets`, models through `invert --model`.
+/// Every input case under tests/data/bad/ is refused with the message in its
+/// `.expected` sidecar, and nothing panics. Scenes go through
+/// `gen-deck --scene`, studies through `design --study`, targets through
+/// `invert --targets`, models through `invert --model`; a `cli-*.args` file
+/// holds one command line, an argument per line, with `{model}`,
+/// `{targets}`, `{scene}`, `{study}` and `{tmp}` standing for the shipped
+/// examples and a scratch directory. (Output files, `print-*`, `dump-*` and
+/// `log-*`, are the parse module's.)
 #[test]
 fn bad_input_files_are_refused_with_their_messages() {
     let dir = repo("tests/data/bad");
+    let tmp = tempfile::tempdir().unwrap();
+    let model = repo("examples/data/published-model.json").to_string_lossy().to_string();
+    let targets = repo("examples/data/lactohale.toml").to_string_lossy().to_string();
+    let scene = repo("examples/scenes/smoke.toml").to_string_lossy().to_string();
+    let study = repo("examples/studies/quick.toml").to_string_lossy().to_string();
+    let mut names: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
+    names.sort();
     let mut checked = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        let name = path.file_name().unwrap().to_string_lossy().to_string();
-        if name.ends_with(".expected") {
-            continue;
-        }
-        if !(name.starts_with("study") || name.starts_with("targets") || name.starts_with("model")) {
-            continue; // another module's bad inputs
-        }
-        let expected = std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap_or_else(|_| panic!("{name} has no .expected sidecar"));
-        let p = path.to_str().unwrap();
-        let model = repo("examples/data/published-model.json");
-        let targets = repo("examples/data/lactohale.toml");
-        let args: Vec<&str> = if name.starts_with("study") {
-            vec!["design", "--study", p]
-        } else if name.starts_with("targets") {
-            vec!["invert", "--model", model.to_str().unwrap(), "--targets", p, "--material", "Lactohale 100"]
-        } else if name.starts_with("model") {
-            vec!["invert", "--model", p, "--targets", targets.to_str().unwrap(), "--material", "Lactohale 100"]
-        } else {
-            continue;
+    for name in names.iter().filter(|n| !n.ends_with(".expected")) {
+        let p = dir.join(name).to_string_lossy().to_string();
+        let out_dir = tmp.path().join(name).to_string_lossy().to_string();
+        let args: Vec<String> = match name.split('-').next().unwrap() {
+            "scene" => vec!["gen-deck".into(), "--scene".into(), p, "--out".into(), out_dir.clone()],
+            "study" => vec!["design".into(), "--study".into(), p],
+            "targets" => ["invert", "--model", &model, "--targets", &p, "--material", "Lactohale 100"].map(String::from).to_vec(),
+            "model" => ["invert", "--model", &p, "--targets", &targets, "--material", "Lactohale 100"].map(String::from).to_vec(),
+            "cli" => std::fs::read_to_string(&p)
+                .unwrap()
+                .lines()
+                .map(|a| a.replace("{model}", &model).replace("{targets}", &targets).replace("{scene}", &scene).replace("{study}", &study).replace("{tmp}", &out_dir))
+                .collect(),
+            _ => continue, // the parse module's output files
         };
+        let expected = std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap_or_else(|_| panic!("{name} has no .expected sidecar"));
         let out = ft4cal().args(&args).output().unwrap();
         assert!(!out.status.success(), "{name} was accepted");
         let err = String::from_utf8_lossy(&out.stderr);
@@ -341,9 +347,10 @@ fn bad_input_files_are_refused_with_their_messages() {
             assert!(err.contains(line.trim()), "{name}: expected `{}` in:\n{err}", line.trim());
         }
         assert!(!err.contains("panicked"), "{name} panicked");
+        assert!(!std::path::Path::new(&out_dir).exists(), "{name}: a refused input left output behind");
         checked += 1;
     }
-    assert!(checked >= 8, "only {checked} bad files checked");
+    assert!(checked >= 30, "only {checked} bad inputs checked");
 }
 
 #[test]

@@ -182,7 +182,7 @@ impl Scene {
             )));
         }
         if !p.accepts.contains(value) {
-            return Err(err(format!("{value} must be {}", p.accepts.describe())));
+            return Err(err(format!("{} must be {}", parameters::show(value), p.accepts.describe())));
         }
         (p.set)(self, value);
         self.validate()
@@ -264,7 +264,7 @@ mod tests {
         let e = s.set_parameter("restitution", 1.5).unwrap_err().to_string();
         assert!(e.contains("restitution") && e.contains("(0, 1]"), "{e}");
         assert!(s.set_parameter("colour", 1.0).unwrap_err().to_string().contains("accepted"));
-        assert!(s.set_parameter("particles", 50.0).unwrap_err().to_string().contains("at least 100"));
+        assert!(s.set_parameter("particles", 50.0).unwrap_err().to_string().contains("in [100, "));
         // Every name of the table is accepted by some model with a value it accepts.
         for p in PARAMETERS {
             let accepted = CohesionModel::ALL.iter().filter(|m| p.used_by(**m)).any(|m| {

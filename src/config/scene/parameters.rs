@@ -25,8 +25,12 @@ pub enum Accepts {
     ClosedUnit,
     /// In (−1, 0.5) (Poisson's ratio).
     Poisson,
-    /// ≥ this value.
-    AtLeast(f64),
+    /// Greater than 0 and at most this bound: beyond it no material (or no
+    /// run) is meant, and a typo such as `1e30` is caught before it reaches
+    /// LIGGGHTS.
+    PositiveUpTo(f64),
+    /// In [low, high].
+    Between(f64, f64),
 }
 
 impl Accepts {
@@ -39,7 +43,8 @@ impl Accepts {
                 Accepts::OpenClosedUnit => v > 0.0 && v <= 1.0,
                 Accepts::ClosedUnit => (0.0..=1.0).contains(&v),
                 Accepts::Poisson => v > -1.0 && v < 0.5,
-                Accepts::AtLeast(m) => v >= m,
+                Accepts::PositiveUpTo(m) => v > 0.0 && v <= m,
+                Accepts::Between(lo, hi) => (lo..=hi).contains(&v),
             }
     }
 
@@ -51,8 +56,19 @@ impl Accepts {
             Accepts::OpenClosedUnit => "in (0, 1]".into(),
             Accepts::ClosedUnit => "in [0, 1]".into(),
             Accepts::Poisson => "in (-1, 0.5)".into(),
-            Accepts::AtLeast(m) => format!("at least {m}"),
+            Accepts::PositiveUpTo(m) => format!("a positive number up to {}", show(m)),
+            Accepts::Between(lo, hi) => format!("in [{}, {}]", show(lo), show(hi)),
         }
+    }
+}
+
+/// A value for a message: plain when moderate, in exponent form when very
+/// large or small (`1e308`, not 309 digits).
+pub fn show(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 
@@ -121,7 +137,7 @@ pub const PARAMETERS: &[Parameter] = &[
         unit: "Pa",
         meaning: "particle Young's modulus",
         key: "material.young_pa",
-        accepts: Accepts::Positive,
+        accepts: Accepts::PositiveUpTo(1.2e12),
         cohesion: None,
         get: |s| Some(s.material.young_pa),
         set: |s, v| s.material.young_pa = v,
@@ -132,7 +148,7 @@ pub const PARAMETERS: &[Parameter] = &[
         unit: "m",
         meaning: "nominal particle diameter",
         key: "material.diameter_m",
-        accepts: Accepts::Positive,
+        accepts: Accepts::PositiveUpTo(1e-2),
         cohesion: None,
         get: |s| Some(s.material.diameter_m),
         set: |s, v| s.material.diameter_m = v,
@@ -176,7 +192,7 @@ pub const PARAMETERS: &[Parameter] = &[
         unit: "kg/m3",
         meaning: "particle density",
         key: "material.density_kg_m3",
-        accepts: Accepts::Positive,
+        accepts: Accepts::PositiveUpTo(2.3e4),
         cohesion: None,
         get: |s| Some(s.material.density_kg_m3),
         set: |s, v| s.material.density_kg_m3 = v,
@@ -209,7 +225,7 @@ pub const PARAMETERS: &[Parameter] = &[
         unit: "Pa",
         meaning: "wall Young's modulus",
         key: "wall.young_pa",
-        accepts: Accepts::Positive,
+        accepts: Accepts::PositiveUpTo(1.2e12),
         cohesion: None,
         get: |s| Some(s.wall_young_pa()),
         set: |s, v| s.wall.young_pa = Some(v),
@@ -308,7 +324,7 @@ pub const PARAMETERS: &[Parameter] = &[
         unit: "Pa",
         meaning: "pre-shear normal stress",
         key: "shear.pre_shear_pa",
-        accepts: Accepts::Positive,
+        accepts: Accepts::PositiveUpTo(1e7),
         cohesion: None,
         get: |s| Some(s.shear.pre_shear_pa),
         set: |s, v| s.shear.pre_shear_pa = v,
@@ -344,7 +360,7 @@ pub const PARAMETERS: &[Parameter] = &[
         unit: "-",
         meaning: "target particle count (rounded)",
         key: "numerics.particles",
-        accepts: Accepts::AtLeast(100.0),
+        accepts: Accepts::Between(100.0, 1e8),
         cohesion: None,
         get: |s| Some(s.numerics.target_particles() as f64),
         set: |s, v| s.numerics.particles = Some(v.round() as usize),
@@ -355,7 +371,7 @@ pub const PARAMETERS: &[Parameter] = &[
         unit: "-",
         meaning: "FT4 conditioning cycles before the tests (0: none; rounded)",
         key: "conditioning.cycles",
-        accepts: Accepts::AtLeast(0.0),
+        accepts: Accepts::Between(0.0, 100.0),
         cohesion: None,
         get: |s| Some(s.conditioning.cycles as f64),
         set: |s, v| s.conditioning.cycles = v.round() as usize,
@@ -443,6 +459,8 @@ mod tests {
         assert!(Accepts::Poisson.contains(-0.5) && !Accepts::Poisson.contains(0.5));
         assert!(!Accepts::Positive.contains(0.0) && Accepts::NonNegative.contains(0.0));
         assert!(!Accepts::NonNegative.contains(f64::NAN) && !Accepts::Positive.contains(f64::INFINITY));
-        assert!(Accepts::AtLeast(100.0).contains(100.0) && !Accepts::AtLeast(100.0).contains(99.0));
+        assert!(Accepts::Between(100.0, 1e8).contains(100.0) && !Accepts::Between(100.0, 1e8).contains(99.0));
+        assert!(Accepts::PositiveUpTo(1e-2).contains(1e-2) && !Accepts::PositiveUpTo(1e-2).contains(0.0) && !Accepts::PositiveUpTo(1e-2).contains(0.011));
+        assert_eq!(Accepts::Between(100.0, 1e8).describe(), "in [100, 1e8]");
     }
 }

@@ -41,7 +41,7 @@ impl Scene {
                 continue;
             }
             if let Some(v) = p.value(self).filter(|v| !p.accepts.contains(*v)) {
-                return self.bad(p.key, format!("{v} must be {}", p.accepts.describe()));
+                return self.bad(p.key, format!("{} must be {}", super::parameters::show(v), p.accepts.describe()));
             }
         }
         Ok(())

@@ -77,6 +77,13 @@ pub enum CrosscheckError {
     Liggghts { scenario: String, status: String, log: PathBuf, last_lines: String },
     #[error("{}:{line}: {message}", path.display())]
     Dump { path: PathBuf, line: usize, message: String },
+    #[error(
+        "scenarios {} need the ft4cal plugin driver, and none was found ($FT4CAL_DRIVER, liggghts/build/liggghts-ft4, liggghts-ft4 on PATH): \
+         build it with liggghts/build-plugins.sh (liggghts/install.sh does), give --plugin-driver PATH, or pass --spec-formulas to check \
+         these models against the formulas of docs/contact-law.md alone, without LIGGGHTS",
+        scenarios.join(", ")
+    )]
+    NoDriver { scenarios: Vec<String> },
     #[error("cannot render the deck of scenario `{scenario}`: {message}")]
     Template { scenario: String, message: String },
     #[error("scenario `{scenario}`: LIGGGHTS wrote {liggghts} steps and {atoms_l} atoms, the native run {native} steps and {atoms_n} atoms")]
@@ -262,8 +269,12 @@ pub struct ScenarioResult {
 pub struct Options {
     /// Debian's `liggghts` executable.
     pub liggghts: PathBuf,
-    /// The ft4cal plugin driver; `None`: plugin scenarios are checked against the formulas of docs/contact-law.md.
+    /// The ft4cal plugin driver, for the plugin models' scenarios.
     pub plugin_driver: Option<PathBuf>,
+    /// Check the plugin models against the formulas of docs/contact-law.md
+    /// instead of LIGGGHTS with the driver. Only this chooses that check:
+    /// without it a missing driver is an error, never a quiet downgrade.
+    pub spec_formulas: bool,
     /// Working directory for decks and dumps.
     pub work_dir: PathBuf,
     /// Only scenarios whose name contains this string.
@@ -272,18 +283,27 @@ pub struct Options {
 
 /// Run every (selected) scenario; results in scenario order.
 pub fn run_all(options: &Options) -> Result<Vec<ScenarioResult>, CrosscheckError> {
-    scenarios::all()
-        .iter()
-        .filter(|s| options.filter.as_deref().is_none_or(|f| s.name.contains(f)))
-        .map(|s| run_one(s, options))
-        .collect()
+    let chosen: Vec<Scenario> = scenarios::all().into_iter().filter(|s| options.filter.as_deref().is_none_or(|f| s.name.contains(f))).collect();
+    if options.plugin_driver.is_none() && !options.spec_formulas {
+        let need: Vec<String> = chosen.iter().filter(|s| !s.cohesion.is_stock()).map(|s| s.name.clone()).collect();
+        if !need.is_empty() {
+            return Err(CrosscheckError::NoDriver { scenarios: need });
+        }
+    }
+    chosen.iter().map(|s| run_one(s, options)).collect()
 }
 
 /// Run one scenario in both engines (or against the formulas of docs/contact-law.md) and compare.
 pub fn run_one(s: &Scenario, options: &Options) -> Result<ScenarioResult, CrosscheckError> {
     let native = native::run(s).map_err(|source| CrosscheckError::Dem { scenario: s.name.clone(), source })?;
     let steps = s.steps.min(COMPARED_STEPS);
-    let program = if s.cohesion.is_stock() { Some(options.liggghts.as_path()) } else { options.plugin_driver.as_deref() };
+    let program = if s.cohesion.is_stock() {
+        Some(options.liggghts.as_path())
+    } else if options.spec_formulas {
+        None
+    } else {
+        Some(options.plugin_driver.as_deref().ok_or_else(|| CrosscheckError::NoDriver { scenarios: vec![s.name.clone()] })?)
+    };
     match program {
         Some(program) => {
             let reference = if s.cohesion.is_stock() { Reference::Liggghts } else { Reference::LiggghtsPlugins };
@@ -305,7 +325,7 @@ fn spec_diff(s: &Scenario, native: &native::NativeRun, steps: u64) -> Option<f64
 
 const SPEC_NOTE: &str = "1e-9 of the peak force; reference: docs/contact-law.md#cohesion-models formulas evaluated independently on every native \
 contact and step (cohesion force only; Hertz, tangential history and integration are checked against LIGGGHTS by \
-the none/sjkr2 scenarios). No LIGGGHTS plugin driver was given (--plugin-driver), so this scenario did not run in LIGGGHTS.";
+the none/sjkr2 scenarios). Chosen with --spec-formulas, so this scenario did not run in LIGGGHTS.";
 
 fn liggghts_note(r: Reference) -> String {
     let which = match r {
@@ -374,4 +394,32 @@ pub fn run_liggghts(s: &Scenario, program: &Path, work: &Path) -> Result<Vec<dum
         });
     }
     dump::read(&dir.join(deck::DUMP_FILE))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Without the driver and without `--spec-formulas` the plugin scenarios
+    /// are refused before anything runs, each named; the stock ones still
+    /// need no driver.
+    #[test]
+    fn a_missing_driver_is_refused_not_downgraded() {
+        let options = |filter: &str| Options {
+            liggghts: PathBuf::from("/nonexistent/liggghts"),
+            plugin_driver: None,
+            work_dir: std::env::temp_dir(),
+            filter: Some(filter.into()),
+            spec_formulas: false,
+        };
+        match run_all(&options("hvdw")) {
+            Err(e @ CrosscheckError::NoDriver { .. }) => {
+                let m = e.to_string();
+                assert!(m.contains("hvdw_") && m.contains("--spec-formulas") && m.contains("build-plugins.sh"), "{m}");
+            }
+            other => panic!("expected NoDriver, got {other:?}"),
+        }
+        // A stock scenario goes on to LIGGGHTS (absent here, so it fails to spawn).
+        assert!(matches!(run_all(&options("none_impact_pair_1ms")), Err(CrosscheckError::Spawn { .. })));
+    }
 }
