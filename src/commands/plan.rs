@@ -56,8 +56,9 @@ fn text(p: &Plan) -> String {
                     (false, Some(p)) => format!("REJECTED (p = {p:.3})"),
                     _ => "untested (zero scatter)".into(),
                 };
-                let beta = r.law.fitted_exponent.map_or("-".into(), |b| format!("{b:.2}"));
-                format!("   a = {} {}·√N, fitted exponent -{beta}, {verdict}", ft4cal::util::sig(r.law.coefficient, 4), k.unit())
+                // s ∝ N^(−β): the exponent of N is −β, signed (a scatter that grows with N shows +).
+                let exponent = r.law.fitted_exponent.map_or("-".into(), |b| format!("{:+.2}", -b));
+                format!("   a = {} {}·√N, fitted exponent {exponent}, {verdict}", ft4cal::util::sig(r.law.coefficient, 4), k.unit())
             };
             s += &format!("{:<24} {:>9} {:>5} {:>11.5} {:>10.4} {:>7}{law}\n", if i == 0 { k.as_str() } else { "" }, z.particles, z.runs, z.mean, z.sd, cv);
         }

@@ -325,7 +325,7 @@ fn response_warnings(key: ResponseKey, r: &ResponseScatter) -> Vec<String> {
     match (r.law.holds, r.law.p) {
         (false, Some(p)) => w.push(format!(
             "{k}: scatter ∝ N^(-1/2) is rejected (p = {p:.3}, fitted exponent {}); sizes from the law are unverified, `seeds at largest` is the safe figure",
-            r.law.fitted_exponent.map_or("n/a".into(), |b| format!("-{b:.2}"))
+            r.law.fitted_exponent.map_or("n/a".into(), |b| format!("{:+.2}", -b))
         )),
         (false, None) => w.push(format!("{k}: a size has zero scatter; the N^(-1/2) law cannot be checked")),
         _ => {}
