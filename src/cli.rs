@@ -290,7 +290,8 @@ pub struct SweepArgs {
     pub out: PathBuf,
     #[command(flatten)]
     pub cores: CoreArgs,
-    /// Run again the points whose previous attempt failed.
+    /// Run again the points whose previous attempt failed (a point stopped
+    /// by a signal from outside runs again without it).
     #[arg(long)]
     pub retry_failed: bool,
     #[command(flatten)]
@@ -405,8 +406,8 @@ pub struct CrosscheckArgs {
     /// --spec-formulas is given.
     #[arg(long)]
     pub plugin_driver: Option<PathBuf>,
-}
     /// Check the sjkr3/sjkr_hys/hvdw/hsf scenarios against the formulas of
     /// docs/contact-law.md alone, not in LIGGGHTS with the plugin driver.
     #[arg(long, conflicts_with = "plugin_driver")]
     pub spec_formulas: bool,
+}

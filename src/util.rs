@@ -32,9 +32,97 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&tmp, path)
 }
 
+/// Bytes an unprivileged writer may still use on the file system of `path`
+/// (`statvfs`: available blocks × fragment size); `None` when it cannot be
+/// asked.
+pub fn free_bytes(path: &Path) -> Option<u64> {
+    use std::os::unix::ffi::OsStrExt;
+    let c = std::ffi::CString::new(path.as_os_str().as_bytes()).ok()?;
+    // SAFETY: `c` is a NUL-terminated path and `st` a plain struct that
+    // statvfs fills; nothing else is touched.
+    unsafe {
+        let mut st: libc::statvfs = std::mem::zeroed();
+        (libc::statvfs(c.as_ptr(), &mut st) == 0).then(|| st.f_bavail as u64 * st.f_frsize as u64)
+    }
+}
+
+/// Is `name` a temporary of [`write_atomic`] (`.NAME.tmp.PID`)? Returns the
+/// writer's process id.
+pub fn temporary_writer(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?;
+    let (stem, pid) = rest.rsplit_once(".tmp.")?;
+    if stem.is_empty() {
+        return None;
+    }
+    pid.parse().ok()
+}
+
+/// Every temporary of [`write_atomic`] under `dir`, `depth` levels down.
+pub fn temporaries(dir: &Path, depth: usize) -> Vec<std::path::PathBuf> {
+    let mut found = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else { return found };
+    for e in entries.flatten() {
+        let path = e.path();
+        match e.file_type() {
+            Ok(t) if t.is_dir() && depth > 0 => found.extend(temporaries(&path, depth - 1)),
+            Ok(t) if t.is_file() && temporary_writer(&e.file_name().to_string_lossy()).is_some() => found.push(path),
+            _ => {}
+        }
+    }
+    found.sort();
+    found
+}
+
+/// Remove the temporaries under `dir` (`depth` levels down) that a killed
+/// writer left: those whose process is gone, or is this one (a reused
+/// process id; this process has written nothing there yet). A live
+/// writer's file is left alone. Returns what was removed.
+pub fn remove_stale_temporaries(dir: &Path, depth: usize) -> Vec<std::path::PathBuf> {
+    let me = std::process::id();
+    let alive = |pid: u32| pid != me && Path::new(&format!("/proc/{pid}")).exists();
+    temporaries(dir, depth)
+        .into_iter()
+        .filter(|p| temporary_writer(&p.file_name().unwrap_or_default().to_string_lossy()).is_some_and(|pid| !alive(pid)))
+        .filter(|p| std::fs::remove_file(p).is_ok())
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stale_temporaries_are_found_and_only_dead_writers_removed() {
+        assert_eq!(temporary_writer(".results.csv.tmp.4711"), Some(4711));
+        assert_eq!(temporary_writer("results.csv"), None);
+        assert_eq!(temporary_writer(".tmp.5"), None);
+        assert_eq!(temporary_writer(".a.tmp.x"), None);
+        let dir = tempfile::tempdir().unwrap();
+        let deep = dir.path().join("runs/run-001");
+        std::fs::create_dir_all(&deep).unwrap();
+        // pid 1 is alive (init); u32::MAX - 1 is not a process.
+        let live = dir.path().join(".design.json.tmp.1");
+        let dead = deep.join(format!(".responses.json.tmp.{}", u32::MAX - 1));
+        let mine = dir.path().join(format!(".results.csv.tmp.{}", std::process::id()));
+        for p in [&live, &dead, &mine] {
+            std::fs::write(p, b"x").unwrap();
+        }
+        assert_eq!(temporaries(dir.path(), 0), vec![live.clone(), mine.clone()]);
+        assert_eq!(temporaries(dir.path(), 2).len(), 3);
+        let mut removed = remove_stale_temporaries(dir.path(), 2);
+        removed.sort();
+        let mut want = vec![mine.clone(), dead.clone()];
+        want.sort();
+        assert_eq!(removed, want);
+        assert!(live.exists() && !dead.exists() && !mine.exists());
+    }
+
+    #[test]
+    fn free_bytes_of_a_real_directory_and_of_none() {
+        let dir = tempfile::tempdir().unwrap();
+        assert!(free_bytes(dir.path()).is_some_and(|b| b > 0));
+        assert_eq!(free_bytes(&dir.path().join("no/such/dir")), None);
+    }
 
     #[test]
     fn atomic_write_replaces_and_leaves_no_temporary() {

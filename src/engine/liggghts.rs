@@ -128,7 +128,31 @@ struct LiggghtsStage {
 impl RunningStage for LiggghtsStage {
     fn poll(&mut self) -> Result<Option<StageOutcome>, EngineError> {
         let ended = self.running.poll().map_err(|e| EngineError::io(&self.dir, e))?;
+        if ended.is_some() {
+            refuse_full_disk(&self.stage.name, &self.dir)?;
+        }
         Ok(ended.map(|o| check_stage(&self.stage, &self.dir, &o)))
+    }
+}
+
+/// Free bytes below which a disk counts as full after a stage: LIGGGHTS
+/// does not check its writes, so on a full disk its log, series and restart
+/// are cut short without an error.
+const FULL_DISK_BYTES: u64 = 1 << 20;
+
+/// A stage that ended on a full disk is not a result of its parameters:
+/// an error (the run stops, nothing is recorded for it, and the same
+/// command run again with room resumes), never a failed stage.
+fn refuse_full_disk(stage: &str, dir: &Path) -> Result<(), EngineError> {
+    match crate::util::free_bytes(dir) {
+        Some(free) if free < FULL_DISK_BYTES => Err(EngineError::io(
+            dir,
+            std::io::Error::new(
+                std::io::ErrorKind::StorageFull,
+                format!("No space left on device: {free} bytes free when stage {stage} ended, so LIGGGHTS' outputs may be cut short and the stage is not recorded; free space and run the same command again"),
+            ),
+        )),
+        _ => Ok(()),
     }
 }
 
@@ -161,10 +185,36 @@ fn first_problem(stage: &Stage, dir: &Path, outcome: &Outcome, screen_text: &str
     if !outcome.status.is_some_and(|s| s.success()) {
         let tail: Vec<&str> = screen_text.lines().filter(|l| !l.trim().is_empty()).collect();
         let tail = tail[tail.len().saturating_sub(3)..].join(" | ");
-        let code = outcome.status.and_then(|s| s.code()).map_or("a signal".to_string(), |c| format!("code {c}"));
-        return Some((FailureKind::Crash, format!("LIGGGHTS exited with {code} and no ERROR line; screen ends: {tail}"), None));
+        use std::os::unix::process::ExitStatusExt;
+        return Some(match outcome.status.and_then(|s| s.signal()) {
+            // Killed from outside (kill, the kernel's out-of-memory killer):
+            // not a result of the parameters, so a resume runs it again.
+            Some(sig @ (libc::SIGKILL | libc::SIGTERM | libc::SIGINT | libc::SIGHUP)) => {
+                (FailureKind::Interrupted, format!("LIGGGHTS was killed by signal {sig} ({}) from outside ft4cal (by a user, a scheduler or the kernel when memory ran out)", signal_name(sig)), None)
+            }
+            Some(sig) => (FailureKind::Crash, format!("LIGGGHTS died of signal {sig} ({}) with no ERROR line; screen ends: {tail}", signal_name(sig)), None),
+            None => {
+                let code = outcome.status.and_then(|s| s.code()).map_or("no exit status".to_string(), |c| format!("code {c}"));
+                (FailureKind::Crash, format!("LIGGGHTS exited with {code} and no ERROR line; screen ends: {tail}"), None)
+            }
+        });
     }
     None
+}
+
+/// The usual name of signal `sig` (`SIGKILL`, …), for messages.
+fn signal_name(sig: libc::c_int) -> &'static str {
+    match sig {
+        libc::SIGKILL => "SIGKILL",
+        libc::SIGTERM => "SIGTERM",
+        libc::SIGINT => "SIGINT",
+        libc::SIGHUP => "SIGHUP",
+        libc::SIGSEGV => "SIGSEGV",
+        libc::SIGABRT => "SIGABRT",
+        libc::SIGBUS => "SIGBUS",
+        libc::SIGFPE => "SIGFPE",
+        _ => "another signal",
+    }
 }
 
 /// `in.deck:N: command` for the command LIGGGHTS was executing at its first ERROR.

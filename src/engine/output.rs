@@ -53,6 +53,13 @@ impl<D> RunOutput<D> {
     pub fn is_complete(&self) -> bool {
         self.status == RunStatus::Ok
     }
+
+    /// Did a stage stop because something outside stopped it (a signal)?
+    /// Such a failure says nothing of the parameters: a sweep's resume runs
+    /// the point again.
+    pub fn was_interrupted(&self) -> bool {
+        !self.is_complete() && self.failures.iter().any(|f| f.kind == FailureKind::Interrupted)
+    }
 }
 
 impl RunOutput<Details> {

@@ -9,12 +9,14 @@
 //!     responses.json       written atomically last: its presence = finished
 //! ```
 //! A point is finished when its `responses.json` exists and parses. On a
-//! rerun, finished points are kept as they are; an unfinished point (an
+//! rerun, finished points are kept as they are (a failed one runs again
+//! with `--retry-failed`, or when a signal from outside stopped it); an unfinished point (an
 //! interrupted run) runs again in its directory, reusing the stages it had
 //! finished (their `stage.json` still matches, see [`crate::engine`]). `results.csv` is
 //! rebuilt atomically from the finished points after each one completes, so
 //! it is never half-written and always says which runs are still pending.
 
+pub mod audit;
 pub mod fidelity;
 pub mod runner;
 pub mod store;
@@ -142,7 +144,7 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
                         ChangedPoints::Rerun => todo.push((run, scene)),
                         ChangedPoints::Keep => summary.already_done += 1,
                     }
-                } else if o.is_complete() || !opts.retry_failed {
+                } else if o.is_complete() || !(opts.retry_failed || o.was_interrupted()) {
                     summary.already_done += 1;
                 } else {
                     todo.push((run, scene));

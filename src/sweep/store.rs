@@ -29,6 +29,10 @@ impl Store {
     /// the same design, else the study changed and mixing results would be
     /// wrong.
     pub fn open(dir: &Path, design: DesignDoc, scene_seed: u64) -> Result<Store, SweepError> {
+        // A killed sweep may have left a write half done: its temporary
+        // (never the file it was replacing) goes. Depth 3 reaches a stage's
+        // files, DIR/runs/run-001/STAGE/.
+        crate::util::remove_stale_temporaries(dir, 3);
         let path = dir.join("design.json");
         let write = |design: &DesignDoc| -> Result<(), SweepError> {
             let json = serde_json::to_string_pretty(design).map_err(|e| SweepError::Store { path: path.clone(), message: e.to_string() })?;
@@ -85,7 +89,8 @@ impl Store {
         Ok(d)
     }
 
-    /// Rebuild `results.csv` from the finished points, atomically.
+    /// Rebuild `results.csv` from the finished points, atomically (not
+    /// written when unchanged).
     /// Columns: `run`, factors (physical), every response key, `status`
     /// (`ok`, `failed`, `pending`), `replicate`, `seed`, then `wall_time_s`,
     /// `particles`, `message`.
@@ -121,6 +126,11 @@ impl Store {
             w.write_record(&row).map_err(|e| err(e.to_string()))?;
         }
         let bytes = w.into_inner().map_err(|e| err(e.to_string()))?;
+        // Unchanged: leave the file alone (a finished sweep on read-only
+        // media resumes without writing).
+        if std::fs::read(&path).is_ok_and(|old| old == bytes) {
+            return Ok(());
+        }
         write_atomic(&path, &bytes).map_err(|e| SweepError::Io { path: path.clone(), source: e })
     }
 }

@@ -29,3 +29,23 @@ pub fn have_program(name: &str) -> bool {
 pub fn mtime(p: &std::path::Path) -> std::time::SystemTime {
     std::fs::metadata(p).and_then(|m| m.modified()).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
+
+/// `responses.json` or any JSON file, parsed (panics with the path).
+pub fn read_json(p: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))).unwrap()
+}
+
+/// `ft4cal run --runner liggghts --scene SCENE --out OUT`, ready for more
+/// arguments.
+pub fn run_liggghts(scene: &std::path::Path, out: &std::path::Path) -> assert_cmd::Command {
+    let mut c = ft4cal();
+    c.args(["run", "--runner", "liggghts", "--scene"]).arg(scene).arg("--out").arg(out);
+    c
+}
+
+/// A scene file `scene.toml` written into `dir` (relative paths resolve against it).
+pub fn scene_file(dir: &std::path::Path, text: &str) -> PathBuf {
+    let p = dir.join("scene.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}

@@ -3,6 +3,7 @@
 mod crosscheck;
 mod docs;
 mod doe;
+mod faults;
 mod helpers;
 mod parse;
 mod pipeline;

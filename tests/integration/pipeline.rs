@@ -2,28 +2,12 @@
 //! reported with the deck line, and the smoke scene through all three tests
 //! with physical-sense assertions.
 
-use crate::helpers::{ft4cal, mtime, repo, require_program};
+use crate::helpers::{ft4cal, mtime, read_json, repo, require_program, run_liggghts, scene_file};
 use serde_json::Value;
 use std::path::Path;
 
-fn read_json(p: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))).unwrap()
-}
 
-/// `ft4cal run --runner liggghts --scene SCENE --out OUT`, ready for more
-/// arguments.
-fn run_liggghts(scene: &Path, out: &Path) -> assert_cmd::Command {
-    let mut c = ft4cal();
-    c.args(["run", "--runner", "liggghts", "--scene"]).arg(scene).arg("--out").arg(out);
-    c
-}
 
-/// A scene file written into `dir` (relative paths resolve against it).
-fn scene_file(dir: &Path, text: &str) -> std::path::PathBuf {
-    let p = dir.join("scene.toml");
-    std::fs::write(&p, text).unwrap();
-    p
-}
 
 #[test]
 fn gen_deck_writes_manifest_meshes_and_one_deck_per_stage() {
@@ -189,6 +173,24 @@ fn a_rerun_reuses_finished_stages_and_runs_again_what_changed() {
     let damaged = run(&scene, &[]);
     assert!(damaged.contains("fill: reused") && damaged.contains("compress: started"), "{damaged}");
     assert_eq!(read_json(&out.join("responses.json"))["responses"], r1["responses"], "LIGGGHTS reran the same deck");
+
+    // 2b. A missing restart file: the stage that writes it runs again, and
+    //     so the same numbers come back.
+    let restart = out.join("fill/fill.restart");
+    std::fs::remove_file(&restart).unwrap();
+    let missing = run(&scene, &[]);
+    assert!(missing.contains("fill: started"), "{missing}");
+    assert!(restart.is_file(), "the fill did not write its restart again");
+    assert_eq!(read_json(&out.join("responses.json"))["responses"], r1["responses"]);
+
+    // 2c. A corrupt (truncated) restart file: the same.
+    let bytes = std::fs::read(&restart).unwrap();
+    std::fs::write(&restart, &bytes[..bytes.len() / 2]).unwrap();
+    let corrupt = run(&scene, &[]);
+    assert!(corrupt.contains("fill: started"), "{corrupt}");
+    assert_eq!(std::fs::read(&restart).unwrap().len(), bytes.len());
+    assert_eq!(read_json(&out.join("responses.json"))["responses"], r1["responses"]);
+    let t_fill = mtime(&fill_series);
 
     // 3. A changed compression deck reruns the compression only.
     let changed = run(&scene_with("5000.0"), &[]);

@@ -121,12 +121,15 @@ impl Scene {
     }
 
     /// Resolve a path of the scene file: absolute paths and bare program
-    /// names (no `/`) are kept, anything else is relative to the scene file.
+    /// names (no `/`) are kept, anything else is relative to the scene file
+    /// and made absolute (stages run in their own folders, where a
+    /// relative path would name another file).
     pub fn resolve(&self, p: &Path) -> PathBuf {
         if p.is_absolute() || p.components().count() == 1 {
             p.to_path_buf()
         } else {
-            self.base_dir().join(p)
+            let joined = self.base_dir().join(p);
+            std::path::absolute(&joined).unwrap_or(joined)
         }
     }
 
@@ -327,5 +330,10 @@ mod tests {
         assert_eq!(s.resolve(Path::new("../bin/x")), PathBuf::from("/a/b/../bin/x"));
         assert_eq!(s.resolve(Path::new("liggghts")), PathBuf::from("liggghts"));
         assert_eq!(s.resolve(Path::new("/usr/bin/x")), PathBuf::from("/usr/bin/x"));
+        // A scene named relative to the working directory: still an absolute
+        // path, since stages run in their own folders.
+        s.source = PathBuf::from("scene.toml");
+        let r = s.resolve(Path::new("./driver"));
+        assert!(r.is_absolute() && r.starts_with(std::env::current_dir().unwrap()) && r.ends_with("driver"), "{}", r.display());
     }
 }
