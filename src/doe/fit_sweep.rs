@@ -92,17 +92,21 @@ pub fn fit_sweep(dir: &Path, req: &FitRequest) -> Result<SweepFit, FitSweepError
 
 impl SweepFit {
     /// Write the model file to `out` (atomically) and its figures beside it
-    /// (`<stem>.<response>.main-effects.svg`, `….half-normal.svg`); returns
-    /// the figures' paths.
+    /// (`<stem>.<response>.main-effects.svg`, `….half-normal.svg`, each only
+    /// where it has data); returns the figures' paths.
     pub fn write(&self, out: &Path) -> Result<Vec<PathBuf>, FitSweepError> {
         let json = serde_json::to_string_pretty(&self.model).expect("model serializes");
         crate::util::write_atomic(out, json.as_bytes()).map_err(|source| FitSweepError::Write { path: out.to_path_buf(), source })?;
         let mut figs = Vec::new();
         for f in &self.fits {
             let unit = ResponseKey::parse(&f.name).map_or("", |k| k.unit());
-            let me = figure_path(out, &f.name, "main-effects");
-            figures::main_effects(&me, f, unit)?;
-            figs.push(me);
+            // No factor with finished runs at both levels (failures took
+            // them): nothing to draw, and the fit says so in its terms.
+            if !f.main_effects.is_empty() {
+                let me = figure_path(out, &f.name, "main-effects");
+                figures::main_effects(&me, f, unit)?;
+                figs.push(me);
+            }
             if !f.effects.is_empty() {
                 let hn = figure_path(out, &f.name, "half-normal");
                 figures::half_normal(&hn, f)?;

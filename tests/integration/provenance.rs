@@ -85,3 +85,39 @@ fn a_sweep_refuses_points_from_other_inputs_unless_told() {
     assert!(rerun.contains("0 already finished, 2 run now") && rerun.contains("run again"), "{rerun}");
     assert!(sweep(&[], true).contains("2 already finished, 0 run now"), "rerun points carry the new key");
 }
+
+/// calibrate's validation run: reused when its inputs are this run's, run
+/// again (naming what changed) when they are not. The sweep is kept on
+/// purpose (`--keep-changed`) so that only the validation run sees the change.
+/// Wall friction, not compression: at 300 particles the compression steps
+/// often find no steady window (issue 10), and a calibration needs results.
+#[test]
+fn calibrate_reuses_its_validation_run_only_on_equal_inputs() {
+    require_program("liggghts");
+    let dir = tempfile::tempdir().unwrap();
+    wrapper(dir.path(), "first");
+    std::fs::write(dir.path().join("scene.toml"), SCENE.replace("compress", "wallfric")).unwrap();
+    let study = dir.path().join("study.toml");
+    std::fs::write(&study, "scene = \"scene.toml\"\n[design]\ncenter = 1\n[factors]\nwall_friction = [0.1, 0.3]\n").unwrap();
+    let targets = dir.path().join("targets.toml");
+    std::fs::write(&targets, "[[material]]\nname = \"m\"\nwall_friction_angle = 10.0\n").unwrap();
+    let out = dir.path().join("cal");
+    let calibrate = |extra: &[&str]| {
+        let mut c = ft4cal();
+        c.args(["calibrate", "--runner", "liggghts", "--jobs", "2", "--material", "m", "--study"]).arg(&study).arg("--targets").arg(&targets).arg("--out").arg(&out).args(extra);
+        let o = c.timeout(Duration::from_secs(900)).output().unwrap();
+        let text = String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{text}");
+        text
+    };
+    let first = calibrate(&[]);
+    assert!(first.contains("3 run, 0 failed") && !first.contains("reusing the finished validation run"), "{first}");
+    let key = |p: &str| -> serde_json::Value { serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(out.join(p)).unwrap()).unwrap()["provenance"]["key"].clone() };
+    let k1 = key("validation/responses.json");
+    let again = calibrate(&[]);
+    assert!(again.contains("reusing the finished validation run"), "same inputs: reused: {again}");
+    assert_eq!(key("validation/responses.json"), k1);
+    let changed = calibrate(&["--ranks", "2", "--keep-changed"]);
+    assert!(changed.contains("was computed from other inputs") && changed.contains("the MPI ranks") && changed.contains("running it again"), "{changed}");
+    assert_ne!(key("validation/responses.json"), k1, "the rerun carries the new key");
+}
