@@ -4,16 +4,20 @@
 //!
 //! 1. Reference: the study swept once without interruption (time T_ref),
 //!    unless `--reference DIR` names a finished sweep of the same study.
-//! 2. Trials: start the sweep in its own process group, wait U(0.3 s,
-//!    `--max-delay-s`) (default 2 T_ref / N), send the signal to the group
-//!    (SIGKILL, or SIGINT as a Ctrl-C would), wait for every process
-//!    working in the sweep directory to be gone, then check that
-//!    `results.csv` is consistent with `runs/` up to what a resume repairs,
-//!    and that no `responses.json` written before has changed (a finished
-//!    point run twice).
-//! 3. A last resume, uninterrupted; then the sweep directory must be clean
-//!    ([`ft4cal::sweep::audit`]) and its statuses and response values equal,
-//!    cell for cell, to the reference's.
+//! 2. Trials: start (or resume) the sweep in its own process group, wait
+//!    U(0.3 s, `--max-delay-s`), send the signal to the group (SIGKILL, or
+//!    SIGINT as a Ctrl-C would), wait for every process working in the sweep
+//!    directory to be gone, then check that `results.csv` is consistent with
+//!    `runs/` up to what a resume repairs, and that no `responses.json`
+//!    written before has changed (a finished point run twice). The default
+//!    longest wait is the reference's time for the points still pending,
+//!    T_ref · pending / points, so that kills land anywhere in what is left:
+//!    in a stage, in a write, between points.
+//! 3. A sweep that finished within a trial closes its round: its directory
+//!    must be clean ([`ft4cal::sweep::audit`]) and its statuses and response
+//!    values equal, cell for cell, to the reference's; the next trial starts
+//!    a new round in a new directory. After the last trial, the open round is
+//!    resumed without interruption and checked the same way.
 //!
 //! Writes `kill-trials.json` into `--out` and a summary on stdout; exits 1
 //! when anything failed.
@@ -58,8 +62,8 @@ struct Args {
     /// Signal sent to the sweep's process group.
     #[arg(long, value_enum, default_value_t = Signal::Kill)]
     signal: Signal,
-    /// Longest wait before a kill [s]; default 2 T_ref / N, so that the kills
-    /// spread over about one sweep's length.
+    /// Longest wait before a kill [s]; default the reference's time for the
+    /// points still pending (T_ref · pending / points).
     #[arg(long)]
     max_delay_s: Option<f64>,
     /// A finished sweep of the same study to compare with, instead of running one.
@@ -92,6 +96,9 @@ impl Signal {
 #[derive(Serialize, Debug)]
 struct Trial {
     trial: usize,
+    /// The round (one sweep directory, `round-K`) the trial belongs to.
+    round: usize,
+    max_delay_s: f64,
     delay_s: f64,
     /// The sweep had ended before the signal (nothing to interrupt).
     ended_before_signal: bool,
@@ -108,14 +115,17 @@ struct Report {
     seed: u64,
     kills: usize,
     jobs: usize,
+    /// Points of one sweep of the study.
     points: usize,
+    /// Sweeps run to their end through the trials (each one checked).
+    rounds: usize,
     reference_wall_s: Option<f64>,
     trials_wall_s: f64,
     /// Signals that interrupted a running sweep.
     interrupted: usize,
-    /// Points finished at the end (must be all).
+    /// Points finished at the ends of the rounds (must be points × rounds).
     finished: usize,
-    /// Points without a result at the end.
+    /// Points without a result at the end of their round.
     lost: usize,
     /// Finished points whose `responses.json` was written again later.
     redone: usize,
@@ -153,9 +163,9 @@ fn run(args: Args) -> Result<bool> {
     if args.kills == 0 {
         bail!("--kills 0: at least one kill is needed");
     }
-    let trial_dir = args.out.join("trial");
-    if trial_dir.exists() {
-        bail!("{}: a trial directory is already there; give a new --out (a reference may be reused with --reference DIR)", trial_dir.display());
+    let round_dir = |k: usize| args.out.join(format!("round-{k}"));
+    if round_dir(1).exists() {
+        bail!("{}: a trial directory is already there; give a new --out (a reference may be reused with --reference DIR)", round_dir(1).display());
     }
     std::fs::create_dir_all(args.out.join("logs")).with_context(|| format!("creating {}", args.out.display()))?;
     let sweep = |dir: &Path, log: &str| -> Result<Child> {
@@ -191,15 +201,21 @@ fn run(args: Args) -> Result<bool> {
         bail!("{}: the reference is not a finished, clean sweep: {:?}", reference_dir.display(), reference.findings());
     }
     let t_ref = reference_wall_s.unwrap_or(60.0);
-    let max_delay = args.max_delay_s.unwrap_or(2.0 * t_ref / args.kills as f64).max(0.6);
+    let points = reference.runs.max(1);
 
     // 2. The trials.
     let mut rng = rand_pcg::Pcg64::seed_from_u64(args.seed);
     let mut written: BTreeMap<PathBuf, (String, SystemTime)> = BTreeMap::new();
     let mut redone: Vec<PathBuf> = Vec::new();
     let mut trials = Vec::new();
+    let mut rounds: Vec<Audit> = Vec::new();
+    let mut problems: Vec<String> = Vec::new();
+    let mut round = 1;
+    let mut trial_dir = round_dir(round);
     let started = Instant::now();
     for trial in 1..=args.kills {
+        let pending = if trial_dir.join("results.csv").exists() { audit(&trial_dir).pending } else { points };
+        let max_delay = args.max_delay_s.unwrap_or(t_ref * pending.max(1) as f64 / points as f64).max(0.6);
         let delay = rng.random_range(0.3..max_delay);
         let mut child = sweep(&trial_dir, &format!("trial-{trial:02}.log"))?;
         let t = Instant::now();
@@ -241,28 +257,46 @@ fn run(args: Args) -> Result<bool> {
             }
             written.insert(path, now);
         }
-        eprintln!("kill trials: {trial}/{} after {delay:.1} s: {} of {} points finished{}", args.kills, a.finished, a.runs, if findings.is_empty() { String::new() } else { format!(", {} finding(s)", findings.len()) });
-        trials.push(Trial { trial, delay_s: delay, ended_before_signal: ended.is_some(), finished_after: a.finished, survivors, findings });
-    }
-
-    // 3. The last resume, then the end state against the reference.
-    let status = sweep(&trial_dir, "final.log")?.wait()?;
-    let trials_wall_s = started.elapsed().as_secs_f64();
-    let end = audit(&trial_dir);
-    let mut problems: Vec<String> = Vec::new();
-    if !status.success() {
-        problems.push(format!("the final resume failed ({status}); see logs/final.log"));
-    }
-    for (path, now) in records(&trial_dir) {
-        if written.get(&path).is_some_and(|was| *was != now) {
-            problems.push(format!("{}: written again by the final resume", path.display()));
-            redone.push(path);
+        eprintln!("kill trials: {trial}/{} (round {round}) after {delay:.1} s of at most {max_delay:.1} s: {} of {} points finished{}", args.kills, a.finished, a.runs, if findings.is_empty() { String::new() } else { format!(", {} finding(s)", findings.len()) });
+        let sweep_ended = ended.is_some() || (started_writing && a.runs > 0 && a.pending == 0);
+        trials.push(Trial { trial, round, max_delay_s: max_delay, delay_s: delay, ended_before_signal: ended.is_some(), finished_after: a.finished, survivors, findings });
+        if sweep_ended {
+            // 3. The round's end state against the reference; a new round.
+            rounds.push(audit(&trial_dir));
+            round += 1;
+            trial_dir = round_dir(round);
         }
     }
-    problems.extend(end.findings());
-    let (status_mismatches, value_mismatches) = compare(&reference, &end, &mut problems);
-    let duplicated = end.problems.iter().filter(|p| p.contains(" rows for run ") || p.contains("which the design does not hold")).count();
-    let corrupt = end.problems.len() - duplicated + end.stale_rows.len() + end.temporaries.len();
+
+    // 3. The open round resumed to its end, then checked the same way.
+    if trial_dir.exists() {
+        let status = sweep(&trial_dir, "final.log")?.wait()?;
+        if !status.success() {
+            problems.push(format!("the final resume failed ({status}); see logs/final.log"));
+        }
+        for (path, now) in records(&trial_dir) {
+            if written.get(&path).is_some_and(|was| *was != now) {
+                problems.push(format!("{}: written again by the final resume", path.display()));
+                redone.push(path);
+            }
+        }
+        rounds.push(audit(&trial_dir));
+    }
+    let trials_wall_s = started.elapsed().as_secs_f64();
+    let (mut status_mismatches, mut value_mismatches, mut duplicated, mut corrupt) = (0, 0, 0, 0);
+    for (k, end) in rounds.iter().enumerate() {
+        let mut found = end.findings();
+        let (s, v) = compare(&reference, end, &mut found);
+        status_mismatches += s;
+        value_mismatches += v;
+        let d = end.problems.iter().filter(|p| p.contains(" rows for run ") || p.contains("which the design does not hold")).count();
+        duplicated += d;
+        corrupt += end.problems.len() - d + end.stale_rows.len() + end.temporaries.len();
+        if end.runs != reference.runs {
+            found.push(format!("{} points in the design, the reference's {}", end.runs, reference.runs));
+        }
+        problems.extend(found.into_iter().map(|f| format!("round {}: {f}", k + 1)));
+    }
     problems.extend(trials.iter().flat_map(|t| t.findings.iter().map(move |f| format!("trial {}: {f}", t.trial))));
     let report = Report {
         study: args.study.clone(),
@@ -270,12 +304,13 @@ fn run(args: Args) -> Result<bool> {
         seed: args.seed,
         kills: args.kills,
         jobs: args.jobs,
-        points: end.runs,
+        points: reference.runs,
+        rounds: rounds.len(),
         reference_wall_s,
         trials_wall_s,
         interrupted: trials.iter().filter(|t| !t.ended_before_signal).count(),
-        finished: end.finished,
-        lost: end.pending,
+        finished: rounds.iter().map(|r| r.finished).sum(),
+        lost: rounds.iter().map(|r| r.pending).sum(),
         redone: redone.len(),
         duplicated,
         corrupt,
@@ -367,7 +402,8 @@ fn print_summary(r: &Report) {
         println!("  reference sweep       {t:.0} s uninterrupted");
     }
     println!("  trials                {} signals, {} interrupted a running sweep; {:.0} s in all with the final resume", r.kills, r.interrupted, r.trials_wall_s);
-    println!("  points                {} in the design, {} finished", r.points, r.finished);
+    println!("  rounds                {} sweeps run to their end through the kills", r.rounds);
+    println!("  points                {} per sweep, {} finished in all (of {})", r.points, r.finished, r.points * r.rounds);
     println!("  lost                  {}", r.lost);
     println!("  redone                {}", r.redone);
     println!("  duplicated            {}", r.duplicated);

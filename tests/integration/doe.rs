@@ -413,3 +413,24 @@ fn axial_runs_give_quadratic_terms_in_the_model_file() {
     let peak = e.eval(&[0.1875, 0.0]);
     assert!(peak > e.eval(&[1.0, 0.0]) && peak > e.eval(&[-1.0, 0.0]));
 }
+
+/// A real sweep (300-particle compression, `tests/data/fit-failures/`) in
+/// which the high-friction and centre runs failed their compression:
+/// compressibility has one run, at friction's low level. fit writes its
+/// constant model and no main-effects figure (no factor has both levels)
+/// instead of stopping, and draws bulk density, which every run has.
+#[test]
+fn fit_survives_a_response_left_with_one_run() {
+    let dir = tempfile::tempdir().unwrap();
+    for f in ["design.json", "results.csv"] {
+        std::fs::copy(repo(&format!("tests/data/fit-failures/{f}")), dir.path().join(f)).unwrap();
+    }
+    let model = dir.path().join("model.json");
+    let out = ft4cal().args(["fit", "--results", dir.path().to_str().unwrap(), "--out", model.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let m: Value = serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    let comp = m["responses"].as_array().unwrap().iter().find(|r| r["name"] == "compressibility").unwrap();
+    assert_eq!(comp["fit"]["runs_used"], serde_json::json!([1]), "{comp}");
+    assert!(!dir.path().join("model.compressibility.main-effects.svg").exists());
+    assert!(dir.path().join("model.bulk_density.main-effects.svg").exists());
+}

@@ -218,7 +218,9 @@ fn kill_trials_in_short_lose_and_redo_nothing() {
     let i = trials(&ints, &["--kills", "2", "--seed", "8", "--signal", "int", "--max-delay-s", &max_delay, "--reference", reference.to_str().unwrap()]);
     for r in [&r, &i] {
         assert_eq!(r["passed"], true, "{r}");
-        assert_eq!((r["points"].as_u64(), r["finished"].as_u64()), (Some(4), Some(4)), "{r}");
+        let rounds = r["rounds"].as_u64().unwrap();
+        assert!(rounds >= 1, "{r}");
+        assert_eq!((r["points"].as_u64(), r["finished"].as_u64()), (Some(4), Some(4 * rounds)), "{r}");
         for k in ["lost", "redone", "duplicated", "corrupt", "status_mismatches", "value_mismatches"] {
             assert_eq!(r[k], 0, "{k}: {r}");
         }
