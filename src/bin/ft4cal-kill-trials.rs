@@ -11,8 +11,9 @@
 //!    `runs/` up to what a resume repairs, and that no `responses.json`
 //!    written before has changed (a finished point run twice). The default
 //!    longest wait is the reference's time for the points still pending,
-//!    T_ref · pending / points, so that kills land anywhere in what is left:
-//!    in a stage, in a write, between points.
+//!    run `--jobs` at a time: T_ref · ⌈pending/jobs⌉ / ⌈points/jobs⌉, so that
+//!    kills land anywhere in what is left: in a stage, in a write, between
+//!    points, after the end.
 //! 3. A sweep that finished within a trial closes its round: its directory
 //!    must be clean ([`ft4cal::sweep::audit`]) and its statuses and response
 //!    values equal, cell for cell, to the reference's; the next trial starts
@@ -63,7 +64,7 @@ struct Args {
     #[arg(long, value_enum, default_value_t = Signal::Kill)]
     signal: Signal,
     /// Longest wait before a kill [s]; default the reference's time for the
-    /// points still pending (T_ref · pending / points).
+    /// points still pending, `--jobs` at a time (T_ref · ⌈pending/jobs⌉ / ⌈points/jobs⌉).
     #[arg(long)]
     max_delay_s: Option<f64>,
     /// A finished sweep of the same study to compare with, instead of running one.
@@ -215,7 +216,8 @@ fn run(args: Args) -> Result<bool> {
     let started = Instant::now();
     for trial in 1..=args.kills {
         let pending = if trial_dir.join("results.csv").exists() { audit(&trial_dir).pending } else { points };
-        let max_delay = args.max_delay_s.unwrap_or(t_ref * pending.max(1) as f64 / points as f64).max(0.6);
+        let waves = |n: usize| n.max(1).div_ceil(args.jobs.max(1)) as f64;
+        let max_delay = args.max_delay_s.unwrap_or(t_ref * waves(pending) / waves(points)).max(0.6);
         let delay = rng.random_range(0.3..max_delay);
         let mut child = sweep(&trial_dir, &format!("trial-{trial:02}.log"))?;
         let t = Instant::now();

@@ -159,16 +159,22 @@ fn a_plugin_driver_that_exits_at_once_is_reported() {
         dir.path(),
         "tests = [\"wallfric\"]\n[cohesion]\nmodel = \"sjkr3\"\ncohesion_energy_density = 5000\nbond_number = 2000\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[engine]\ndriver = \"./exits-at-once\"\n",
     );
-    let out = dir.path().join("run");
-    let o = run_liggghts(&scene, &out).output().unwrap();
+    let r = failed_run(&scene, &dir.path().join("run"));
+    assert_eq!(r["failures"][0]["stage"], "fill");
+    assert_eq!(r["failures"][0]["kind"], "crash", "{}", r["failures"]);
+    assert!(r["failures"][0]["message"].as_str().unwrap().contains("exited with code 3"), "{}", r["failures"]);
+}
+
+/// `ft4cal run` of `scene` into `out`, which must fail without a panic and
+/// leave a failed record with no response; returns the record.
+fn failed_run(scene: &Path, out: &Path) -> serde_json::Value {
+    let o = run_liggghts(scene, out).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && !err.contains("panicked"), "{err}");
     let r = read_json(&out.join("responses.json"));
     assert_eq!(r["status"], "failed");
-    assert_eq!(r["failures"][0]["stage"], "fill");
-    assert_eq!(r["failures"][0]["kind"], "crash", "{}", r["failures"]);
-    assert!(r["failures"][0]["message"].as_str().unwrap().contains("exited with code 3"), "{}", r["failures"]);
-    assert!(r["responses"].as_object().unwrap().is_empty());
+    assert!(r["responses"].as_object().unwrap().is_empty(), "{r}");
+    r
 }
 
 /// A deck that blows up (a time step 3x the Rayleigh limit, allowed on
@@ -179,15 +185,9 @@ fn a_deck_that_blows_up_is_reported_as_such() {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\nmax_dt_fraction = 5.0\ndt_fraction = 3.0\n");
-    let out = dir.path().join("run");
-    let o = run_liggghts(&scene, &out).output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && !err.contains("panicked"), "{err}");
-    let r = read_json(&out.join("responses.json"));
-    assert_eq!(r["status"], "failed");
+    let r = failed_run(&scene, &dir.path().join("run"));
     let kind = r["failures"][0]["kind"].as_str().unwrap();
     assert!(kind == "lost_atoms" || kind == "nan", "{}", r["failures"]);
-    assert!(r["responses"].as_object().unwrap().is_empty());
 }
 
 /// The kill trials in short: 3 SIGKILLs of the whole sweep at seeded random
