@@ -14,7 +14,7 @@
 //!    run `--jobs` at a time: T_ref · ⌈pending/jobs⌉ / ⌈points/jobs⌉, so that
 //!    kills land anywhere in what is left: in a stage, in a write, between
 //!    points, after the end.
-//! 3. A sweep that finished within a trial closes its round: its directory
+//! 3. A sweep that ended by itself within a trial closes its round: its directory
 //!    must be clean ([`ft4cal::sweep::audit`]) and its statuses and response
 //!    values equal, cell for cell, to the reference's; the next trial starts
 //!    a new round in a new directory. After the last trial, the open round is
@@ -260,7 +260,10 @@ fn run(args: Args) -> Result<bool> {
             written.insert(path, now);
         }
         eprintln!("kill trials: {trial}/{} (round {round}) after {delay:.1} s of at most {max_delay:.1} s: {} of {} points finished{}", args.kills, a.finished, a.runs, if findings.is_empty() { String::new() } else { format!(", {} finding(s)", findings.len()) });
-        let sweep_ended = ended.is_some() || (started_writing && a.runs > 0 && a.pending == 0);
+        // Only a sweep that ended by itself closes its round: one killed
+        // after its last record but before its last results.csv write is
+        // left for the next trial's resume to repair.
+        let sweep_ended = ended.is_some();
         trials.push(Trial { trial, round, max_delay_s: max_delay, delay_s: delay, ended_before_signal: ended.is_some(), finished_after: a.finished, survivors, findings });
         if sweep_ended {
             // 3. The round's end state against the reference; a new round.

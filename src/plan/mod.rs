@@ -204,7 +204,7 @@ pub fn run_scenes(scene: &Scene, req: &PlanRequest) -> Result<Vec<(usize, Scene,
     for n in sizes {
         for k in 0..req.seeds as u64 {
             let mut s = scene.clone();
-            s.set_parameter("particles", n as f64)?;
+            s.set_parameter("particles", n as f64).map_err(|e| PlanError::Request(format!("--sizes {n}: {e}")))?;
             s.seed = scene.seed + k;
             out.push((n, s, format!("n{n}-s{}", scene.seed + k)));
         }

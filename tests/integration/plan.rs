@@ -75,7 +75,8 @@ fn plan_refuses_bad_requests_before_running_anything() {
         (vec!["--cv", "bulk_density=0.01", "--sizes", "300"], "two or more distinct"),
         (vec!["--cv", "bulk_density=2"], "between 0 and 1"),
         (vec!["--cv", "density=0.1"], "density"),
-        (vec!["--cv", "bulk_density=0.01", "--sizes", "50,300"], "at least 100"),
+        (vec!["--cv", "bulk_density=0.01", "--sizes", "50,300"], "--sizes 50: "),
+        (vec!["--cv", "bulk_density=0.01", "--sizes", "50,300"], "must be in [100, 1e8]"),
     ] {
         let o = ft4cal().args(["plan", "--scene", s, "--runner", "liggghts", "--out", out.to_str().unwrap()]).args(&args).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
