@@ -213,9 +213,10 @@ fn run(args: Args) -> Result<bool> {
     let mut problems: Vec<String> = Vec::new();
     let mut round = 1;
     let mut trial_dir = round_dir(round);
+    // Points still pending in the open round, from the last trial's audit.
+    let mut pending = points;
     let started = Instant::now();
     for trial in 1..=args.kills {
-        let pending = if trial_dir.join("results.csv").exists() { audit(&trial_dir).pending } else { points };
         let waves = |n: usize| n.max(1).div_ceil(args.jobs.max(1)) as f64;
         let max_delay = args.max_delay_s.unwrap_or(t_ref * waves(pending) / waves(points)).max(0.6);
         let delay = rng.random_range(0.3..max_delay);
@@ -260,16 +261,18 @@ fn run(args: Args) -> Result<bool> {
             written.insert(path, now);
         }
         eprintln!("kill trials: {trial}/{} (round {round}) after {delay:.1} s of at most {max_delay:.1} s: {} of {} points finished{}", args.kills, a.finished, a.runs, if findings.is_empty() { String::new() } else { format!(", {} finding(s)", findings.len()) });
-        // Only a sweep that ended by itself closes its round: one killed
-        // after its last record but before its last results.csv write is
-        // left for the next trial's resume to repair.
-        let sweep_ended = ended.is_some();
+        if started_writing {
+            pending = a.pending;
+        }
         trials.push(Trial { trial, round, max_delay_s: max_delay, delay_s: delay, ended_before_signal: ended.is_some(), finished_after: a.finished, survivors, findings });
-        if sweep_ended {
-            // 3. The round's end state against the reference; a new round.
-            rounds.push(audit(&trial_dir));
+        // Only a sweep that ended by itself closes its round (checked below);
+        // one killed after its last record but before its last results.csv
+        // write is left for the next trial's resume to repair.
+        if ended.is_some() {
+            rounds.push(a);
             round += 1;
             trial_dir = round_dir(round);
+            pending = points;
         }
     }
 

@@ -101,7 +101,7 @@ impl SweepFit {
         for f in &self.fits {
             let unit = ResponseKey::parse(&f.name).map_or("", |k| k.unit());
             // No factor with finished runs at both levels (failures took
-            // them): nothing to draw, and the fit says so in its terms.
+            // them): nothing to draw.
             if !f.main_effects.is_empty() {
                 let me = figure_path(out, &f.name, "main-effects");
                 figures::main_effects(&me, f, unit)?;
