@@ -5,7 +5,9 @@
 //!
 //! Layout: `DIR/sweep/` (the sweep), `DIR/model.json` (+ figures),
 //! `DIR/inversion.json`, `DIR/validation/` (a run directory with
-//! `parameters.json`), `DIR/report.md`.
+//! `parameters.json`), `DIR/report.md`, the calibrated material for the
+//! user's decks (`DIR/material.liggghts`, `DIR/material.json`) and the
+//! self-contained `DIR/report.html`.
 
 use crate::config::scene::Scene;
 use crate::config::{ConfigError, Study, Targets};
@@ -36,6 +38,10 @@ pub enum CalibrateError {
     Engine(#[from] EngineError),
     #[error("setting `{name}` = {value} for the validation run: {source}")]
     Parameter { name: String, value: f64, source: ConfigError },
+    #[error(transparent)]
+    Export(#[from] crate::export::ExportError),
+    #[error(transparent)]
+    Html(#[from] crate::report::html::HtmlError),
     #[error("{}: {source}", path.display())]
     Io { path: PathBuf, source: std::io::Error },
 }
@@ -101,10 +107,26 @@ pub fn calibrate(req: &CalibrateRequest, runner: &PointRunner, sweep_opts: &Swee
 
     say("[5/5] validation run at the optimum");
     let base = study_scene(study, &Scene::load(&study.scene)?)?;
-    let validation = validate(&base, &inversion.physical, runner, &out.join("validation"), say)?;
+    // The validation run shows its stages as the sweep showed its points.
+    let shown = PointRunner { options: crate::engine::RunOptions { progress: sweep_opts.progress, ..runner.options.clone() }, ..runner.clone() };
+    let validation = validate(&base, &inversion.physical, &shown, &out.join("validation"), say)?;
     let report = report(&material.name, &inversion, &validation, &fit.fits);
     let p = out.join("report.md");
     write_atomic(&p, report.as_bytes()).map_err(io(&p))?;
+    say("      material.liggghts, material.json, report.html");
+    let exported = crate::export::export(&crate::export::ExportInputs {
+        scene: &base,
+        scene_path: &study.path,
+        inversion: &inversion,
+        inversion_path: &out.join("inversion.json"),
+        model: Some((&fit.model, &model_path)),
+        validation: Some((&validation, &out.join("validation").join(crate::pipeline::RESPONSES_FILE))),
+    })?;
+    for (name, text) in [("material.liggghts", exported.to_liggghts()), ("material.json", serde_json::to_string_pretty(&exported).expect("export serializes") + "\n")] {
+        let p = out.join(name);
+        write_atomic(&p, text.as_bytes()).map_err(io(&p))?;
+    }
+    crate::report::html::write_report(out)?;
     Ok(Calibration { sweep, fit, inversion, inversion_text, warnings, validation, report })
 }
 

@@ -42,6 +42,52 @@ pub enum Command {
     Fidelity(FidelityArgs),
     /// Seed scatter at two bed sizes, and the particles × seeds that reach a precision.
     Plan(PlanArgs),
+    /// A calibrated material as a LIGGGHTS include file (or JSON) for your own decks.
+    Export(ExportArgs),
+    /// (Re)write a calibration directory's report.html from its files.
+    Report(ReportArgs),
+}
+
+/// What `export` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum ExportFormat {
+    /// A LIGGGHTS include file: comment header and `fix property/global` lines.
+    #[default]
+    Liggghts,
+    /// The same content as one JSON document (also printed on stdout).
+    Json,
+}
+
+#[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("base").required(true).args(["scene", "study"])))]
+pub struct ExportArgs {
+    /// The scene the calibration varied (everything not calibrated comes from it).
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Or the study: its scene with the study's fixed values.
+    #[arg(long)]
+    pub study: Option<PathBuf>,
+    /// The inversion (`invert --format json`, or a calibration's inversion.json).
+    #[arg(long)]
+    pub invert: PathBuf,
+    /// The model file, for the fitted factor ranges (default: model.json beside the inversion, if there).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// The validation run's responses.json (default: validation/responses.json beside the inversion, if there).
+    #[arg(long)]
+    pub validation: Option<PathBuf>,
+    /// The file to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, value_enum, default_value_t = ExportFormat::Liggghts)]
+    pub format: ExportFormat,
+}
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// A calibration directory (`calibrate --out DIR`).
+    #[arg(long)]
+    pub dir: PathBuf,
 }
 
 /// Output of commands that print a table.
@@ -177,6 +223,9 @@ pub struct StageArgs {
     pub tests: Option<Vec<TestKind>>,
     #[command(flatten)]
     pub cores: CoreArgs,
+    /// No progress (a bar on a terminal, plain lines on stderr otherwise).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]
@@ -296,7 +345,7 @@ pub struct SweepArgs {
     pub retry_failed: bool,
     #[command(flatten)]
     pub changed: ChangedArgs,
-    /// No progress bar.
+    /// No progress (a bar on a terminal, plain lines on stderr otherwise).
     #[arg(long)]
     pub quiet: bool,
 }
@@ -384,6 +433,9 @@ pub struct CalibrateArgs {
     pub cores: CoreArgs,
     #[command(flatten)]
     pub changed: ChangedArgs,
+    /// No progress (a bar on a terminal, plain lines on stderr otherwise).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]

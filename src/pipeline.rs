@@ -90,6 +90,14 @@ pub fn run_inputs(scene: &Scene, runner: Runner, opts: &RunOptions) -> Result<Ru
     inputs_of(scene, &plan.manifest, opts, engine.as_ref())
 }
 
+/// The cost bound of a run of `scene` [atom-steps]: every stage's step cap
+/// times the scene's target particle count (a run stops most stages
+/// earlier, when they are steady).
+pub fn cost_bound(scene: &Scene, opts: &RunOptions) -> Result<f64, EngineError> {
+    let plan = ft4::plan(scene, opts.tests.as_deref(), opts.ranks_for(scene))?;
+    Ok(plan.manifest.stages.iter().map(|s| s.max_steps as f64).sum::<f64>() * scene.numerics.target_particles() as f64)
+}
+
 fn inputs_of(scene: &Scene, manifest: &Manifest, opts: &RunOptions, engine: &dyn Engine) -> Result<RunInputs, EngineError> {
     let scene_json = serde_json::to_string(scene).expect("scene serializes");
     let (version, sha) = identity::ft4cal_identity();

@@ -5,6 +5,7 @@ use crate::cli::CalibrateArgs;
 use ft4cal::calibrate::CalibrateRequest;
 use ft4cal::config::{Study, Targets};
 use ft4cal::engine::Runner;
+use ft4cal::progress::ProgressMode;
 use ft4cal::sweep::{PointRunner, SweepOptions};
 
 pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
@@ -13,7 +14,7 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
     let runner = Runner::from(a.runner);
     runner.check()?;
     let points = PointRunner { runner, options: super::run_options(&a.cores) };
-    let opts = SweepOptions { jobs: a.cores.jobs.map(|j| j as usize), retry_failed: false, progress: true, changed: a.changed.into() };
+    let opts = SweepOptions { jobs: a.cores.jobs.map(|j| j as usize), retry_failed: false, progress: ProgressMode::from_quiet(a.quiet), changed: a.changed.into() };
     let say = |line: &str| eprintln!("{line}");
     let req = CalibrateRequest { study: &study, targets: &targets, targets_path: &a.targets, material: &a.material };
     let c = ft4cal::calibrate::calibrate(&req, &points, &opts, &a.out, &say)?;
@@ -25,6 +26,6 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
     }
     print!("{}", c.inversion_text);
     print!("\n{}", c.report);
-    eprintln!("report: {}", a.out.join("report.md").display());
+    eprintln!("report: {} (and report.html); material for your decks: {}", a.out.join("report.md").display(), a.out.join("material.liggghts").display());
     Ok(())
 }

@@ -12,8 +12,8 @@ pub fn run(args: &FidelityArgs) -> anyhow::Result<()> {
     let runner = Runner::from(args.runner);
     runner.check()?;
     let opts = super::stage_options(&args.stages, &scene);
-    let progress = |i: usize, n: usize, label: &str| eprintln!("[{i}/{n}] {label}");
-    let rows = fidelity::run(&scene, &args.knobs, runner, &opts, &args.out, &progress)
+    let progress = ft4cal::progress::ProgressMode::from_quiet(args.stages.quiet);
+    let rows = fidelity::run(&scene, &args.knobs, runner, &opts, &args.out, progress)
         .with_context(|| format!("fidelity benchmark of {}", args.scene.display()))?;
     match args.format {
         TableFormat::Json => {

@@ -3,11 +3,13 @@
 mod calibrate;
 mod crosscheck;
 mod design;
+mod export;
 mod fidelity;
 mod fit;
 mod gen_deck;
 mod invert;
 mod plan;
+mod report;
 mod run;
 mod sweep;
 
@@ -27,6 +29,8 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Crosscheck(a) => crosscheck::run(&a),
         Command::Fidelity(a) => fidelity::run(&a),
         Command::Plan(a) => plan::run(&a),
+        Command::Export(a) => export::run(&a),
+        Command::Report(a) => report::run(&a),
     }
 }
 

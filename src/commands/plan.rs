@@ -22,12 +22,8 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     let jobs = args.stages.cores.jobs.map_or(opts.jobs, |j| j as usize);
     let total = req.sizes.len() * req.seeds;
     eprintln!("plan: {total} runs ({} sizes × {} seeds) into {}", req.sizes.len(), req.seeds, args.out.display());
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let progress = |what: &str| {
-        let i = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
-        eprintln!("[{i}/{total}] {what}");
-    };
-    let p = plan::run(&scene, &req, runner, &opts, jobs, &args.out, &progress).with_context(|| format!("planning {}", args.scene.display()))?;
+    let progress = ft4cal::progress::ProgressMode::from_quiet(args.stages.quiet);
+    let p = plan::run(&scene, &req, runner, &opts, jobs, &args.out, progress).with_context(|| format!("planning {}", args.scene.display()))?;
     match args.format {
         ReportFormat::Json => println!("{}", serde_json::to_string_pretty(&p)?),
         ReportFormat::Text => print!("{}", text(&p)),

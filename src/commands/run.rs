@@ -9,7 +9,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let scene = Scene::load(&args.scene)?;
     let runner = Runner::from(args.runner);
     runner.check()?;
-    let opts = RunOptions { reuse_stages: !args.fresh, progress: true, ..super::stage_options(&args.stages, &scene) };
+    let opts = RunOptions { reuse_stages: !args.fresh, progress: ft4cal::progress::ProgressMode::from_quiet(args.stages.quiet), ..super::stage_options(&args.stages, &scene) };
     let out = ft4cal::pipeline::run_scene(&scene, runner, &opts, &args.out)
         .with_context(|| format!("running {} with {}", args.scene.display(), runner.as_str()))?;
     for s in &out.stages {

@@ -10,7 +10,7 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
     let runner = Runner::from(a.runner);
     runner.check()?;
     let points = PointRunner { runner, options: super::run_options(&a.cores) };
-    let opts = SweepOptions { jobs: a.cores.jobs.map(|j| j as usize), retry_failed: a.retry_failed, progress: !a.quiet, changed: a.changed.into() };
+    let opts = SweepOptions { jobs: a.cores.jobs.map(|j| j as usize), retry_failed: a.retry_failed, progress: ft4cal::progress::ProgressMode::from_quiet(a.quiet), changed: a.changed.into() };
     let s = run_sweep(&study, &points, &a.out, &opts)?;
     let failed = if s.failed.is_empty() { String::new() } else { format!(" (runs {:?}; see DIR/results.csv `message`)", s.failed) };
     eprintln!("sweep: {} points, {} already finished, {} run now, {} failed{failed}", s.total, s.already_done, s.ran, s.failed.len());

@@ -17,6 +17,11 @@ pub struct Property {
     pub name: String,
     /// Everything after the name, e.g. `peratomtype 2.5e7 2.5e7 2.5e7`.
     pub values: String,
+    /// `peratomtype`, `peratomtypepair` or `scalar`.
+    pub style: &'static str,
+    /// The numbers of `values`: one per type, a row-major matrix over type
+    /// pairs, or the scalar.
+    pub numbers: Vec<f64>,
 }
 
 /// `model hertz tangential history [cohesion <keyword>]`.
@@ -41,44 +46,67 @@ fn fmt(x: f64) -> String {
     format!("{x:e}")
 }
 
-/// Per-type-pair matrix: particle–particle value `pp`, particle–wall value `pw`;
-/// type 3 (head) behaves like a particle.
-fn pair_matrix(pp: f64, pw: f64) -> String {
-    let is_wall = |t: usize| t == 2;
-    let mut v = vec![format!("peratomtypepair {ATOM_TYPES}")];
-    for i in 1..=ATOM_TYPES {
-        for j in 1..=ATOM_TYPES {
-            v.push(fmt(if is_wall(i) || is_wall(j) { pw } else { pp }));
-        }
-    }
-    v.join(" ")
+/// Is atom type `t` (1-based) the wall material? Type 2 is, in the decks
+/// and in exported materials alike; every other type is particle material.
+fn is_wall(t: usize) -> bool {
+    t == 2
 }
 
-/// Material and cohesion properties of the scene, in deck order.
+/// The numbers of one property before they become a line.
+enum Values {
+    /// Particle value, wall value.
+    PerType(f64, f64),
+    /// Particle–particle value, value of any pair with a wall.
+    PerPair(f64, f64),
+    Scalar(f64),
+}
+
+impl Values {
+    fn numbers(&self, types: usize) -> (&'static str, Vec<f64>) {
+        match *self {
+            Values::PerType(p, w) => ("peratomtype", (1..=types).map(|t| if is_wall(t) { w } else { p }).collect()),
+            Values::PerPair(pp, pw) => (
+                "peratomtypepair",
+                (1..=types).flat_map(|i| (1..=types).map(move |j| if is_wall(i) || is_wall(j) { pw } else { pp })).collect(),
+            ),
+            Values::Scalar(v) => ("scalar", vec![v]),
+        }
+    }
+}
+
+/// Material and cohesion properties of the scene, in deck order, for the
+/// decks' [`ATOM_TYPES`] types (type 3, the head, behaves like a particle).
 pub fn properties(scene: &Scene) -> Result<Vec<Property>, String> {
+    properties_for_types(scene, ATOM_TYPES)
+}
+
+/// The same properties over `types` atom types (at least 2): type 2 is the
+/// wall material, every other type the particle material.
+pub fn properties_for_types(scene: &Scene, types: usize) -> Result<Vec<Property>, String> {
     let m = &scene.material;
-    let per_type = |p: f64, w: f64| format!("peratomtype {} {} {}", fmt(p), fmt(w), fmt(p));
     let mut props = vec![
-        ("youngsModulus", per_type(m.young_pa, scene.wall_young_pa())),
-        ("poissonsRatio", per_type(m.poisson, scene.wall_poisson())),
-        ("coefficientRestitution", pair_matrix(m.restitution, scene.wall_restitution())),
-        ("coefficientFriction", pair_matrix(m.friction, scene.wall_friction())),
-    ]
-    .into_iter()
-    .map(|(n, v)| (n.to_string(), v))
-    .collect::<Vec<_>>();
+        ("youngsModulus", Values::PerType(m.young_pa, scene.wall_young_pa())),
+        ("poissonsRatio", Values::PerType(m.poisson, scene.wall_poisson())),
+        ("coefficientRestitution", Values::PerPair(m.restitution, scene.wall_restitution())),
+        ("coefficientFriction", Values::PerPair(m.friction, scene.wall_friction())),
+    ];
     for (p, value) in scene.cohesion_values()? {
         let Some(c) = p.cohesion else { continue };
         let values = match c.kind {
-            PropertyKind::Peratomtypepair => pair_matrix(value, value),
-            PropertyKind::Scalar => format!("scalar {}", fmt(value)),
+            PropertyKind::Peratomtypepair => Values::PerPair(value, value),
+            PropertyKind::Scalar => Values::Scalar(value),
         };
-        props.push((c.property.to_string(), values));
+        props.push((c.property, values));
     }
     Ok(props
         .into_iter()
         .enumerate()
-        .map(|(i, (name, values))| Property { id: format!("m{}", i + 1), name, values })
+        .map(|(i, (name, v))| {
+            let (style, numbers) = v.numbers(types);
+            let count = if style == "peratomtypepair" { format!(" {types}") } else { String::new() };
+            let values = format!("{style}{count} {}", numbers.iter().map(|&x| fmt(x)).collect::<Vec<_>>().join(" "));
+            Property { id: format!("m{}", i + 1), name: name.to_string(), values, style, numbers }
+        })
         .collect())
 }
 
@@ -110,5 +138,14 @@ mod tests {
         let p = properties(&s).unwrap();
         assert_eq!(p[3].values, "peratomtypepair 3 1e-1 3e-1 1e-1 3e-1 3e-1 3e-1 1e-1 3e-1 1e-1");
         assert_eq!(contact_keywords(&s), "model hertz tangential history");
+    }
+
+    #[test]
+    fn two_types_for_an_exported_material() {
+        let s = Scene::parse(Path::new("s.toml"), "[material]\nfriction = 0.1\nyoung_pa = 2e7\n[wall]\nfriction = 0.3\nyoung_pa = 2e11\n").unwrap();
+        let p = properties_for_types(&s, 2).unwrap();
+        assert_eq!(p[0].values, "peratomtype 2e7 2e11");
+        assert_eq!(p[3].values, "peratomtypepair 2 1e-1 3e-1 3e-1 3e-1");
+        assert_eq!((p[3].style, p[3].numbers.clone()), ("peratomtypepair", vec![0.1, 0.3, 0.3, 0.3]));
     }
 }

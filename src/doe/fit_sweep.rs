@@ -147,7 +147,7 @@ impl SweepFit {
     }
 }
 
-fn figure_path(model: &Path, response: &str, kind: &str) -> PathBuf {
+pub(crate) fn figure_path(model: &Path, response: &str, kind: &str) -> PathBuf {
     let stem = model.file_stem().map_or("model".into(), |s| s.to_string_lossy().into_owned());
     model.with_file_name(format!("{stem}.{response}.{kind}.svg"))
 }

@@ -148,13 +148,14 @@ pub struct RunOptions {
     /// into the same directory with the same deck, program and ranks (and
     /// whose input stage was reused too); `false` runs every stage again.
     pub reuse_stages: bool,
-    /// Print a line on stderr as each stage starts and ends.
-    pub progress: bool,
+    /// Show the stages' progress on stderr (a bar on a terminal, lines
+    /// without one); `Quiet` inside a sweep, which shows its points.
+    pub progress: crate::progress::ProgressMode,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { tests: None, ranks: None, jobs: 1, stage_timeout_s: None, reuse_stages: true, progress: false }
+        RunOptions { tests: None, ranks: None, jobs: 1, stage_timeout_s: None, reuse_stages: true, progress: crate::progress::ProgressMode::Quiet }
     }
 }
 

@@ -7,7 +7,8 @@ use super::{Engine, EngineError, RunOptions, RunningStage, StageOutcome};
 use crate::deck::{Manifest, Stage};
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::time::{Duration, Instant};
+use crate::progress::Progress;
+use std::time::Duration;
 
 /// Is a stage ready? `Some(true)`: its input finished and passed;
 /// `Some(false)`: its input failed or was skipped; `None`: not yet known.
@@ -29,13 +30,12 @@ pub fn run_stages(
     timeout: Duration,
     out_dir: &Path,
 ) -> Result<BTreeMap<String, StageOutcome>, EngineError> {
-    let started = Instant::now();
-    let say = |line: String| {
-        if opts.progress {
-            eprintln!("[{:>6.0} s] {line}", started.elapsed().as_secs_f64());
-        }
-    };
     let slots = (opts.jobs.max(1) / engine.ranks()).max(1);
+    // A stage's cost bound is its step cap (every stage of a run moves
+    // about the same particles).
+    let bounds: Vec<f64> = manifest.stages.iter().map(|s| s.max_steps as f64).collect();
+    let progress = Progress::new(opts.progress, &format!("run ({})", engine.name()), "stages", &bounds, 0, slots);
+    let say = |line: String| progress.say(&line);
     let meshes_sha256: Vec<String> = manifest.meshes.iter().map(|m| m.sha256.clone()).collect();
     let identity = super::identity::ProgramIdentity::of(engine.program()).map_err(|e| EngineError::io(engine.program(), e))?;
     let key_of = |st: &Stage| StageKey {
@@ -60,6 +60,7 @@ pub fn run_stages(
                     continue;
                 }
                 Some(false) => {
+                    progress.skipped(&format!("{}: skipped (its input failed)", st.name), st.max_steps as f64);
                     done.insert(st.name.clone(), StageOutcome::skipped(&st.name));
                     pending.remove(i);
                     continue;
@@ -70,7 +71,7 @@ pub fn run_stages(
             let dir = out_dir.join(&st.name);
             let input_reused = st.depends_on.as_ref().is_none_or(|d| reused.contains(d));
             if let Some(o) = (opts.reuse_stages && input_reused).then(|| reuse::reuse(engine, st, &dir, &key_of(st))).flatten() {
-                say(format!("{}: reused (finished earlier with this deck)", st.name));
+                progress.skipped(&format!("{}: reused (finished earlier with this deck)", st.name), st.max_steps as f64);
                 reused.push(st.name.clone());
                 done.insert(st.name.clone(), o);
                 continue;
@@ -91,13 +92,18 @@ pub fn run_stages(
                 None => {
                     reuse::stamp(st, &out_dir.join(&st.name), &key_of(st), o.report.wall_time_s)?;
                     let r = &o.report;
-                    say(format!("{}: ok in {:.0} s ({} steps, {:.2} M atom-steps/s)", st.name, r.wall_time_s, r.steps, r.atom_steps_per_s / 1e6));
+                    let line = format!("{}: ok in {:.0} s ({} steps, {:.2} M atom-steps/s)", st.name, r.wall_time_s, r.steps, r.atom_steps_per_s / 1e6);
+                    progress.finished(&line, st.max_steps as f64, r.wall_time_s);
                 }
-                Some(f) => say(format!("{}: failed ({}) after {:.0} s: {}", st.name, f.kind, o.report.wall_time_s, f.message)),
+                Some(f) => {
+                    let line = format!("{}: failed ({}) after {:.0} s: {}", st.name, f.kind, o.report.wall_time_s, f.message);
+                    progress.finished(&line, st.max_steps as f64, o.report.wall_time_s);
+                }
             }
             done.insert(st.name.clone(), o);
         }
         std::thread::sleep(Duration::from_millis(100));
     }
+    progress.finish();
     Ok(done)
 }

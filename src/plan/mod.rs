@@ -214,7 +214,7 @@ pub fn run_scenes(scene: &Scene, req: &PlanRequest) -> Result<Vec<(usize, Scene,
 
 /// Measure every run into `out_dir/runs/`, `jobs` cores busy (runs side by
 /// side, each on its scene's or `opts`' ranks), then plan and write
-/// `plan.json` and `plan.svg`. `progress` is told each run as it ends.
+/// `plan.json` and `plan.svg`, showing the runs' progress as `progress` says.
 pub fn run(
     scene: &Scene,
     req: &PlanRequest,
@@ -222,28 +222,34 @@ pub fn run(
     opts: &RunOptions,
     jobs: usize,
     out_dir: &Path,
-    progress: &(dyn Fn(&str) + Sync),
+    progress: crate::progress::ProgressMode,
 ) -> Result<Plan, PlanError> {
     use rayon::prelude::*;
     req.check()?;
     let todo = run_scenes(scene, req)?;
     let ranks = opts.ranks_for(scene);
     let opts = RunOptions { jobs: ranks, ..opts.clone() };
+    let threads = (jobs / ranks).max(1).min(todo.len());
+    let bounds: Vec<f64> = todo.iter().map(|(_, s, _)| crate::pipeline::cost_bound(s, &opts).unwrap_or(1.0)).collect();
+    let bar = crate::progress::Progress::new(progress, &format!("plan ({})", runner.as_str()), "runs", &bounds, 0, threads);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads((jobs / ranks).max(1).min(todo.len()))
+        .num_threads(threads)
         .build()
         .map_err(|e| PlanError::Request(format!("cannot start the run threads: {e}")))?;
     let outputs: Vec<Result<PlanRun, PlanError>> = pool.install(|| {
         todo.par_iter()
             .with_max_len(1)
-            .map(|(n, s, label)| {
+            .zip(&bounds)
+            .map(|((n, s, label), bound)| {
+                let t0 = std::time::Instant::now();
                 let out = crate::pipeline::run_scene(s, runner, &opts, &out_dir.join("runs").join(label))
                     .map_err(|source| PlanError::Engine { label: label.clone(), source })?;
-                progress(&format!("{label}: {}", out.status.as_str()));
+                bar.finished(&format!("{label}: {}", out.status.as_str()), *bound, t0.elapsed().as_secs_f64());
                 Ok(PlanRun::of(*n, &out))
             })
             .collect()
     });
+    bar.finish();
     let runs = outputs.into_iter().collect::<Result<Vec<PlanRun>, PlanError>>()?;
     let plan = make_plan(&scene.name, runner.as_str(), req, runs)?;
     write_outputs(out_dir, &plan)?;

@@ -127,8 +127,9 @@ pub fn uncertainty_pairs(path: &Path, u: &crate::doe::uncertainty::Uncertainty, 
         let (lo, hi) = u.samples.iter().map(|x| x[i]).chain([optimum[i].1]).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
         padded(lo, hi)
     };
-    write_svg(path, (300 * cols as u32, 280 * rows as u32 + 40), |root| {
-        let root = root.titled(&format!("Parameter draws ({}, {:.0} % intervals in inversion.json)", u.draws, 100.0 * u.level), ("sans-serif", 16)).map_err(|e| e.to_string())?;
+    // Wide enough for the title over a single panel.
+    write_svg(path, ((400 * cols as u32).max(520), 340 * rows as u32 + 40), |root| {
+        let root = root.titled(&format!("Parameter draws ({}; {:.0} % intervals)", u.draws, 100.0 * u.level), ("sans-serif", 16)).map_err(|e| e.to_string())?;
         for (&(i, j), area) in pairs.iter().zip(root.split_evenly((rows, cols))) {
             let r = u.correlation.get(&optimum[i].0).and_then(|m| m.get(&optimum[j].0)).copied().flatten();
             let caption = format!("{} vs {} (r = {})", optimum[j].0, optimum[i].0, r.map_or("n/a".into(), |r| format!("{r:.2}")));

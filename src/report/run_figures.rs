@@ -40,23 +40,40 @@ fn axes<'a, 'b>(
     Ok(c)
 }
 
+/// What a yield-locus figure shows, in kPa: the yield points, the
+/// pre-shear point, Mohr circles (as polylines), the fitted locus
+/// τ = slope·σ + τ0 drawn to `x_end`, and optionally a target locus
+/// (slope, τ0, and the target pre-shear point).
+pub struct LocusPicture {
+    pub points: Vec<(f64, f64)>,
+    pub pre: (f64, f64),
+    pub circles: Vec<Vec<(f64, f64)>>,
+    pub slope: f64,
+    pub tau0: f64,
+    pub x_end: f64,
+    pub title: String,
+    pub target: Option<TargetLocus>,
+}
+
+/// A target's yield locus: τ = slope·σ + τ0 [kPa], and its pre-shear point.
+pub struct TargetLocus {
+    pub slope: f64,
+    pub tau0: f64,
+    pub pre: Option<(f64, f64)>,
+}
+
+/// The Mohr circles of a run, from their centres and radii [Pa].
+pub fn circle_lines(circles: &[MohrCircle]) -> Vec<Vec<(f64, f64)>> {
+    circles.iter().map(semicircle).collect()
+}
+
 /// σ–τ plane: yield points, the fitted locus, the pre-shear point and, when
 /// the Mohr analysis succeeded, the consolidation and UYS circles.
 pub fn shear_locus(path: &Path, t: &ShearTest) -> Result<(), FigureError> {
-    let pts: Vec<(f64, f64)> =
-        t.locus.points.iter().map(|p| (p.normal_stress_pa / KPA, p.shear_stress_pa / KPA)).collect();
+    let points = t.locus.points.iter().map(|p| (p.normal_stress_pa / KPA, p.shear_stress_pa / KPA)).collect();
     let pre = (t.pre_shear.normal_stress_pa / KPA, t.pre_shear.steady.mean / KPA);
-    let circles: Vec<Vec<(f64, f64)>> =
-        t.mohr.iter().flat_map(|m| [semicircle(&m.consolidation_circle), semicircle(&m.uys_circle)]).collect();
+    let circles = circle_lines(&t.mohr.iter().flat_map(|m| [m.consolidation_circle, m.uys_circle]).collect::<Vec<_>>());
     let (slope, tau0) = (t.locus.slope(), t.locus.intercept_pa() / KPA);
-    // The locus is drawn from σ = 0 to the MPS (or the largest σ shown);
-    // its end is inside the ranges, since plotters clamps points outside
-    // the chart to its border, which would bend the line.
-    let all = || pts.iter().chain(std::iter::once(&pre)).chain(circles.iter().flatten());
-    let x_end = t.mohr.as_ref().map_or_else(|| all().map(|p| p.0).fold(0.0, f64::max), |m| m.mps_pa / KPA);
-    let line = [(0.0, tau0), (x_end, tau0 + slope * x_end)];
-    let xmax = all().chain(&line).map(|p| p.0).fold(0.0, f64::max) * 1.08;
-    let ymax = all().chain(&line).map(|p| p.1).fold(0.0, f64::max) * 1.1;
     let title = match &t.mohr {
         Some(m) => format!(
             "Yield locus: τ = {slope:.3}·σ + {tau0:.3} kPa, ffc = {}",
@@ -64,21 +81,51 @@ pub fn shear_locus(path: &Path, t: &ShearTest) -> Result<(), FigureError> {
         ),
         None => format!("Yield locus: τ = {slope:.3}·σ + {tau0:.3} kPa"),
     };
+    let x_end = t.mohr.as_ref().map(|m| m.mps_pa / KPA);
+    draw_locus(path, &LocusPicture { points, pre, circles, slope, tau0, x_end: x_end.unwrap_or(0.0), title, target: None })
+}
+
+/// Draw a [`LocusPicture`]; `x_end` ≤ 0 draws the locus to the largest σ shown.
+pub fn draw_locus(path: &Path, p: &LocusPicture) -> Result<(), FigureError> {
+    let (slope, tau0) = (p.slope, p.tau0);
+    // The loci are drawn from σ = 0 to the MPS (or the largest σ shown);
+    // their ends are inside the ranges, since plotters clamps points outside
+    // the chart to its border, which would bend the line.
+    let target_pre = p.target.as_ref().and_then(|t| t.pre);
+    let all = || p.points.iter().chain(std::iter::once(&p.pre)).chain(p.circles.iter().flatten()).chain(target_pre.iter());
+    let x_end = if p.x_end > 0.0 { p.x_end } else { all().map(|q| q.0).fold(0.0, f64::max) };
+    let line = [(0.0, tau0), (x_end, tau0 + slope * x_end)];
+    let target_line: Vec<(f64, f64)> = p.target.as_ref().map_or_else(Vec::new, |t| vec![(0.0, t.tau0), (x_end, t.tau0 + t.slope * x_end)]);
+    let xmax = all().chain(&line).chain(&target_line).map(|q| q.0).fold(0.0, f64::max) * 1.08;
+    let ymax = all().chain(&line).chain(&target_line).map(|q| q.1).fold(0.0, f64::max) * 1.1;
     write_svg(path, (720, 480), |root| {
         let names = ("normal stress σ [kPa]", "shear stress τ [kPa]");
-        let mut c = axes(&root, &title, 0f64..xmax.max(1e-9), 0f64..ymax.max(1e-9), names)?;
+        let mut c = axes(&root, &p.title, 0f64..xmax.max(1e-9), 0f64..ymax.max(1e-9), names)?;
         c.draw_series(LineSeries::new(line, BLUE.stroke_width(2)))
             .map_err(|e| e.to_string())?
             .label("locus (least squares)")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLUE));
-        for circle in &circles {
+        if let Some(t) = &p.target {
+            let green = RGBColor(0, 140, 60);
+            c.draw_series(DashedLineSeries::new(target_line.clone(), 8, 5, green.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(format!("target: τ = {:.3}·σ + {:.3} kPa", t.slope, t.tau0))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], green.stroke_width(2)));
+            if let Some(q) = t.pre {
+                c.draw_series(std::iter::once(TriangleMarker::new(q, 7, green.filled())))
+                    .map_err(|e| e.to_string())?
+                    .label("target pre-shear")
+                    .legend(move |(x, y)| TriangleMarker::new((x + 8, y), 6, green.filled()));
+            }
+        }
+        for circle in &p.circles {
             c.draw_series(LineSeries::new(circle.clone(), BLACK.mix(0.5))).map_err(|e| e.to_string())?;
         }
-        c.draw_series(pts.iter().map(|&p| Circle::new(p, 4, BLUE.filled())))
+        c.draw_series(p.points.iter().map(|&q| Circle::new(q, 4, BLUE.filled())))
             .map_err(|e| e.to_string())?
             .label("yield points")
             .legend(|(x, y)| Circle::new((x + 8, y), 4, BLUE.filled()));
-        c.draw_series(std::iter::once(Circle::new(pre, 5, RED.filled())))
+        c.draw_series(std::iter::once(Circle::new(p.pre, 5, RED.filled())))
             .map_err(|e| e.to_string())?
             .label("pre-shear (steady)")
             .legend(|(x, y)| Circle::new((x + 8, y), 5, RED.filled()));

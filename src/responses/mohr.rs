@@ -29,7 +29,7 @@ use super::ResponseError;
 use super::locus::YieldLocus;
 
 /// A Mohr circle \[Pa\].
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MohrCircle {
     pub center_pa: f64,
     pub radius_pa: f64,

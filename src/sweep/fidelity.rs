@@ -153,28 +153,33 @@ pub enum FidelityError {
 
 /// Run the reference and every variant (one after the other, each with
 /// `opts`) into `out_dir`, compare, and write `fidelity.csv`,
-/// `fidelity.json` and `fidelity.svg` there. `progress` is told each
-/// variant as it starts.
+/// `fidelity.json` and `fidelity.svg` there, showing the variants'
+/// progress as `progress` says.
 pub fn run(
     reference: &Scene,
     knobs: &[Knob],
     runner: Runner,
     opts: &RunOptions,
     out_dir: &Path,
-    progress: &dyn Fn(usize, usize, &str),
+    progress: crate::progress::ProgressMode,
 ) -> Result<Vec<FidelityRow>, FidelityError> {
     let all = variants(reference, knobs)?;
+    let bounds: Vec<f64> = all.iter().map(|v| crate::pipeline::cost_bound(&v.scene, opts).unwrap_or(1.0)).collect();
+    let bar = crate::progress::Progress::new(progress, &format!("fidelity ({})", runner.as_str()), "variants", &bounds, 0, 1);
     let mut outputs = Vec::new();
     for (i, v) in all.iter().enumerate() {
-        progress(i + 1, all.len(), &v.label);
+        bar.say(&format!("{}: started", v.label));
+        let t0 = std::time::Instant::now();
         let out = run_scene(&v.scene, runner, opts, &out_dir.join(&v.label))
             .map_err(|source| FidelityError::Engine { label: v.label.clone(), source })?;
+        bar.finished(&format!("{}: {}", v.label, out.status.as_str()), bounds[i], t0.elapsed().as_secs_f64());
         if i == 0 && out.status != RunStatus::Ok {
             let why: Vec<String> = out.failures.iter().map(|f| format!("{}: {}", f.stage, f.message)).collect();
             return Err(FidelityError::ReferenceFailed(why.join("; ")));
         }
         outputs.push(out);
     }
+    bar.finish();
     let rows: Vec<FidelityRow> = all.iter().zip(&outputs).map(|(v, o)| compare(v, o, &outputs[0])).collect();
     write_outputs(out_dir, &rows)?;
     Ok(rows)

@@ -28,6 +28,7 @@ pub use runner::PointRunner;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
+use crate::progress::{Progress, ProgressMode};
 pub use store::{PointState, Store};
 
 /// Why a sweep cannot run.
@@ -67,8 +68,8 @@ pub struct SweepOptions {
     pub jobs: Option<usize>,
     /// Run points whose previous attempt failed again (default: keep them).
     pub retry_failed: bool,
-    /// Show a progress bar on stderr.
-    pub progress: bool,
+    /// Show the points' progress on stderr.
+    pub progress: ProgressMode,
     /// Finished points computed from other inputs.
     pub changed: ChangedPoints,
 }
@@ -168,30 +169,31 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     if todo.is_empty() {
         return Ok(summary);
     }
-    let bar = opts.progress.then(|| {
-        let b = indicatif::ProgressBar::new(summary.total as u64);
-        b.set_style(indicatif::ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} points, {elapsed} elapsed, ~{eta} left  {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()).progress_chars("=> "));
-        b.set_prefix(format!("sweep ({})", runner.name()));
-        b.set_position(summary.already_done as u64);
-        b
-    });
+    let ranks = runner.options.ranks_for(&base);
+    let jobs = (opts.jobs.unwrap_or(ranks).max(1) / ranks).max(1).min(todo.len());
+    // Finished points first (their bounds are not used), then the ones to run.
+    let first = summary.total - todo.len();
+    let bounds: Vec<f64> = std::iter::repeat_n(0.0, first).chain(todo.iter().map(|(_, s)| runner.cost_bound(s))).collect();
+    let bar = Progress::new(opts.progress, &format!("sweep ({})", runner.name()), "points", &bounds, first, jobs);
     let next = AtomicUsize::new(0);
     let outcome: Mutex<(Vec<usize>, Option<SweepError>, usize)> = Mutex::new((Vec::new(), None, 0));
-    let ranks = runner.options.ranks_for(&base);
-    let runner = PointRunner { options: crate::engine::RunOptions { jobs: ranks, ..runner.options.clone() }, ..runner.clone() };
+    let runner = PointRunner { options: crate::engine::RunOptions { jobs: ranks, progress: ProgressMode::Quiet, ..runner.options.clone() }, ..runner.clone() };
     let runner = &runner;
-    let jobs = (opts.jobs.unwrap_or(ranks).max(1) / ranks).max(1).min(todo.len());
     std::thread::scope(|s| {
         for _ in 0..jobs {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some((run, scene)) = todo.get(i) else { break };
-                if let Some(b) = &bar {
-                    b.set_message(format!("running point {run}"));
-                }
+                bar.say(&format!("point {run}: started"));
+                let t0 = std::time::Instant::now();
                 let result = store.prepare(*run).and_then(|dir| {
                     runner.run_point(scene, &dir).map_err(|e| SweepError::Point { run: *run, message: e.to_string() })
                 });
+                let status = match &result {
+                    Ok(r) if r.is_complete() => "ok".to_string(),
+                    Ok(r) => format!("failed: {}", r.failures.first().map_or("", |f| f.message.as_str())),
+                    Err(e) => format!("not run: {e}"),
+                };
                 let mut o = outcome.lock().unwrap_or_else(|p| p.into_inner());
                 match result {
                     Ok(r) => {
@@ -210,15 +212,11 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
                         o.1.get_or_insert(e);
                     }
                 }
-                if let Some(b) = &bar {
-                    b.inc(1);
-                }
+                bar.finished(&format!("point {run}: {status} in {:.0} s", t0.elapsed().as_secs_f64()), bounds[first + i], t0.elapsed().as_secs_f64());
             });
         }
     });
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    bar.finish();
     let (failed, err, ran) = outcome.into_inner().unwrap_or_else(|p| p.into_inner());
     store.write_results()?;
     if let Some(e) = err {

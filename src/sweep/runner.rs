@@ -24,6 +24,11 @@ impl PointRunner {
         crate::pipeline::run_inputs(scene, self.runner, &self.options)
     }
 
+    /// The cost bound of a run of `scene` [atom-steps] (1 when it cannot be planned).
+    pub fn cost_bound(&self, scene: &Scene) -> f64 {
+        crate::pipeline::cost_bound(scene, &self.options).unwrap_or(1.0)
+    }
+
     /// Run `scene` into `dir` (writes `dir/responses.json`).
     pub fn run_point(&self, scene: &Scene, dir: &Path) -> Result<RunOutput, EngineError> {
         crate::pipeline::run_scene(scene, self.runner, &self.options, dir)

@@ -49,3 +49,14 @@ pub fn scene_file(dir: &std::path::Path, text: &str) -> PathBuf {
     std::fs::write(&p, text).unwrap();
     p
 }
+
+/// The plugin driver built by `liggghts/install.sh`; a missing driver fails.
+pub fn driver() -> PathBuf {
+    let path = repo("liggghts/build/liggghts-ft4");
+    assert!(
+        path.is_file(),
+        "plugin driver {} is missing: run liggghts/install.sh (or liggghts/build-plugins.sh) first",
+        path.display()
+    );
+    path
+}

@@ -3,11 +3,13 @@
 mod crosscheck;
 mod docs;
 mod doe;
+mod export;
 mod faults;
 mod helpers;
 mod parse;
 mod pipeline;
 mod plan;
 mod provenance;
+mod report;
 mod plugins;
 mod sweep;

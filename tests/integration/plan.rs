@@ -26,7 +26,7 @@ fn plan_measures_scatter_at_two_sizes_and_prices_the_options() {
     let err = String::from_utf8_lossy(&o.stderr);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{err}");
-    assert!(err.contains("[4/4]"), "progress per run: {err}");
+    assert!(err.contains("(4/4 runs; ") && err.contains(" elapsed, ~"), "progress per run, with the time left: {err}");
     assert!(text.contains("bulk_density") && text.contains("core-hours"), "{text}");
     let plan: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("plan.json")).unwrap()).unwrap();
     assert_eq!(plan["seeds"], serde_json::json!([11, 12]));

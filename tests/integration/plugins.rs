@@ -30,7 +30,7 @@
 //! The tests need the driver: `liggghts/install.sh` (CI) or
 //! `liggghts/build-plugins.sh` builds it. A missing driver is a failure.
 
-use crate::helpers::repo;
+use crate::helpers::{driver, repo};
 use ft4cal::engine::process::{self, Launch};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -44,15 +44,6 @@ const TOLERANCE: f64 = 1e-9;
 /// this (relative to the force scale) somewhere, or the test could not fail.
 const DISCRIMINATION: f64 = 1e-4;
 
-fn driver() -> PathBuf {
-    let path = repo("liggghts/build/liggghts-ft4");
-    assert!(
-        path.is_file(),
-        "plugin driver {} is missing: run liggghts/install.sh (or liggghts/build-plugins.sh) first",
-        path.display()
-    );
-    path
-}
 
 /// Materials and prescribed motion of the verification decks (SI units).
 /// Particle 1 is type 1; particle 2 and the wall are type 2.

@@ -112,12 +112,24 @@ fn calibrate_reuses_its_validation_run_only_on_equal_inputs() {
     };
     let first = calibrate(&[]);
     assert!(first.contains("3 run, 0 failed") && !first.contains("reusing the finished validation run"), "{first}");
+    // It leaves the material for the user's decks and the HTML report.
+    let material = crate::helpers::read_json(&out.join("material.json"));
+    let mu_w = material["calibrated"]["wall_friction"].as_f64().expect("calibrated wall friction");
+    assert_eq!(material["properties"][3]["name"], "coefficientFriction");
+    assert_eq!(material["properties"][3]["numbers"][1].as_f64(), Some(mu_w), "particle–wall friction is the calibrated one");
+    assert!(std::fs::read_to_string(out.join("material.liggghts")).unwrap().contains("coefficientFriction peratomtypepair 2"));
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("Calibration for m") && html.contains("wall_friction_angle"), "report.html");
     let key = |p: &str| -> serde_json::Value { serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(out.join(p)).unwrap()).unwrap()["provenance"]["key"].clone() };
     let k1 = key("validation/responses.json");
     let again = calibrate(&[]);
     assert!(again.contains("reusing the finished validation run"), "same inputs: reused: {again}");
     assert_eq!(key("validation/responses.json"), k1);
-    let changed = calibrate(&["--ranks", "2", "--keep-changed"]);
+    // Without a terminal, progress is plain lines with the time left (the
+    // validation run's stages, here); --quiet silences them.
+    assert!(first.contains("(3/3 points; ") && first.contains("stages; ") && first.contains(" elapsed, ~"), "{first}");
+    let changed = calibrate(&["--ranks", "2", "--keep-changed", "--quiet"]);
+    assert!(!changed.contains(" elapsed"), "--quiet: {changed}");
     assert!(changed.contains("was computed from other inputs") && changed.contains("the MPI ranks") && changed.contains("running it again"), "{changed}");
     assert_ne!(key("validation/responses.json"), k1, "the rerun carries the new key");
 }

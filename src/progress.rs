@@ -1,0 +1,182 @@
+//! Live progress of long work (stages of a run, points of a sweep) on
+//! stderr: a bar on a terminal, plain lines without one, nothing when quiet.
+//!
+//! The estimate of the time left comes from the work's cost bound and the
+//! rate measured so far. Every unit (stage or point) has a bound B_i
+//! (atom-steps at its step cap: `max_steps` × target particles); when
+//! units finish, the measured rate of one slot is r = Σ B_done / Σ t_done
+//! (bound per second of one core-slot, so a unit that stops early because
+//! it was steady makes the rate faster, as it should), and with `slots`
+//! units side by side the time left is ≈ Σ B_left / (r · slots). Before the
+//! first unit finishes there is no estimate.
+
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// How progress is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProgressMode {
+    /// A bar when stderr is a terminal, else plain lines.
+    #[default]
+    Auto,
+    /// Plain lines, one per event.
+    Lines,
+    /// Nothing.
+    Quiet,
+}
+
+impl ProgressMode {
+    /// `Quiet` when `quiet`, else `Auto`.
+    pub fn from_quiet(quiet: bool) -> ProgressMode {
+        if quiet { ProgressMode::Quiet } else { ProgressMode::Auto }
+    }
+}
+
+#[derive(Debug, Default)]
+struct Counts {
+    done: usize,
+    bound_done: f64,
+    seconds_done: f64,
+    bound_left: f64,
+}
+
+/// Progress over `total` units of work.
+pub struct Progress {
+    bar: Option<ProgressBar>,
+    lines: bool,
+    started: Instant,
+    unit: &'static str,
+    total: usize,
+    slots: usize,
+    counts: Mutex<Counts>,
+}
+
+/// `h:mm:ss` or `m:ss`.
+pub fn clock(d: Duration) -> String {
+    let s = d.as_secs();
+    if s >= 3600 { format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60) } else { format!("{}:{:02}", s / 60, s % 60) }
+}
+
+impl Progress {
+    /// Progress of units with cost bounds `bounds` (any positive scale;
+    /// `done` of them already finished before this start), `slots` at a time.
+    pub fn new(mode: ProgressMode, prefix: &str, unit: &'static str, bounds: &[f64], done: usize, slots: usize) -> Progress {
+        let total = bounds.len();
+        let terminal = std::io::stderr().is_terminal();
+        let bar = (mode == ProgressMode::Auto && terminal).then(|| {
+            let b = ProgressBar::new(total as u64);
+            let style = ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {wide_msg}").unwrap_or_else(|_| ProgressStyle::default_bar());
+            b.set_style(style.progress_chars("=> "));
+            b.set_prefix(prefix.to_string());
+            b.set_position(done as u64);
+            b.enable_steady_tick(Duration::from_secs(1));
+            b
+        });
+        let lines = mode == ProgressMode::Lines || (mode == ProgressMode::Auto && !terminal);
+        let bound_left = bounds[done.min(total)..].iter().sum();
+        let p = Progress { bar, lines, started: Instant::now(), unit, total, slots: slots.max(1), counts: Mutex::new(Counts { done, bound_left, ..Counts::default() }) };
+        if p.lines {
+            eprintln!("{prefix}: {done}/{total} {unit} done, {} to run, {} at a time", total - done, p.slots);
+        }
+        p.refresh();
+        p
+    }
+
+    fn counts(&self) -> std::sync::MutexGuard<'_, Counts> {
+        self.counts.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// "12:04 elapsed, ~35:10 left" (the estimate once a unit finished).
+    pub fn timing(&self) -> String {
+        let c = self.counts();
+        let elapsed = clock(self.started.elapsed());
+        if c.seconds_done > 0.0 && c.bound_done > 0.0 {
+            let rate = c.bound_done / c.seconds_done;
+            let left = c.bound_left / (rate * self.slots as f64);
+            format!("{elapsed} elapsed, ~{} left", clock(Duration::from_secs_f64(left.max(0.0))))
+        } else {
+            format!("{elapsed} elapsed, time left not known until a {} finishes", self.unit.trim_end_matches('s'))
+        }
+    }
+
+    fn refresh(&self) {
+        if let Some(b) = &self.bar {
+            b.set_message(self.timing());
+        }
+    }
+
+    /// Say a line (above the bar on a terminal).
+    pub fn say(&self, line: &str) {
+        match &self.bar {
+            Some(b) => b.println(line),
+            None if self.lines => eprintln!("[{}] {line}", clock(self.started.elapsed())),
+            None => {}
+        }
+    }
+
+    /// A unit of bound `bound` finished after `seconds` of its own wall time.
+    pub fn finished(&self, line: &str, bound: f64, seconds: f64) {
+        let done = {
+            let mut c = self.counts();
+            c.done += 1;
+            c.bound_left = (c.bound_left - bound).max(0.0);
+            if seconds > 0.0 {
+                c.bound_done += bound;
+                c.seconds_done += seconds;
+            }
+            c.done
+        };
+        if let Some(b) = &self.bar {
+            b.set_position(done as u64);
+        }
+        self.refresh();
+        self.say(&format!("{line} ({done}/{} {}; {})", self.total, self.unit, self.timing()));
+    }
+
+    /// A unit that needed no running (reused) leaves the work left.
+    pub fn skipped(&self, line: &str, bound: f64) {
+        let done = {
+            let mut c = self.counts();
+            c.done += 1;
+            c.bound_left = (c.bound_left - bound).max(0.0);
+            c.done
+        };
+        if let Some(b) = &self.bar {
+            b.set_position(done as u64);
+        }
+        self.say(line);
+    }
+
+    /// Remove the bar.
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two units of bound 10 finished in 5 s each: 2 bound/s per slot; 40
+    /// bound left over 2 slots is 10 s.
+    #[test]
+    fn time_left_is_the_bound_left_at_the_measured_rate() {
+        let p = Progress::new(ProgressMode::Quiet, "t", "points", &[10.0, 10.0, 20.0, 20.0], 0, 2);
+        assert!(p.timing().contains("not known until a point finishes"), "{}", p.timing());
+        p.finished("a", 10.0, 5.0);
+        p.finished("b", 10.0, 5.0);
+        assert!(p.timing().ends_with("~0:10 left"), "{}", p.timing());
+        p.skipped("c", 20.0);
+        assert!(p.timing().ends_with("~0:05 left"), "{}", p.timing());
+    }
+
+    #[test]
+    fn clock_reads_like_a_clock() {
+        assert_eq!(clock(Duration::from_secs(65)), "1:05");
+        assert_eq!(clock(Duration::from_secs(3 * 3600 + 62)), "3:01:02");
+    }
+}

@@ -1,0 +1,82 @@
+//! `report.html`: built by `ft4cal report` from a calibration directory
+//! assembled from the committed quick-study calibration
+//! (`validation/quick-replicated/`: design, results with two failed runs,
+//! inversion with intervals, the validation run), refit by `ft4cal fit`
+//! and exported by `ft4cal export`; then rendered by headless Chromium
+//! (Debian's `chromium-headless-shell`, installed by scripts/test.sh).
+
+use crate::helpers::{ft4cal, repo, require_program};
+use std::path::Path;
+
+const CHROMIUM: &str = "chromium-headless-shell";
+
+fn copy(from: &str, to: &Path) {
+    std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+    std::fs::copy(repo(from), to).unwrap_or_else(|e| panic!("{from}: {e}"));
+}
+
+/// Run headless Chromium on `page` with `args`; stdout on success.
+fn chromium(page: &Path, args: &[&str]) -> String {
+    let o = std::process::Command::new(CHROMIUM)
+        .args(["--no-sandbox", "--disable-gpu", "--allow-file-access-from-files"])
+        .args(args)
+        .arg(format!("file://{}", page.display()))
+        .output()
+        .unwrap_or_else(|e| panic!("{CHROMIUM}: {e} (scripts/test.sh installs it)"));
+    assert!(o.status.success(), "{CHROMIUM} failed: {}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn report_html_of_the_quick_calibration_renders_in_chromium() {
+    require_program(CHROMIUM);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("cal");
+    let q = "validation/quick-replicated";
+    copy(&format!("{q}/design.json"), &dir.join("sweep/design.json"));
+    copy(&format!("{q}/results.csv"), &dir.join("sweep/results.csv"));
+    copy(&format!("{q}/inversion.json"), &dir.join("inversion.json"));
+    copy(&format!("{q}/uncertainty.svg"), &dir.join("uncertainty.svg"));
+    copy(&format!("{q}/validation-responses.json"), &dir.join("validation/responses.json"));
+    ft4cal().args(["fit", "--results"]).arg(dir.join("sweep")).arg("--out").arg(dir.join("model.json")).assert().success();
+    ft4cal().args(["export", "--study"]).arg(repo(&format!("{q}/quick-replicated.toml"))).arg("--invert").arg(dir.join("inversion.json")).arg("--out").arg(dir.join("material.liggghts")).assert().success();
+    ft4cal().args(["report", "--dir"]).arg(&dir).assert().success();
+
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    for section in ["parameters", "study", "fits", "inversion", "validation", "material", "provenance"] {
+        assert!(html.contains(&format!("id=\"{section}\"")), "section {section}");
+    }
+    assert!(html.contains("Calibration for Lactohale 100") && !html.contains("is missing"), "every part found");
+    assert_eq!(html.matches("<tr class=\"failed\">").count(), 2 + 3, "runs 3 and 7 failed; 3 targets out of reach");
+    assert!(html.contains("run 3 (failed): compress") && html.contains("no steady window"), "failures with their causes");
+    assert!(html.contains("target: τ = 0.608·σ + 0.140 kPa"), "the validation locus against the target's");
+    assert!(html.contains("cohesionEnergyDensity peratomtypepair 2 3.5944739190224296e4"), "the exported material");
+    assert!(html.contains("Lack of fit: p = "), "lack of fit per response");
+    let svgs = html.matches("<svg").count();
+    // 6 responses × (main effects + half-normal), the draws, the target
+    // locus; the validation run's own figures are not committed.
+    assert_eq!(svgs, 6 * 2 + 1 + 1, "inline figures");
+    assert!(!html.contains("http://") || html.matches("http://").count() == html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count(), "no network reference but the SVG namespace");
+
+    // Chromium parses the page into the same figures and sections, and draws it.
+    let dom = chromium(&dir.join("report.html"), &["--headless", "--dump-dom"]);
+    assert_eq!(dom.matches("<svg").count(), svgs, "every inline SVG survived parsing");
+    assert!(dom.contains("id=\"provenance\"") && dom.contains("</html>"), "the whole document");
+    let shot = tmp.path().join("report.png");
+    chromium(&dir.join("report.html"), &["--headless", &format!("--screenshot={}", shot.display()), "--window-size=1200,4000"]);
+    let png = std::fs::read(&shot).unwrap();
+    assert!(png.starts_with(b"\x89PNG") && png.len() > 50_000, "a drawn page ({} bytes)", png.len());
+}
+
+#[test]
+fn report_needs_an_inversion_and_says_what_else_is_missing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = ft4cal().args(["report", "--dir"]).arg(tmp.path()).output().unwrap();
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("inversion.json: missing"), "{}", String::from_utf8_lossy(&o.stderr));
+    copy("validation/quick-replicated/inversion.json", &tmp.path().join("inversion.json"));
+    ft4cal().args(["report", "--dir"]).arg(tmp.path()).assert().success();
+    let html = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
+    for missing in ["sweep/results.csv is missing", "model.json is missing", "validation/responses.json is missing", "material.liggghts is missing"] {
+        assert!(html.contains(missing), "{missing}");
+    }
+}
