@@ -12,7 +12,7 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// How progress is shown.
@@ -40,6 +40,26 @@ struct Counts {
     bound_done: f64,
     seconds_done: f64,
     bound_left: f64,
+    /// The time left [s] as estimated at the last event, and when.
+    estimate: Option<(Instant, f64)>,
+}
+
+impl Counts {
+    /// Re-estimate the time left: Σ B_left / (r · slots).
+    fn estimate(&mut self, slots: usize) {
+        if self.seconds_done > 0.0 && self.bound_done > 0.0 {
+            let rate = self.bound_done / self.seconds_done;
+            self.estimate = Some((Instant::now(), self.bound_left / (rate * slots as f64)));
+        }
+    }
+
+    /// "~m:ss left", counting down between events.
+    fn left(&self, unit: &str) -> String {
+        match self.estimate {
+            Some((at, s)) => format!("~{} left", clock(Duration::from_secs_f64((s - at.elapsed().as_secs_f64()).max(0.0)))),
+            None => format!("time left known after the first {}", unit.trim_end_matches('s')),
+        }
+    }
 }
 
 /// Progress over `total` units of work.
@@ -50,12 +70,12 @@ pub struct Progress {
     unit: &'static str,
     total: usize,
     slots: usize,
-    counts: Mutex<Counts>,
+    counts: Arc<Mutex<Counts>>,
 }
 
-/// `h:mm:ss` or `m:ss`.
+/// `h:mm:ss` or `m:ss`, to the nearest second.
 pub fn clock(d: Duration) -> String {
-    let s = d.as_secs();
+    let s = d.as_secs_f64().round() as u64;
     if s >= 3600 { format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60) } else { format!("{}:{:02}", s / 60, s % 60) }
 }
 
@@ -65,9 +85,22 @@ impl Progress {
     pub fn new(mode: ProgressMode, prefix: &str, unit: &'static str, bounds: &[f64], done: usize, slots: usize) -> Progress {
         let total = bounds.len();
         let terminal = std::io::stderr().is_terminal();
+        let bound_left = bounds[done.min(total)..].iter().sum();
+        let counts = Arc::new(Mutex::new(Counts { done, bound_left, ..Counts::default() }));
         let bar = (mode == ProgressMode::Auto && terminal).then(|| {
             let b = ProgressBar::new(total as u64);
-            let style = ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {wide_msg}").unwrap_or_else(|_| ProgressStyle::default_bar());
+            let shared = Arc::clone(&counts);
+            let style = ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {unit}, {since} elapsed, {left}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .with_key("since", |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = w.write_str(&clock(state.elapsed()));
+                })
+                .with_key("unit", move |_: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = w.write_str(unit);
+                })
+                .with_key("left", move |_: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = w.write_str(&shared.lock().unwrap_or_else(|p| p.into_inner()).left(unit));
+                });
             b.set_style(style.progress_chars("=> "));
             b.set_prefix(prefix.to_string());
             b.set_position(done as u64);
@@ -75,12 +108,10 @@ impl Progress {
             b
         });
         let lines = mode == ProgressMode::Lines || (mode == ProgressMode::Auto && !terminal);
-        let bound_left = bounds[done.min(total)..].iter().sum();
-        let p = Progress { bar, lines, started: Instant::now(), unit, total, slots: slots.max(1), counts: Mutex::new(Counts { done, bound_left, ..Counts::default() }) };
+        let p = Progress { bar, lines, started: Instant::now(), unit, total, slots: slots.max(1), counts };
         if p.lines {
             eprintln!("{prefix}: {done}/{total} {unit} done, {} to run, {} at a time", total - done, p.slots);
         }
-        p.refresh();
         p
     }
 
@@ -90,21 +121,7 @@ impl Progress {
 
     /// "12:04 elapsed, ~35:10 left" (the estimate once a unit finished).
     pub fn timing(&self) -> String {
-        let c = self.counts();
-        let elapsed = clock(self.started.elapsed());
-        if c.seconds_done > 0.0 && c.bound_done > 0.0 {
-            let rate = c.bound_done / c.seconds_done;
-            let left = c.bound_left / (rate * self.slots as f64);
-            format!("{elapsed} elapsed, ~{} left", clock(Duration::from_secs_f64(left.max(0.0))))
-        } else {
-            format!("{elapsed} elapsed, time left not known until a {} finishes", self.unit.trim_end_matches('s'))
-        }
-    }
-
-    fn refresh(&self) {
-        if let Some(b) = &self.bar {
-            b.set_message(self.timing());
-        }
+        format!("{} elapsed, {}", clock(self.started.elapsed()), self.counts().left(self.unit))
     }
 
     /// Say a line (above the bar on a terminal).
@@ -126,12 +143,12 @@ impl Progress {
                 c.bound_done += bound;
                 c.seconds_done += seconds;
             }
+            c.estimate(self.slots);
             c.done
         };
         if let Some(b) = &self.bar {
             b.set_position(done as u64);
         }
-        self.refresh();
         self.say(&format!("{line} ({done}/{} {}; {})", self.total, self.unit, self.timing()));
     }
 
@@ -141,6 +158,7 @@ impl Progress {
             let mut c = self.counts();
             c.done += 1;
             c.bound_left = (c.bound_left - bound).max(0.0);
+            c.estimate(self.slots);
             c.done
         };
         if let Some(b) = &self.bar {
@@ -166,7 +184,7 @@ mod tests {
     #[test]
     fn time_left_is_the_bound_left_at_the_measured_rate() {
         let p = Progress::new(ProgressMode::Quiet, "t", "points", &[10.0, 10.0, 20.0, 20.0], 0, 2);
-        assert!(p.timing().contains("not known until a point finishes"), "{}", p.timing());
+        assert!(p.timing().contains("time left known after the first point"), "{}", p.timing());
         p.finished("a", 10.0, 5.0);
         p.finished("b", 10.0, 5.0);
         assert!(p.timing().ends_with("~0:10 left"), "{}", p.timing());
