@@ -1,5 +1,5 @@
 //! `ft4cal export`: a calibrated material for the user's own LIGGGHTS decks
-//! (docs/cli-and-files.md#export).
+//! (docs/cli-and-files.md#ft4cal-export).
 //!
 //! The scene (or study) gives everything that is not calibrated; the
 //! inversion's physical parameters are set on it, and the material and

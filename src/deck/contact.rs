@@ -24,12 +24,16 @@ pub struct Property {
     pub numbers: Vec<f64>,
 }
 
-/// `model hertz tangential history [cohesion <keyword>]`.
+/// `model hertz tangential history [cohesion <keyword>] [rolling_friction <model>]`.
 pub fn contact_keywords(scene: &Scene) -> String {
     let mut s = String::from("model hertz tangential history");
     if let Some(k) = scene.cohesion.model.keyword() {
         s.push_str(" cohesion ");
         s.push_str(k);
+    }
+    if scene.rolling() {
+        s.push_str(" rolling_friction ");
+        s.push_str(scene.material.rolling_model.keyword());
     }
     s
 }
@@ -90,6 +94,9 @@ pub fn properties_for_types(scene: &Scene, types: usize) -> Result<Vec<Property>
         ("coefficientRestitution", Values::PerPair(m.restitution, scene.wall_restitution())),
         ("coefficientFriction", Values::PerPair(m.friction, scene.wall_friction())),
     ];
+    if scene.rolling() {
+        props.push(("coefficientRollingFriction", Values::PerPair(m.rolling_friction, scene.wall_rolling_friction())));
+    }
     for (p, value) in scene.cohesion_values()? {
         let Some(c) = p.cohesion else { continue };
         let values = match c.kind {
@@ -138,6 +145,21 @@ mod tests {
         let p = properties(&s).unwrap();
         assert_eq!(p[3].values, "peratomtypepair 3 1e-1 3e-1 1e-1 3e-1 3e-1 3e-1 1e-1 3e-1 1e-1");
         assert_eq!(contact_keywords(&s), "model hertz tangential history");
+    }
+
+    #[test]
+    fn rolling_resistance_adds_its_model_and_property_only_when_on() {
+        let off = Scene::parse(Path::new("s.toml"), "").unwrap();
+        assert!(!contact_keywords(&off).contains("rolling") && properties(&off).unwrap().iter().all(|p| p.name != "coefficientRollingFriction"));
+        let s = Scene::parse(Path::new("s.toml"), "[material]\nrolling_friction = 0.1\n[wall]\nrolling_friction = 0.2\n[cohesion]\nmodel = \"sjkr2\"\ncohesion_energy_density = 1000\n").unwrap();
+        assert_eq!(contact_keywords(&s), "model hertz tangential history cohesion sjkr2 rolling_friction epsd2");
+        let p = properties_for_types(&s, 2).unwrap();
+        let r = p.iter().find(|p| p.name == "coefficientRollingFriction").unwrap();
+        assert_eq!(r.numbers, vec![0.1, 0.2, 0.2, 0.2]);
+        let cdt = Scene::parse(Path::new("s.toml"), "[material]\nrolling_friction = 0.1\nrolling_model = \"cdt\"\n").unwrap();
+        assert!(contact_keywords(&cdt).ends_with("rolling_friction cdt"));
+        let e = Scene::parse(Path::new("s.toml"), "[material]\nrolling_friction = 0.1\n[cohesion]\nmodel = \"sjkr3\"\ncohesion_energy_density = 1000\nbond_number = 1\n").unwrap_err().to_string();
+        assert!(e.contains("material.rolling_friction") && e.contains("`none` and `sjkr2` only"), "{e}");
     }
 
     #[test]

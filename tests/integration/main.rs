@@ -11,5 +11,6 @@ mod pipeline;
 mod plan;
 mod provenance;
 mod report;
+mod rolling;
 mod plugins;
 mod sweep;

@@ -21,6 +21,12 @@ pub struct Material {
     pub restitution: f64,
     /// Particle–particle sliding friction coefficient [-].
     pub friction: f64,
+    /// Particle–particle rolling friction coefficient μ_r [-]; 0 (the
+    /// default, the spec's contact law) turns rolling resistance off
+    /// (`docs/contact-law.md#rolling-resistance`).
+    pub rolling_friction: f64,
+    /// The LIGGGHTS rolling model when `rolling_friction` > 0 **[decision]**.
+    pub rolling_model: RollingModel,
     /// Nominal (median) particle diameter [m].
     pub diameter_m: f64,
     /// Diameters of the size classes relative to `diameter_m`
@@ -38,6 +44,8 @@ impl Default for Material {
             poisson: 0.3,
             restitution: 0.6,
             friction: 0.125,
+            rolling_friction: 0.0,
+            rolling_model: RollingModel::Epsd2,
             diameter_m: 200e-6,
             size_ratios: vec![0.8, 0.9, 1.0, 1.1, 1.2],
             mass_fractions: vec![0.1, 0.2, 0.4, 0.2, 0.1],
@@ -70,6 +78,30 @@ impl Material {
     }
 }
 
+/// Rolling-resistance models of LIGGGHTS 3.8 (`rolling_friction <name>`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum RollingModel {
+    /// Elastic–plastic spring–dashpot without damping (Iwashita–Oda type):
+    /// the torque builds up with k_r = 2.25·k_n·μ_r²·R*² and is capped at
+    /// μ_r·R*·F_n; keeps a resting packing still.
+    #[default]
+    Epsd2,
+    /// Constant directional torque μ_r·R*·F_n against the relative rolling
+    /// velocity; can oscillate in a resting packing.
+    Cdt,
+}
+
+impl RollingModel {
+    /// The LIGGGHTS keyword.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            RollingModel::Epsd2 => "epsd2",
+            RollingModel::Cdt => "cdt",
+        }
+    }
+}
+
 /// Wall material (vessel, piston, wall-friction disc). Unset values take
 /// the particle's (`docs/contact-law.md#walls`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -83,6 +115,8 @@ pub struct Wall {
     pub restitution: Option<f64>,
     /// Particle–wall friction coefficient [-]; governs the wall friction angle.
     pub friction: Option<f64>,
+    /// Particle–wall rolling friction coefficient [-].
+    pub rolling_friction: Option<f64>,
 }
 
 #[cfg(test)]

@@ -33,7 +33,7 @@ mod procedures;
 mod validate;
 
 pub use cohesion::{Cohesion, CohesionModel, PropertyKind};
-pub use material::{GRAVITY_M_S2, Material, Wall};
+pub use material::{GRAVITY_M_S2, Material, RollingModel, Wall};
 pub use numerics::{EnginePaths, Geometry, Numerics, Preset};
 pub use parameters::{PARAMETERS, Parameter, parameter_unit};
 pub use procedures::{
@@ -136,6 +136,14 @@ impl Scene {
     /// Particle–wall friction (wall value or the particle's).
     pub fn wall_friction(&self) -> f64 {
         self.wall.friction.unwrap_or(self.material.friction)
+    }
+    /// Particle–wall rolling friction.
+    pub fn wall_rolling_friction(&self) -> f64 {
+        self.wall.rolling_friction.unwrap_or(self.material.rolling_friction)
+    }
+    /// Is rolling resistance on (any rolling friction coefficient > 0)?
+    pub fn rolling(&self) -> bool {
+        self.material.rolling_friction > 0.0 || self.wall_rolling_friction() > 0.0
     }
     /// Particle–wall restitution.
     pub fn wall_restitution(&self) -> f64 {

@@ -19,7 +19,23 @@ impl Scene {
         self.check_geometry()?;
         self.check_numerics()?;
         self.check_procedures()?;
-        self.check_cohesion()
+        self.check_cohesion()?;
+        self.check_rolling()
+    }
+
+    /// Rolling resistance runs with the stock models only: the plugin
+    /// registers its cohesion models without a rolling model.
+    fn check_rolling(&self) -> Checked {
+        if self.rolling() && self.cohesion.model.is_plugin() {
+            return self.bad(
+                "material.rolling_friction",
+                format!(
+                    "rolling resistance is available with cohesion `none` and `sjkr2` only; the plugin model `{}` is registered without a rolling model (set rolling_friction = 0)",
+                    self.cohesion.model.as_str()
+                ),
+            );
+        }
+        Ok(())
     }
 
     fn bad(&self, key: &str, message: String) -> Checked {
