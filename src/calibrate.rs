@@ -160,10 +160,7 @@ fn fit_table(fits: &[crate::doe::fit::ResponseFit]) -> String {
 /// tests, ranks, programs). A run with another key runs again in `dir`,
 /// reusing only the stages whose own key still matches.
 fn validate(base: &Scene, params: &IndexMap<String, f64>, runner: &PointRunner, dir: &Path, say: &dyn Fn(&str)) -> Result<RunRecord, CalibrateError> {
-    let mut scene = base.clone();
-    for (name, &value) in params {
-        scene.set_parameter(name, value).map_err(|source| CalibrateError::Parameter { name: name.clone(), value, source })?;
-    }
+    let scene = base.with_parameters(params).map_err(|(name, value, source)| CalibrateError::Parameter { name, value, source })?;
     let stamp = dir.join("parameters.json");
     let old_run = std::fs::read_to_string(dir.join(crate::pipeline::RESPONSES_FILE)).ok().and_then(|t| serde_json::from_str::<RunRecord>(&t).ok());
     if let Some(run) = old_run {

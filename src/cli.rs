@@ -223,7 +223,7 @@ pub struct StageArgs {
     pub tests: Option<Vec<TestKind>>,
     #[command(flatten)]
     pub cores: CoreArgs,
-    /// No progress (a bar on a terminal, plain lines on stderr otherwise).
+    /// Show no progress (by default a bar on a terminal, plain lines on stderr otherwise).
     #[arg(long)]
     pub quiet: bool,
 }
@@ -345,7 +345,7 @@ pub struct SweepArgs {
     pub retry_failed: bool,
     #[command(flatten)]
     pub changed: ChangedArgs,
-    /// No progress (a bar on a terminal, plain lines on stderr otherwise).
+    /// Show no progress (by default a bar on a terminal, plain lines on stderr otherwise).
     #[arg(long)]
     pub quiet: bool,
 }
@@ -433,7 +433,7 @@ pub struct CalibrateArgs {
     pub cores: CoreArgs,
     #[command(flatten)]
     pub changed: ChangedArgs,
-    /// No progress (a bar on a terminal, plain lines on stderr otherwise).
+    /// Show no progress (by default a bar on a terminal, plain lines on stderr otherwise).
     #[arg(long)]
     pub quiet: bool,
 }

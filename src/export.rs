@@ -13,7 +13,7 @@
 use crate::config::ConfigError;
 use crate::config::scene::Scene;
 use crate::deck::contact::{Property, contact_keywords, model_settings, properties_for_types};
-use crate::deck::{ScaledGeometry, TimeStep};
+use crate::deck::TimeStep;
 use crate::doe::inversion::InversionReport;
 use crate::doe::model::ModelFile;
 use crate::engine::RunRecord;
@@ -151,10 +151,6 @@ pub struct ExportInputs<'a> {
 /// Build the export: the scene at the calibrated parameters.
 pub fn export(inp: &ExportInputs) -> Result<MaterialExport, ExportError> {
     let inv = inp.inversion;
-    let mut scene = inp.scene.clone();
-    for (name, &value) in &inv.physical {
-        scene.set_parameter(name, value).map_err(|source| ExportError::Parameter { name: name.clone(), value, source })?;
-    }
     if let Some((model, path)) = inp.model {
         let names: Vec<&str> = model.factors.iter().map(|f| f.name.as_str()).collect();
         if let Some(missing) = inv.physical.keys().find(|k| !names.contains(&k.as_str())) {
@@ -164,6 +160,7 @@ pub fn export(inp: &ExportInputs) -> Result<MaterialExport, ExportError> {
             });
         }
     }
+    let scene = inp.scene.with_parameters(&inv.physical).map_err(|(name, value, source)| ExportError::Parameter { name, value, source })?;
     let properties = properties_for_types(&scene, EXPORT_TYPES).map_err(ExportError::Scene)?;
     let model = scene.cohesion.model;
     let keywords = contact_keywords(&scene);
@@ -177,10 +174,7 @@ pub fn export(inp: &ExportInputs) -> Result<MaterialExport, ExportError> {
         ],
     });
     let m = &scene.material;
-    let g = ScaledGeometry::new(&scene);
-    let n = &scene.numerics;
-    let timestep = TimeStep::new(g.d_min_m / 2.0, m.density_kg_m3, m.young_pa, m.poisson, n.dt_fraction, n.max_dt_fraction)
-        .map_err(|e| ExportError::Scene(e.to_string()))?;
+    let timestep = TimeStep::of_scene(&scene).map_err(|e| ExportError::Scene(e.to_string()))?;
     let factors = inp.model.map_or_else(Vec::new, |(model, _)| {
         model
             .factors
@@ -239,7 +233,7 @@ impl MaterialExport {
         let mut s = String::new();
         let c = &self.contact;
         let _ = writeln!(s, "# ft4cal {} — calibrated material \"{}\"", self.ft4cal_version, self.material);
-        let _ = writeln!(s, "# Include it in your deck after create_box (2 or more atom types): include this_file");
+        let _ = writeln!(s, "# Include it in your deck after create_box with 2 atom types (particles type 1, walls type 2): include this_file");
         let _ = writeln!(s, "# Source: scene {}, inversion {}", self.source.scene, self.source.inversion);
         if let Some(m) = &self.source.model {
             let _ = writeln!(s, "#   model {m}");

@@ -2,9 +2,11 @@
 //! stderr: a bar on a terminal, plain lines without one, nothing when quiet.
 //!
 //! The estimate of the time left comes from the work's cost bound and the
-//! rate measured so far. Every unit (stage or point) has a bound B_i
-//! (atom-steps at its step cap: `max_steps` × target particles); when
+//! rate measured so far. Every unit (stage or point) has a bound B_i on any
+//! scale (a stage's step cap; a point's Σ step caps × target particles,
+//! in atom-steps); when
 //! units finish, the measured rate of one slot is r = Σ B_done / Σ t_done
+//! over the units that succeeded (a failed one may have stopped early)
 //! (bound per second of one core-slot, so a unit that stops early because
 //! it was steady makes the rate faster, as it should), and with `slots`
 //! units side by side the time left is ≈ Σ B_left / (r · slots). Before the
@@ -56,7 +58,10 @@ impl Counts {
     /// "~m:ss left", counting down between events.
     fn left(&self, unit: &str) -> String {
         match self.estimate {
-            Some((at, s)) => format!("~{} left", clock(Duration::from_secs_f64((s - at.elapsed().as_secs_f64()).max(0.0)))),
+            Some((at, s)) => match Duration::try_from_secs_f64((s - at.elapsed().as_secs_f64()).max(0.0)) {
+                Ok(d) => format!("~{} left", clock(d)),
+                Err(_) => "time left unknown".into(),
+            },
             None => format!("time left known after the first {}", unit.trim_end_matches('s')),
         }
     }
@@ -110,7 +115,7 @@ impl Progress {
         let lines = mode == ProgressMode::Lines || (mode == ProgressMode::Auto && !terminal);
         let p = Progress { bar, lines, started: Instant::now(), unit, total, slots: slots.max(1), counts };
         if p.lines {
-            eprintln!("{prefix}: {done}/{total} {unit} done, {} to run, {} at a time", total - done, p.slots);
+            eprintln!("{prefix}: {done}/{total} {unit} done, {} to run, {} at a time", total.saturating_sub(done), p.slots);
         }
         p
     }
@@ -133,13 +138,15 @@ impl Progress {
         }
     }
 
-    /// A unit of bound `bound` finished after `seconds` of its own wall time.
-    pub fn finished(&self, line: &str, bound: f64, seconds: f64) {
+    /// A unit of bound `bound` finished after `seconds` of its own wall
+    /// time; a unit that failed (`ok` false) leaves the work left without
+    /// entering the measured rate.
+    pub fn finished(&self, line: &str, bound: f64, seconds: f64, ok: bool) {
         let done = {
             let mut c = self.counts();
             c.done += 1;
             c.bound_left = (c.bound_left - bound).max(0.0);
-            if seconds > 0.0 {
+            if ok && seconds > 0.0 {
                 c.bound_done += bound;
                 c.seconds_done += seconds;
             }
@@ -179,14 +186,18 @@ impl Progress {
 mod tests {
     use super::*;
 
-    /// Two units of bound 10 finished in 5 s each: 2 bound/s per slot; 40
-    /// bound left over 2 slots is 10 s.
+    /// Two units of bound 10 finished in 5 s each: 2 bound/s per slot; 60
+    /// bound left over 2 slots is 15 s. A unit that failed at once leaves
+    /// the work left but not the rate (counted, the rate would double and
+    /// the 40 left would read 5 s instead of 10).
     #[test]
     fn time_left_is_the_bound_left_at_the_measured_rate() {
-        let p = Progress::new(ProgressMode::Quiet, "t", "points", &[10.0, 10.0, 20.0, 20.0], 0, 2);
+        let p = Progress::new(ProgressMode::Quiet, "t", "points", &[10.0, 10.0, 20.0, 20.0, 20.0], 0, 2);
         assert!(p.timing().contains("time left known after the first point"), "{}", p.timing());
-        p.finished("a", 10.0, 5.0);
-        p.finished("b", 10.0, 5.0);
+        p.finished("a", 10.0, 5.0, true);
+        p.finished("b", 10.0, 5.0, true);
+        assert!(p.timing().ends_with("~0:15 left"), "{}", p.timing());
+        p.finished("failed at once", 20.0, 0.01, false);
         assert!(p.timing().ends_with("~0:10 left"), "{}", p.timing());
         p.skipped("c", 20.0);
         assert!(p.timing().ends_with("~0:05 left"), "{}", p.timing());

@@ -220,10 +220,9 @@ impl<'a> Planner<'a> {
     /// Geometry, time step and the shared deck context of `scene`, for
     /// `tests` (sorted, without repeats) on `ranks` MPI ranks.
     pub fn new(scene: &'a Scene, tests: Vec<TestKind>, ranks: usize) -> Result<Planner<'a>, DeckError> {
-        let m = &scene.material;
         let n = &scene.numerics;
         let g = ScaledGeometry::new(scene);
-        let ts = TimeStep::new(g.d_min_m / 2.0, m.density_kg_m3, m.young_pa, m.poisson, n.dt_fraction, n.max_dt_fraction)?;
+        let ts = TimeStep::of_scene(scene)?;
         let props = properties(scene).map_err(DeckError::Scene)?;
         let contact = contact_keywords(scene);
         let grid = processor_grid(ranks);

@@ -15,6 +15,14 @@ pub struct TimeStep {
 }
 
 impl TimeStep {
+    /// The time step of `scene`: its `dt_fraction` of the Rayleigh time of
+    /// its smallest particle, refused above `max_dt_fraction`.
+    pub fn of_scene(scene: &crate::config::scene::Scene) -> Result<TimeStep, super::DeckError> {
+        let (m, n) = (&scene.material, &scene.numerics);
+        let g = super::ScaledGeometry::new(scene);
+        TimeStep::new(g.d_min_m / 2.0, m.density_kg_m3, m.young_pa, m.poisson, n.dt_fraction, n.max_dt_fraction)
+    }
+
     /// dt = fraction · t_R(smallest particle); refused above `max_fraction`.
     pub fn new(
         min_radius_m: f64,

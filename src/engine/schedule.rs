@@ -93,11 +93,11 @@ pub fn run_stages(
                     reuse::stamp(st, &out_dir.join(&st.name), &key_of(st), o.report.wall_time_s)?;
                     let r = &o.report;
                     let line = format!("{}: ok in {:.0} s ({} steps, {:.2} M atom-steps/s)", st.name, r.wall_time_s, r.steps, r.atom_steps_per_s / 1e6);
-                    progress.finished(&line, st.max_steps as f64, r.wall_time_s);
+                    progress.finished(&line, st.max_steps as f64, r.wall_time_s, true);
                 }
                 Some(f) => {
                     let line = format!("{}: failed ({}) after {:.0} s: {}", st.name, f.kind, o.report.wall_time_s, f.message);
-                    progress.finished(&line, st.max_steps as f64, o.report.wall_time_s);
+                    progress.finished(&line, st.max_steps as f64, o.report.wall_time_s, false);
                 }
             }
             done.insert(st.name.clone(), o);

@@ -244,7 +244,7 @@ pub fn run(
                 let t0 = std::time::Instant::now();
                 let out = crate::pipeline::run_scene(s, runner, &opts, &out_dir.join("runs").join(label))
                     .map_err(|source| PlanError::Engine { label: label.clone(), source })?;
-                bar.finished(&format!("{label}: {}", out.status.as_str()), *bound, t0.elapsed().as_secs_f64());
+                bar.finished(&format!("{label}: {}", out.status.as_str()), *bound, t0.elapsed().as_secs_f64(), out.is_complete());
                 Ok(PlanRun::of(*n, &out))
             })
             .collect()

@@ -69,7 +69,7 @@ fn pct(x: Option<f64>) -> String {
 #[derive(Serialize)]
 struct Row {
     cells: Vec<String>,
-    /// CSS class of the row (`failed`, `ok`, or empty).
+    /// CSS class of the row (`failed`, `pending`, `ok`, or empty).
     class: String,
 }
 
@@ -262,7 +262,11 @@ fn runs_table(path: &Path) -> Result<(Option<Table>, Vec<String>, f64), HtmlErro
             failures.push(format!("run {} ({st}): {}", rec.get(0).unwrap_or("?"), get(message)));
         }
         let cells = shown.iter().map(|&i| rec.get(i).map_or(String::new(), |c| c.parse::<f64>().map_or(c.to_string(), |x| sig(x, 4)))).collect();
-        t.push(cells, if st == "ok" { "ok" } else { "failed" });
+        t.push(cells, match st.as_str() {
+            "ok" => "ok",
+            "failed" => "failed",
+            _ => "pending",
+        });
     }
     Ok((Some(t), failures, core_s))
 }

@@ -172,7 +172,7 @@ pub fn run(
         let t0 = std::time::Instant::now();
         let out = run_scene(&v.scene, runner, opts, &out_dir.join(&v.label))
             .map_err(|source| FidelityError::Engine { label: v.label.clone(), source })?;
-        bar.finished(&format!("{}: {}", v.label, out.status.as_str()), bounds[i], t0.elapsed().as_secs_f64());
+        bar.finished(&format!("{}: {}", v.label, out.status.as_str()), bounds[i], t0.elapsed().as_secs_f64(), out.status == RunStatus::Ok);
         if i == 0 && out.status != RunStatus::Ok {
             let why: Vec<String> = out.failures.iter().map(|f| format!("{}: {}", f.stage, f.message)).collect();
             return Err(FidelityError::ReferenceFailed(why.join("; ")));

@@ -189,10 +189,10 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
                 let result = store.prepare(*run).and_then(|dir| {
                     runner.run_point(scene, &dir).map_err(|e| SweepError::Point { run: *run, message: e.to_string() })
                 });
-                let status = match &result {
-                    Ok(r) if r.is_complete() => "ok".to_string(),
-                    Ok(r) => format!("failed: {}", r.failures.first().map_or("", |f| f.message.as_str())),
-                    Err(e) => format!("not run: {e}"),
+                let (status, ok) = match &result {
+                    Ok(r) if r.is_complete() => ("ok".to_string(), true),
+                    Ok(r) => (format!("failed: {}", r.failures.first().map_or("", |f| f.message.as_str())), false),
+                    Err(e) => (format!("not run: {e}"), false),
                 };
                 let mut o = outcome.lock().unwrap_or_else(|p| p.into_inner());
                 match result {
@@ -212,7 +212,8 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
                         o.1.get_or_insert(e);
                     }
                 }
-                bar.finished(&format!("point {run}: {status} in {:.0} s", t0.elapsed().as_secs_f64()), bounds[first + i], t0.elapsed().as_secs_f64());
+                drop(o);
+                bar.finished(&format!("point {run}: {status} in {:.0} s", t0.elapsed().as_secs_f64()), bounds[first + i], t0.elapsed().as_secs_f64(), ok);
             });
         }
     });

@@ -9,7 +9,7 @@
 //! `f_ID`. Tolerance: LIGGGHTS prints equal-style variables with `%.15g`,
 //! so a value read back agrees to 1e-13 relative or it is not the value.
 
-use crate::helpers::{driver, ft4cal, read_json, repo, require_program};
+use crate::helpers::{DECK_HEADER, driver, ft4cal, read_json, repo, require_program};
 use std::path::Path;
 
 /// The committed quick-study inversion with its optimum replaced.
@@ -26,11 +26,8 @@ fn inversion(dir: &Path, physical: &[(&str, f64)]) -> std::path::PathBuf {
 /// element of every exported property.
 fn deck(export: &serde_json::Value) -> String {
     let c = &export["contact"];
-    let mut d = String::from(
-        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n\
-         region box block -0.002 0.002 -0.002 0.002 0 0.004 units box\ncreate_box 2 box\n\
-         include material.liggghts\n",
-    );
+    let mut d = String::from(DECK_HEADER);
+    d += "region box block -0.002 0.002 -0.002 0.002 0 0.004 units box\ncreate_box 2 box\ninclude material.liggghts\n";
     d += &format!("{}\npair_coeff * *\n", c["pair_style"].as_str().unwrap());
     d += &format!("fix wall all wall/gran {} primitive type 2 zplane 0{}\n", c["wall_model"].as_str().unwrap(), c["wall_settings"].as_str().unwrap());
     d += "timestep 1e-7\nfix gravi all gravity 9.81 vector 0 0 -1\n\
@@ -54,11 +51,11 @@ fn deck(export: &serde_json::Value) -> String {
     d
 }
 
-fn check_export(model: &str, cohesion: &str, physical: &[(&str, f64)], plugin: bool) {
+fn check_export(model: &str, material: &str, cohesion: &str, physical: &[(&str, f64)], plugin: bool) {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("scene.toml");
-    std::fs::write(&scene, format!("[material]\nfriction = 0.3\n[wall]\nfriction = 0.45\nrestitution = 0.5\n[cohesion]\nmodel = \"{model}\"\n{cohesion}")).unwrap();
+    std::fs::write(&scene, format!("[material]\nfriction = 0.3\n{material}[wall]\nfriction = 0.45\nrestitution = 0.5\n[cohesion]\nmodel = \"{model}\"\n{cohesion}")).unwrap();
     let inv = inversion(dir.path(), physical);
     let model_json = repo("validation/quick-replicated/model.json");
     let include = dir.path().join("material.liggghts");
@@ -99,6 +96,7 @@ fn check_export(model: &str, cohesion: &str, physical: &[(&str, f64)], plugin: b
             "young_pa" => "youngsModulus",
             "cohesion_energy_density" => "cohesionEnergyDensity",
             "bond_number" => "initialBondNumber",
+            "rolling_friction" => "coefficientRollingFriction",
             other => panic!("no property known for {other}"),
         };
         assert_eq!(first(property, 0), *value, "{property}");
@@ -127,15 +125,22 @@ fn check_export(model: &str, cohesion: &str, physical: &[(&str, f64)], plugin: b
 
 #[test]
 fn export_none_loads_in_stock_liggghts() {
-    check_export("none", "", &[("friction", 0.23), ("young_pa", 3.1e7)], false);
+    check_export("none", "", "", &[("friction", 0.23), ("young_pa", 3.1e7)], false);
 }
 
 #[test]
 fn export_sjkr2_loads_in_stock_liggghts() {
-    check_export("sjkr2", "cohesion_energy_density = 5000\n", &[("friction", 0.17), ("cohesion_energy_density", 35944.739190224296)], false);
+    check_export("sjkr2", "", "cohesion_energy_density = 5000\n", &[("friction", 0.17), ("cohesion_energy_density", 35944.739190224296)], false);
 }
 
 #[test]
 fn export_sjkr3_loads_in_the_plugin_driver() {
-    check_export("sjkr3", "cohesion_energy_density = 5000\nbond_number = 10\n", &[("cohesion_energy_density", 12000.0), ("bond_number", 37.5)], true);
+    check_export("sjkr3", "", "cohesion_energy_density = 5000\nbond_number = 10\n", &[("cohesion_energy_density", 12000.0), ("bond_number", 37.5)], true);
+}
+
+/// With rolling resistance on, the exported model carries
+/// `rolling_friction epsd2` and `coefficientRollingFriction`.
+#[test]
+fn export_with_rolling_resistance_loads_in_stock_liggghts() {
+    check_export("sjkr2", "rolling_friction = 0.05\n", "cohesion_energy_density = 5000\n", &[("rolling_friction", 0.12), ("cohesion_energy_density", 20000.0)], false);
 }

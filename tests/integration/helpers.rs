@@ -16,7 +16,7 @@ pub fn repo(path: &str) -> PathBuf {
 /// Is a program on PATH (e.g. `liggghts`)?
 /// Fail (never skip) when `name` is missing: the LIGGGHTS tests must run.
 pub fn require_program(name: &str) {
-    assert!(have_program(name), "`{name}` is not on PATH: run liggghts/install.sh (CI does)");
+    assert!(have_program(name), "`{name}` is not on PATH: run scripts/test.sh, which installs it (LIGGGHTS through liggghts/install.sh, headless Chromium through scripts/apt-ensure.sh)");
 }
 
 pub fn have_program(name: &str) -> bool {
@@ -60,3 +60,7 @@ pub fn driver() -> PathBuf {
     );
     path
 }
+
+/// The first lines of every hand-written LIGGGHTS test deck (granular
+/// atoms, fixed boundaries, SI units).
+pub const DECK_HEADER: &str = "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n";

@@ -1,9 +1,9 @@
-//! `report.html`: built by `ft4cal report` from a calibration directory
-//! assembled from the committed quick-study calibration
-//! (`validation/quick-replicated/`: design, results with two failed runs,
-//! inversion with intervals, the validation run), refit by `ft4cal fit`
-//! and exported by `ft4cal export`; then rendered by headless Chromium
-//! (Debian's `chromium-headless-shell`, installed by scripts/test.sh).
+//! `report.html` of the main job: built by `ft4cal report` from a
+//! calibration directory assembled from the committed main job
+//! (`validation/main-job/`: design, results with a failed run, inversion
+//! with intervals, the validation run), refit by `ft4cal fit` and exported
+//! by `ft4cal export`; then rendered by headless Chromium (Debian's
+//! `chromium-headless-shell`, installed by scripts/test.sh).
 
 use crate::helpers::{ft4cal, repo, require_program};
 use std::path::Path;
@@ -28,18 +28,18 @@ fn chromium(page: &Path, args: &[&str]) -> String {
 }
 
 #[test]
-fn report_html_of_the_quick_calibration_renders_in_chromium() {
+fn report_html_of_the_main_job_renders_in_chromium() {
     require_program(CHROMIUM);
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("cal");
-    let q = "validation/quick-replicated";
+    let q = "validation/main-job";
     copy(&format!("{q}/design.json"), &dir.join("sweep/design.json"));
     copy(&format!("{q}/results.csv"), &dir.join("sweep/results.csv"));
     copy(&format!("{q}/inversion.json"), &dir.join("inversion.json"));
     copy(&format!("{q}/uncertainty.svg"), &dir.join("uncertainty.svg"));
     copy(&format!("{q}/validation-responses.json"), &dir.join("validation/responses.json"));
     ft4cal().args(["fit", "--results"]).arg(dir.join("sweep")).arg("--out").arg(dir.join("model.json")).assert().success();
-    ft4cal().args(["export", "--study"]).arg(repo(&format!("{q}/quick-replicated.toml"))).arg("--invert").arg(dir.join("inversion.json")).arg("--out").arg(dir.join("material.liggghts")).assert().success();
+    ft4cal().args(["export", "--study"]).arg(repo("examples/studies/quick.toml")).arg("--invert").arg(dir.join("inversion.json")).arg("--out").arg(dir.join("material.liggghts")).assert().success();
     ft4cal().args(["report", "--dir"]).arg(&dir).assert().success();
 
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
@@ -47,16 +47,17 @@ fn report_html_of_the_quick_calibration_renders_in_chromium() {
         assert!(html.contains(&format!("id=\"{section}\"")), "section {section}");
     }
     assert!(html.contains("Calibration for Lactohale 100") && !html.contains("is missing"), "every part found");
-    assert_eq!(html.matches("<tr class=\"failed\">").count(), 2 + 3, "runs 3 and 7 failed; 3 targets out of reach");
+    assert_eq!(html.matches("<tr class=\"failed\">").count(), 1 + 2, "run 3 failed; 2 targets out of reach");
     assert!(html.contains("run 3 (failed): compress") && html.contains("no steady window"), "failures with their causes");
     assert!(html.contains("target: τ = 0.608·σ + 0.140 kPa"), "the validation locus against the target's");
-    assert!(html.contains("cohesionEnergyDensity peratomtypepair 2 3.5944739190224296e4"), "the exported material");
-    assert!(html.contains("Lack of fit: p = "), "lack of fit per response");
+    assert!(html.contains("cohesionEnergyDensity peratomtypepair 2 4.047001350166398e4"), "the exported material");
+    assert_eq!(html.matches("Lack of fit: no test").count(), 6, "lack of fit per response (no repeats in the main job)");
     let svgs = html.matches("<svg").count();
     // 6 responses × (main effects + half-normal), the draws, the target
     // locus; the validation run's own figures are not committed.
     assert_eq!(svgs, 6 * 2 + 1 + 1, "inline figures");
-    assert!(!html.contains("http://") || html.matches("http://").count() == html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count(), "no network reference but the SVG namespace");
+    assert!(!html.contains("https://") && html.matches("http://").count() == html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count(), "no network reference but the SVG namespace");
+    assert!(!html.contains(" src=") && html.matches(" href=\"").count() == html.matches(" href=\"#").count(), "no external resource or link");
 
     // Chromium parses the page into the same figures and sections, and draws it.
     let dom = chromium(&dir.join("report.html"), &["--headless", "--dump-dom"]);
@@ -73,9 +74,13 @@ fn report_needs_an_inversion_and_says_what_else_is_missing() {
     let tmp = tempfile::tempdir().unwrap();
     let o = ft4cal().args(["report", "--dir"]).arg(tmp.path()).output().unwrap();
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("inversion.json: missing"), "{}", String::from_utf8_lossy(&o.stderr));
-    copy("validation/quick-replicated/inversion.json", &tmp.path().join("inversion.json"));
+    // The material's name is text from the user's targets file: escaped.
+    let mut inv = crate::helpers::read_json(&repo("validation/quick-replicated/inversion.json"));
+    inv["material"] = "Lactose <b>x</b> & co".into();
+    std::fs::write(tmp.path().join("inversion.json"), inv.to_string()).unwrap();
     ft4cal().args(["report", "--dir"]).arg(tmp.path()).assert().success();
     let html = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
+    assert!(html.contains("Lactose &lt;b&gt;x&lt;&#x2F;b&gt; &amp; co") && !html.contains("<b>x</b>"), "escaped material name");
     for missing in ["sweep/results.csv is missing", "model.json is missing", "validation/responses.json is missing", "material.liggghts is missing"] {
         assert!(html.contains(missing), "{missing}");
     }

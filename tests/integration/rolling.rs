@@ -15,7 +15,7 @@
 //! rolling model the sphere rolls twice as far (checked), so the test can
 //! fail.
 
-use crate::helpers::require_program;
+use crate::helpers::{DECK_HEADER, require_program};
 use ft4cal::config::scene::Scene;
 use ft4cal::deck::contact::{contact_keywords, properties_for_types};
 use std::path::Path;
@@ -36,7 +36,7 @@ fn roll(scene_toml: &str, tan_theta: f64) -> f64 {
     // Static Hertz overlap: m g cos θ = 4/3 E* √R δ^{3/2}, E* = E/(2(1−ν²)) for equal materials.
     let e_star = m.young_pa / (2.0 * (1.0 - m.poisson * m.poisson));
     let delta = (3.0 * mass * G * cos / (4.0 * e_star * R.sqrt())).powf(2.0 / 3.0);
-    let mut d = String::from("atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n");
+    let mut d = String::from(DECK_HEADER);
     d += "region box block -0.01 0.02 -0.01 0.01 0 0.01 units box\ncreate_box 2 box\n";
     for p in properties_for_types(&scene, 2).unwrap() {
         d += &format!("fix {} all property/global {} {}\n", p.id, p.name, p.values);

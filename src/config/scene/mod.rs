@@ -172,6 +172,16 @@ impl Scene {
             .collect()
     }
 
+    /// This scene with `params` (registry names → physical values) set; on
+    /// a refusal, the name, value and why.
+    pub fn with_parameters<'a>(&self, params: impl IntoIterator<Item = (&'a String, &'a f64)>) -> Result<Scene, (String, f64, ConfigError)> {
+        let mut scene = self.clone();
+        for (name, &value) in params {
+            scene.set_parameter(name, value).map_err(|e| (name.clone(), value, e))?;
+        }
+        Ok(scene)
+    }
+
     /// Set one parameter (a name of [`PARAMETERS`] or an alias) and
     /// re-validate. A cohesion parameter the scene's model does not use is
     /// refused, so a study cannot silently vary nothing.

@@ -27,10 +27,11 @@ impl Scene {
     /// registers its cohesion models without a rolling model.
     fn check_rolling(&self) -> Checked {
         if self.rolling() && self.cohesion.model.is_plugin() {
+            let key = if self.material.rolling_friction > 0.0 { "material.rolling_friction" } else { "wall.rolling_friction" };
             return self.bad(
-                "material.rolling_friction",
+                key,
                 format!(
-                    "rolling resistance is available with cohesion `none` and `sjkr2` only; the plugin model `{}` is registered without a rolling model (set rolling_friction = 0)",
+                    "rolling resistance is available with cohesion `none` and `sjkr2` only; the plugin model `{}` is registered without a rolling model (set {key} = 0)",
                     self.cohesion.model.as_str()
                 ),
             );
