@@ -134,22 +134,11 @@ pub fn calibrate(req: &CalibrateRequest, runner: &PointRunner, sweep_opts: &Swee
 /// prediction errors, the noise the standard errors rest on, and the
 /// lack-of-fit verdict at 5 %.
 fn fit_table(fits: &[crate::doe::fit::ResponseFit]) -> String {
-    use crate::doe::noise::NoiseSource;
     let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.1} %", 100.0 * v));
     let mut s = String::from("\n## Fits\n\n| response | runs | R² | prediction error (in-sample) | prediction error (leave-one-out) | noise SD (source, df) | lack of fit |\n|---|---|---|---|---|---|---|\n");
     for f in fits {
-        let noise = f.standard_errors.as_ref().map_or("-".to_string(), |e| {
-            let src = if e.noise.source == NoiseSource::PureError { "pure error" } else { "residuals" };
-            format!("{} ({src}, {})", sig(e.noise.sd, 3), e.noise.df)
-        });
-        let lof = match &f.lack_of_fit {
-            Some(l) => match l.p {
-                Some(p) if p < 0.05 => format!("p = {}: the model misses more than the noise", sig(p, 2)),
-                Some(p) => format!("p = {}: none beyond the noise", sig(p, 2)),
-                None => "no test (identical repeats)".into(),
-            },
-            None => "no test (no repeats, or no df left)".into(),
-        };
+        let noise = f.standard_errors.as_ref().map_or("-".to_string(), |e| e.noise.describe());
+        let lof = crate::doe::noise::lack_of_fit_verdict(f.lack_of_fit.as_ref());
         s += &format!("| {} | {} | {} | {} | {} | {noise} | {lof} |\n", f.name, f.runs_used.len(), sig(f.r2, 3), pct(f.relative_prediction_error), pct(f.prediction_error_loo));
     }
     s

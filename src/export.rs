@@ -223,9 +223,7 @@ pub fn export(inp: &ExportInputs) -> Result<MaterialExport, ExportError> {
     })
 }
 
-fn num(x: Option<f64>) -> String {
-    x.map_or("-".into(), |v| crate::util::sig(v, 4))
-}
+use crate::util::sig_or_dash as num;
 
 impl MaterialExport {
     /// The LIGGGHTS include file: a comment header, then the property lines.

@@ -85,12 +85,13 @@ pub fn clock(d: Duration) -> String {
 }
 
 impl Progress {
-    /// Progress of units with cost bounds `bounds` (any positive scale;
-    /// `done` of them already finished before this start), `slots` at a time.
-    pub fn new(mode: ProgressMode, prefix: &str, unit: &'static str, bounds: &[f64], done: usize, slots: usize) -> Progress {
-        let total = bounds.len();
+    /// Progress of `done` units finished before this start and the units
+    /// still to run, whose cost bounds are `bounds` (any positive scale),
+    /// `slots` at a time.
+    pub fn new(mode: ProgressMode, prefix: &str, unit: &'static str, done: usize, bounds: &[f64], slots: usize) -> Progress {
+        let total = done + bounds.len();
         let terminal = std::io::stderr().is_terminal();
-        let bound_left = bounds[done.min(total)..].iter().sum();
+        let bound_left = bounds.iter().sum();
         let counts = Arc::new(Mutex::new(Counts { done, bound_left, ..Counts::default() }));
         let bar = (mode == ProgressMode::Auto && terminal).then(|| {
             let b = ProgressBar::new(total as u64);
@@ -115,7 +116,7 @@ impl Progress {
         let lines = mode == ProgressMode::Lines || (mode == ProgressMode::Auto && !terminal);
         let p = Progress { bar, lines, started: Instant::now(), unit, total, slots: slots.max(1), counts };
         if p.lines {
-            eprintln!("{prefix}: {done}/{total} {unit} done, {} to run, {} at a time", total.saturating_sub(done), p.slots);
+            eprintln!("{prefix}: {done}/{total} {unit} done, {} to run, {} at a time", bounds.len(), p.slots);
         }
         p
     }
@@ -192,7 +193,7 @@ mod tests {
     /// the 40 left would read 5 s instead of 10).
     #[test]
     fn time_left_is_the_bound_left_at_the_measured_rate() {
-        let p = Progress::new(ProgressMode::Quiet, "t", "points", &[10.0, 10.0, 20.0, 20.0, 20.0], 0, 2);
+        let p = Progress::new(ProgressMode::Quiet, "t", "points", 0, &[10.0, 10.0, 20.0, 20.0, 20.0], 2);
         assert!(p.timing().contains("time left known after the first point"), "{}", p.timing());
         p.finished("a", 10.0, 5.0, true);
         p.finished("b", 10.0, 5.0, true);

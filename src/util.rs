@@ -136,6 +136,11 @@ mod tests {
     }
 }
 
+/// [`sig`] to 4 digits, or "–" for a missing value (tables and reports).
+pub fn sig_or_dash(x: Option<f64>) -> String {
+    x.map_or("–".into(), |v| sig(v, 4))
+}
+
 /// `x` with `digits` significant digits, in plain or exponent notation
 /// (whichever a person reads more easily), e.g. `0.01235`, `2.5e7`.
 pub fn sig(x: f64, digits: usize) -> String {

@@ -216,8 +216,9 @@ fn run(args: Args) -> Result<bool> {
     // Points still pending in the open round, from the last trial's audit.
     let mut pending = points;
     let started = Instant::now();
+    // Rounds of `--jobs` points at a time that n pending points take.
+    let waves = |n: usize| n.max(1).div_ceil(args.jobs.max(1)) as f64;
     for trial in 1..=args.kills {
-        let waves = |n: usize| n.max(1).div_ceil(args.jobs.max(1)) as f64;
         let max_delay = args.max_delay_s.unwrap_or(t_ref * waves(pending) / waves(points)).max(0.6);
         let delay = rng.random_range(0.3..max_delay);
         let mut child = sweep(&trial_dir, &format!("trial-{trial:02}.log"))?;

@@ -198,10 +198,7 @@ pub fn summary(f: &ResponseFit) -> String {
     }
     s += &format!("\n  terms: {}\n", f.selection);
     if let Some(e) = &f.standard_errors {
-        let source = match e.noise.source {
-            crate::doe::noise::NoiseSource::PureError => "pure error",
-            crate::doe::noise::NoiseSource::Residual => "residuals",
-        };
+        let source = e.noise.source.label();
         let list: Vec<String> = e.terms.iter().map(|(t, v)| format!("{t} {}", sig(*v, 3))).collect();
         s += &format!("  standard errors (from {source}, s = {} on {} df): {}\n", sig(e.noise.sd, 4), e.noise.df, list.join(", "));
     }

@@ -58,6 +58,37 @@ pub struct Noise {
     pub df: usize,
 }
 
+impl NoiseSource {
+    /// "pure error" or "residuals", for tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            NoiseSource::PureError => "pure error",
+            NoiseSource::Residual => "residuals",
+        }
+    }
+}
+
+impl Noise {
+    /// "0.136 (pure error, 5)": SD, source, degrees of freedom.
+    pub fn describe(&self) -> String {
+        format!("{} ({}, {})", crate::util::sig(self.sd, 3), self.source.label(), self.df)
+    }
+}
+
+/// The lack-of-fit verdict at 5 % in words, e.g. "p = 0.36: none beyond
+/// the noise"; "no test (…)" without a test.
+pub fn lack_of_fit_verdict(l: Option<&LackOfFit>) -> String {
+    use crate::util::sig;
+    match l {
+        Some(l) => match l.p {
+            Some(p) if p < 0.05 => format!("p = {}: the model misses more than the noise", sig(p, 2)),
+            Some(p) => format!("p = {}: none beyond the noise", sig(p, 2)),
+            None => "no test (identical repeats)".into(),
+        },
+        None => "no test (no repeats, or no df left)".into(),
+    }
+}
+
 /// Runs at one coded point within this distance count as repeats.
 const SAME_POINT: f64 = 1e-9;
 

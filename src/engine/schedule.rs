@@ -34,7 +34,7 @@ pub fn run_stages(
     // A stage's cost bound is its step cap (every stage of a run moves
     // about the same particles).
     let bounds: Vec<f64> = manifest.stages.iter().map(|s| s.max_steps as f64).collect();
-    let progress = Progress::new(opts.progress, &format!("run ({})", engine.name()), "stages", &bounds, 0, slots);
+    let progress = Progress::new(opts.progress, &format!("run ({})", engine.name()), "stages", 0, &bounds, slots);
     let say = |line: String| progress.say(&line);
     let meshes_sha256: Vec<String> = manifest.meshes.iter().map(|m| m.sha256.clone()).collect();
     let identity = super::identity::ProgramIdentity::of(engine.program()).map_err(|e| EngineError::io(engine.program(), e))?;

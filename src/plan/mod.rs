@@ -231,7 +231,7 @@ pub fn run(
     let opts = RunOptions { jobs: ranks, ..opts.clone() };
     let threads = (jobs / ranks).max(1).min(todo.len());
     let bounds: Vec<f64> = todo.iter().map(|(_, s, _)| crate::pipeline::cost_bound(s, &opts).unwrap_or(1.0)).collect();
-    let bar = crate::progress::Progress::new(progress, &format!("plan ({})", runner.as_str()), "runs", &bounds, 0, threads);
+    let bar = crate::progress::Progress::new(progress, &format!("plan ({})", runner.as_str()), "runs", 0, &bounds, threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

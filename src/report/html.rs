@@ -58,9 +58,7 @@ fn svg(path: &Path) -> Option<String> {
     Some(t[start..].to_string())
 }
 
-fn num(x: Option<f64>) -> String {
-    x.map_or("–".into(), |v| sig(v, 4))
-}
+use crate::util::sig_or_dash as num;
 
 fn pct(x: Option<f64>) -> String {
     x.map_or("–".into(), |v| format!("{:.1} %", 100.0 * v))
@@ -278,7 +276,7 @@ fn fits(model: &ModelFile, model_path: &Path) -> Vec<Fit> {
         .map(|r| {
             let q = r.quality.as_ref();
             let mut quality = Table::new(&["R²", "adjusted R²", "prediction error (in-sample)", "prediction error (leave-one-out)", "noise SD (source, df)"]);
-            let noise = q.and_then(|q| q.noise.as_ref()).map_or("–".into(), |n| format!("{} ({}, {})", sig(n.sd, 3), if n.source == crate::doe::noise::NoiseSource::PureError { "pure error" } else { "residuals" }, n.df));
+            let noise = q.and_then(|q| q.noise.as_ref()).map_or("–".into(), |n| n.describe());
             quality.push(
                 vec![num(q.and_then(|q| q.r2)), num(q.and_then(|q| q.adj_r2)), pct(q.and_then(|q| q.relative_prediction_error)), pct(q.and_then(|q| q.prediction_error_loo)), noise],
                 "",
@@ -303,14 +301,7 @@ fn fits(model: &ModelFile, model_path: &Path) -> Vec<Fit> {
                     "",
                 );
             }
-            let lack_of_fit = match q.and_then(|q| q.lack_of_fit.as_ref()) {
-                Some(l) => match l.p {
-                    Some(p) if p < 0.05 => format!("Lack of fit: p = {} — the model misses more than the noise.", sig(p, 2)),
-                    Some(p) => format!("Lack of fit: p = {} — none beyond the noise.", sig(p, 2)),
-                    None => "Lack of fit: no test (identical repeats).".into(),
-                },
-                None => "Lack of fit: no test (no repeats, or no degrees of freedom left).".into(),
-            };
+            let lack_of_fit = format!("Lack of fit: {}.", crate::doe::noise::lack_of_fit_verdict(q.and_then(|q| q.lack_of_fit.as_ref())));
             let figure = |kind: &str| svg(&crate::doe::fit_sweep::figure_path(model_path, &r.name, kind));
             Fit {
                 name: r.name.clone(),

@@ -165,7 +165,7 @@ pub fn run(
 ) -> Result<Vec<FidelityRow>, FidelityError> {
     let all = variants(reference, knobs)?;
     let bounds: Vec<f64> = all.iter().map(|v| crate::pipeline::cost_bound(&v.scene, opts).unwrap_or(1.0)).collect();
-    let bar = crate::progress::Progress::new(progress, &format!("fidelity ({})", runner.as_str()), "variants", &bounds, 0, 1);
+    let bar = crate::progress::Progress::new(progress, &format!("fidelity ({})", runner.as_str()), "variants", 0, &bounds, 1);
     let mut outputs = Vec::new();
     for (i, v) in all.iter().enumerate() {
         bar.say(&format!("{}: started", v.label));

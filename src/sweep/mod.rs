@@ -171,10 +171,8 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     }
     let ranks = runner.options.ranks_for(&base);
     let jobs = (opts.jobs.unwrap_or(ranks).max(1) / ranks).max(1).min(todo.len());
-    // Finished points first (their bounds are not used), then the ones to run.
-    let first = summary.total - todo.len();
-    let bounds: Vec<f64> = std::iter::repeat_n(0.0, first).chain(todo.iter().map(|(_, s)| runner.cost_bound(s))).collect();
-    let bar = Progress::new(opts.progress, &format!("sweep ({})", runner.name()), "points", &bounds, first, jobs);
+    let bounds: Vec<f64> = todo.iter().map(|(_, s)| runner.cost_bound(s)).collect();
+    let bar = Progress::new(opts.progress, &format!("sweep ({})", runner.name()), "points", summary.total - todo.len(), &bounds, jobs);
     let next = AtomicUsize::new(0);
     let outcome: Mutex<(Vec<usize>, Option<SweepError>, usize)> = Mutex::new((Vec::new(), None, 0));
     let runner = PointRunner { options: crate::engine::RunOptions { jobs: ranks, progress: ProgressMode::Quiet, ..runner.options.clone() }, ..runner.clone() };
@@ -213,7 +211,7 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
                     }
                 }
                 drop(o);
-                bar.finished(&format!("point {run}: {status} in {:.0} s", t0.elapsed().as_secs_f64()), bounds[first + i], t0.elapsed().as_secs_f64(), ok);
+                bar.finished(&format!("point {run}: {status} in {:.0} s", t0.elapsed().as_secs_f64()), bounds[i], t0.elapsed().as_secs_f64(), ok);
             });
         }
     });
