@@ -40,6 +40,8 @@ pub enum Command {
     Crosscheck(CrosscheckArgs),
     /// Run time against error: a scene at lowered fidelity, one knob at a time.
     Fidelity(FidelityArgs),
+    /// Time-step limits by sweep: per stage type, the fraction where it blows up and where responses drift.
+    Stability(StabilityArgs),
     /// Seed scatter at two bed sizes, and the particles × seeds that reach a precision.
     Plan(PlanArgs),
     /// A calibrated material as a LIGGGHTS include file (or JSON) for your own decks.
@@ -267,6 +269,39 @@ pub struct FidelityArgs {
     #[command(flatten)]
     pub stages: StageArgs,
     /// Output: text, csv (the rows of fidelity.csv) or json (the rows).
+    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+    pub format: TableFormat,
+}
+
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    /// The scene (TOML); its own time step is the reference.
+    #[arg(long)]
+    pub scene: PathBuf,
+    /// Engine that runs the scenes.
+    #[arg(long, value_enum)]
+    pub runner: RunnerArg,
+    /// Stage types to sweep, comma-separated: fill, condition, shear_pre, compress, wallfric.
+    #[arg(long, value_delimiter = ',', default_value = "fill,shear_pre,compress,wallfric")]
+    pub stages: Vec<ft4cal::sweep::stability::SweptStage>,
+    /// Time steps to try, as fractions of the Rayleigh time, comma-separated, raised in this order.
+    #[arg(long, value_delimiter = ',', default_value = "0.3,0.4,0.5,0.6,0.8")]
+    pub fractions: Vec<f64>,
+    /// Seeds of the reference run: its seed scatter sets the noise band (1: the tolerance alone).
+    #[arg(long, default_value_t = 3)]
+    pub reference_seeds: usize,
+    /// Smallest half-width of the noise band, relative to the reference mean.
+    #[arg(long, default_value_t = 0.02)]
+    pub tolerance: f64,
+    /// Output directory: one run folder per run, stability.json and stability-<stage>.svg.
+    #[arg(long)]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub cores: CoreArgs,
+    /// Show no progress.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Output: text or json (stability.json).
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     pub format: TableFormat,
 }

@@ -27,13 +27,14 @@ pub fn run(args: &FidelityArgs) -> anyhow::Result<()> {
         TableFormat::Text => {}
     }
     let keys: Vec<ResponseKey> = ResponseKey::ALL.into_iter().filter(|k| rows[0].responses.contains_key(k)).collect();
-    let mut head = format!("{:<24} {:<7} {:>9} {:>6}", "variant", "status", "core-s", "cost");
+    let mut head = format!("{:<24} {:<7} {:>9} {:>6} {:>9}", "variant", "status", "core-s", "cost", "overlap");
     for k in &keys {
         head += &format!(" {:>14}", k.as_str().chars().take(14).collect::<String>());
     }
-    println!("{head}  (responses: reference value, then relative error of each variant)");
+    println!("{head}  (overlap: the deepest of any stage, % of d_min; responses: reference value, then relative error of each variant)");
     for r in &rows {
-        let mut line = format!("{:<24} {:<7} {:>9.1} {:>6.2}", r.label, r.status.as_str(), r.core_seconds, r.cost_ratio);
+        let overlap = r.max_overlap_d.map_or("-".to_string(), |d| format!("{:.3} %", 100.0 * d));
+        let mut line = format!("{:<24} {:<7} {:>9.1} {:>6.2} {overlap:>9}", r.label, r.status.as_str(), r.core_seconds, r.cost_ratio);
         for k in &keys {
             let cell = match (r.knob.is_none(), r.responses.get(k), r.relative_error.get(k)) {
                 (true, Some(v), _) => format!("{v:.4} {}", k.unit()),

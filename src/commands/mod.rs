@@ -11,6 +11,7 @@ mod invert;
 mod plan;
 mod report;
 mod run;
+mod stability;
 mod sweep;
 
 use crate::cli::{Command, CoreArgs, StageArgs};
@@ -29,6 +30,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Crosscheck(a) => crosscheck::run(&a),
         Command::Fidelity(a) => fidelity::run(&a),
         Command::Plan(a) => plan::run(&a),
+        Command::Stability(a) => stability::run(&a),
         Command::Export(a) => export::run(&a),
         Command::Report(a) => report::run(&a),
     }

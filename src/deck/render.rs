@@ -33,6 +33,10 @@ const TEMPLATES: &[(&str, &str)] = &[
 /// Samples per window are taken every this many steps.
 const SAMPLE_EVERY: usize = 10;
 
+/// Samples of the numerical figures per window: each costs one extra
+/// force pass (0.5 % of the pair time at 2 000-step windows).
+const FIGURES_PER_WINDOW: usize = 10;
+
 /// What a stage does (and the set points its responses are read against),
 /// independent of the engine that runs it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -44,6 +48,21 @@ pub enum StageKind {
     ShearYield { sigma_pa: f64 },
     Compress { steps_pa: Vec<f64> },
     Wallfric { consolidation_pa: f64, steps_pa: Vec<f64> },
+}
+
+impl StageKind {
+    /// `fill`, `condition`, `shear_pre`, `shear_yield`, `compress` or `wallfric`
+    /// (`numerics.stage_dt_fraction` keys).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            StageKind::Fill => "fill",
+            StageKind::Condition { .. } => "condition",
+            StageKind::ShearPre { .. } => "shear_pre",
+            StageKind::ShearYield { .. } => "shear_yield",
+            StageKind::Compress { .. } => "compress",
+            StageKind::Wallfric { .. } => "wallfric",
+        }
+    }
 }
 
 /// The series file every stage writes in its folder
@@ -68,7 +87,29 @@ pub struct Stage {
     /// Upper bound of the steps the deck can run (all loops capped): the
     /// cost is known before the run.
     pub max_steps: u64,
+    /// What the stage's numerical figures are measured against.
+    pub figures: FigureScales,
+    /// Its time step as a fraction of the Rayleigh time
+    /// (`numerics.stage_dt_fraction`, else `dt_fraction`).
+    pub dt_fraction: f64,
 }
+
+/// The scales of a stage's numerical figures (`figures.txt`,
+/// [`crate::engine::StageFigures`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FigureScales {
+    /// Overlaps are reported relative to the smallest particle diameter [m].
+    pub d_min_m: f64,
+    /// The fastest the stage moves anything on purpose [m/s]: the tool's
+    /// tip or approach speed, the settling drag's terminal velocity.
+    pub reference_speed_m_s: f64,
+    /// A deepest overlap above this fraction of `d_min_m` is a warning
+    /// (`numerics.overlap_warning_d`).
+    pub overlap_warning_d: f64,
+}
+
+/// The file of a stage's numerical figures.
+pub const FIGURES_FILE: &str = "figures.txt";
 
 impl Stage {
     /// The files later work reads from this stage: its series and restart.
@@ -85,6 +126,8 @@ pub struct StageSpec {
     pub depends_on: Option<String>,
     pub restart: Option<String>,
     pub max_steps: u64,
+    /// The fastest the stage moves anything on purpose [m/s] ([`FigureScales`]).
+    pub reference_speed_m_s: f64,
 }
 
 /// The restart the tests start from: the prepared (filled, conditioned,
@@ -245,6 +288,7 @@ impl<'a> Planner<'a> {
         base.insert("sample_every", &SAMPLE_EVERY);
         base.insert("window_samples", &(window / SAMPLE_EVERY));
         base.insert("print_every", &(window / 20));
+        base.insert("figures_every", &(window / FIGURES_PER_WINDOW));
         base.insert("thermo_every", &window);
         base.insert("max_windows", &n.max_windows);
         base.insert("setpoint_tolerance", &n.setpoint_tolerance);
@@ -285,6 +329,11 @@ impl<'a> Planner<'a> {
         ctx.insert("properties", &properties(&s).map_err(DeckError::Scene)?);
         ctx.insert("model_settings", &model_settings(&s));
         Ok(())
+    }
+
+    /// The time step of stage kind `kind` [s] (`numerics.stage_dt_fraction`, else the scene's).
+    pub fn stage_dt_s(&self, kind: &str) -> f64 {
+        self.scene.numerics.dt_fraction_of(kind) * self.timestep.rayleigh_s
     }
 
     /// Steps of one deck window (`numerics.window_steps`).
@@ -353,9 +402,17 @@ impl<'a> Planner<'a> {
 
     /// Render `template` with `ctx` as the deck of `spec`.
     pub fn stage(&mut self, spec: StageSpec, template: &str, ctx: &tera::Context) -> Result<(), DeckError> {
+        let n = &self.scene.numerics;
+        let fraction = n.dt_fraction_of(spec.kind.as_str());
+        let mut ctx = ctx.clone();
+        if fraction != n.dt_fraction {
+            let ts = TimeStep::new(self.geometry.d_min_m / 2.0, self.scene.material.density_kg_m3, self.scene.material.young_pa, self.scene.material.poisson, fraction, n.max_dt_fraction)?;
+            ctx.insert("dt", &ts.dt_s);
+            ctx.insert("dt_fraction", &ts.fraction);
+        }
         let text = self
             .tera
-            .render(template, ctx)
+            .render(template, &ctx)
             .map_err(|e| DeckError::Template { template: template.into(), message: error_chain(&e) })?;
         let stage = Stage {
             name: spec.name,
@@ -365,6 +422,12 @@ impl<'a> Planner<'a> {
             deck: "in.deck".into(),
             sha256: crate::util::sha256_hex(text.as_bytes()),
             max_steps: spec.max_steps,
+            figures: FigureScales {
+                d_min_m: self.geometry.d_min_m,
+                reference_speed_m_s: spec.reference_speed_m_s,
+                overlap_warning_d: self.scene.numerics.overlap_warning_d,
+            },
+            dt_fraction: fraction,
         };
         self.stages.push((stage, text));
         Ok(())

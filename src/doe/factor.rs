@@ -59,7 +59,7 @@ impl std::str::FromStr for Factor {
 }
 
 /// Column names a factor may not take (they are results.csv/design columns).
-const RESERVED: &[&str] = &["run", "center", "status", "replicate", "seed", "folded", "axial", "wall_time_s", "particles", "message", "1"];
+const RESERVED: &[&str] = &["run", "center", "status", "replicate", "seed", "folded", "axial", "wall_time_s", "particles", "max_overlap_d", "message", "1"];
 
 /// Check a factor name: non-empty, no white space or `* , = : "`, not a
 /// reserved column or response key, not ending in `_coded`.

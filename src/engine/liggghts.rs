@@ -10,7 +10,8 @@ use super::output::{Failure, FailureKind, StageReport, StageStatus};
 use super::process::{self, Launch, Outcome, Running, find_program};
 use super::{Engine, EngineError, RunningStage, StageOutcome};
 use crate::config::scene::Scene;
-use crate::deck::{Plan, SERIES_FILE, Stage};
+use super::figures::StageFigures;
+use crate::deck::{FIGURES_FILE, Plan, SERIES_FILE, Stage};
 use crate::parse::{LiggghtsLog, locate_command, markers, parse_log, parse_log_file, parse_print_file};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -239,7 +240,7 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &Outcome) -> StageOutcome {
         .filter(|m| m.words.first().is_some_and(|w| w == "capped"))
         .map(|m| m.words[1..].join(" "))
         .collect();
-    let warnings: Vec<String> =
+    let mut warnings: Vec<String> =
         capped_loops.iter().map(|l| format!("{}: loop `{l}` reached its window cap before its criterion", stage.name)).collect();
     let mut problem = first_problem(stage, dir, outcome, &screen_text, [screen.as_ref(), log.as_ref()]);
     if problem.is_none() {
@@ -261,6 +262,7 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &Outcome) -> StageOutcome {
         log: format!("{}/{}", stage.name, process::SCREEN),
     });
     let best = screen.as_ref().or(log.as_ref());
+    let figures = read_figures(stage, dir, best, &mut warnings);
     let thr = best.and_then(|l| l.throughput());
     let report = StageReport {
         name: stage.name.clone(),
@@ -271,6 +273,7 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &Outcome) -> StageOutcome {
         atom_steps_per_s: thr.map(|t| t.atom_steps_per_s()).unwrap_or(0.0),
         dir: stage.name.clone(),
         reused: false,
+        figures,
     };
     StageOutcome {
         report,
@@ -280,6 +283,28 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &Outcome) -> StageOutcome {
         capped_loops,
         version: best.and_then(|l| l.version.as_ref()).map(|v| v.banner.clone()),
         loop_wall_s: thr.map(|t| t.wall_s).unwrap_or(0.0),
+    }
+}
+
+/// The stage's numerical figures from its `figures.txt`, with the lost
+/// particles from its log; their warnings (and a figures file that cannot
+/// be read) go into `warnings`. `None` when the stage wrote none.
+fn read_figures(stage: &Stage, dir: &Path, log: Option<&LiggghtsLog>, warnings: &mut Vec<String>) -> Option<StageFigures> {
+    let path = dir.join(FIGURES_FILE);
+    if !path.is_file() {
+        return None;
+    }
+    let lost = log.map_or(0, |l| l.lost_atoms.iter().filter_map(|x| Some(x.original?.saturating_sub(x.current?))).max().unwrap_or(0));
+    let read = parse_print_file(&path).map_err(|e| e.to_string()).and_then(|p| StageFigures::from_table(&p.table, &stage.figures, lost).map_err(|e| e.to_string()));
+    match read {
+        Ok(f) => {
+            warnings.extend(f.warnings(&stage.name, &stage.figures));
+            Some(f)
+        }
+        Err(e) => {
+            warnings.push(format!("{}: {FIGURES_FILE} unreadable ({e}): no numerical figures", stage.name));
+            None
+        }
     }
 }
 
@@ -307,6 +332,8 @@ mod tests {
             deck: "in.deck".into(),
             sha256: String::new(),
             max_steps: 0,
+            figures: crate::deck::FigureScales { d_min_m: 1e-4, reference_speed_m_s: 0.1, overlap_warning_d: 0.01 },
+            dt_fraction: 0.2,
         };
         for garble in [&b""[..], &b" r\xfe,W (./src/modify.cpp:850)\n"[..]] {
             let dir = tempfile::tempdir().unwrap();

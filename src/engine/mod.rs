@@ -14,6 +14,7 @@
 //! Adding an engine: one file implementing [`Engine`] and one line in
 //! [`Runner::engine`].
 
+pub mod figures;
 pub mod identity;
 pub mod liggghts;
 pub mod output;
@@ -21,6 +22,7 @@ pub mod process;
 pub mod reuse;
 pub mod schedule;
 
+pub use figures::StageFigures;
 pub use output::{
     Details, Failure, FailureKind, Provenance, RunOutput, RunRecord, RunStatus, SetPointSummary, StageReport, StageStatus,
 };

@@ -60,6 +60,15 @@ impl<D> RunOutput<D> {
     pub fn was_interrupted(&self) -> bool {
         !self.is_complete() && self.failures.iter().any(|f| f.kind == FailureKind::Interrupted)
     }
+
+    /// The deepest overlap of any stage relative to d_min, and its stage
+    /// (`None`: no stage wrote figures).
+    pub fn worst_overlap_d(&self) -> Option<(f64, &str)> {
+        self.stages
+            .iter()
+            .filter_map(|s| Some((s.figures.as_ref()?.max_overlap_d, s.name.as_str())))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    }
 }
 
 impl RunOutput<Details> {
@@ -199,6 +208,11 @@ pub struct StageReport {
     /// the wall time and throughput are that run's.
     #[serde(default)]
     pub reused: bool,
+    /// Overlaps, speeds, kinetic energy and lost particles
+    /// (`docs/ft4-procedures.md#numerical-figures`); absent when the stage
+    /// did not run or wrote no figures.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub figures: Option<super::figures::StageFigures>,
 }
 
 impl StageReport {
@@ -213,6 +227,7 @@ impl StageReport {
             atom_steps_per_s: 0.0,
             dir: name.to_string(),
             reused: false,
+            figures: None,
         }
     }
 }

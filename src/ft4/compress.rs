@@ -81,6 +81,7 @@ impl Ft4Test for Compress {
             depends_on: Some(p.start()?.stage.clone()),
             restart: None,
             max_steps: cs.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
+            reference_speed_m_s: cs.steps_pa.iter().map(|&s| p.tool_speed_m_s(s)).fold(0.0, f64::max),
         };
         p.stage(spec, "compress.tera", &c)?;
         disc_mesh(p);

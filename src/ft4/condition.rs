@@ -42,13 +42,14 @@ pub fn plan(p: &mut Planner) -> Result<(), DeckError> {
     ctx.insert("max_settle_windows", &p.scene.numerics.max_settle_windows);
     ctx.insert("split", &p.scene.conditioning.split);
     // The bed top is below the insertion column's top: a traverse is at most that far.
-    let traverse_steps = ((g.insert_top_m + gap + height / 2.0 - z_low) / (axial * p.timestep.dt_s)).ceil() as u64;
+    let traverse_steps = ((g.insert_top_m + gap + height / 2.0 - z_low) / (axial * p.stage_dt_s("condition"))).ceil() as u64;
     let spec = StageSpec {
         name: CONDITION.into(),
         kind: StageKind::Condition { cycles: c.cycles },
         depends_on: Some(FILL.into()),
         restart: Some(CONDITION_RESTART.into()),
         max_steps: 2 * c.cycles as u64 * traverse_steps + (p.scene.numerics.max_settle_windows as u64 + 1) * p.window_steps(),
+        reference_speed_m_s: c.tip_speed_m_s,
     };
     p.stage(spec, "condition.tera", &ctx)?;
     let (hub, angle) = (c.hub_fraction * radius, c.blade_tip_angle_deg);

@@ -47,6 +47,7 @@ pub fn plan(p: &mut Planner) -> Result<(), DeckError> {
         depends_on: None,
         restart: Some(FILL_RESTART.into()),
         max_steps: (n.max_settle_windows as u64 + 1) * p.window_steps(),
+        reference_speed_m_s: n.terminal_velocity_m_s,
     };
     p.stage(spec, "fill.tera", &c)?;
     p.start = Some(StartPoint { stage: FILL.into(), restart: FILL_RESTART.into() });

@@ -135,7 +135,11 @@ impl FinishedRun<'_> {
     /// [`ExtractOptions::deck_accepted`] set when the stage ran and none of
     /// its hold loops reached its cap.
     pub fn options_for(&self, stage: &str) -> ExtractOptions {
-        let mut o = self.options;
+        let ts = &self.manifest.timestep;
+        let mut o = match self.manifest.stage(stage) {
+            Some(s) if s.dt_fraction != ts.fraction => series::options_at(self.manifest, self.scene, s.dt_fraction * ts.rayleigh_s),
+            _ => self.options,
+        };
         o.deck_accepted = self.outcomes.get(stage).is_some_and(|s| s.is_ok() && s.capped_loops.is_empty());
         o
     }

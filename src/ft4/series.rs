@@ -99,8 +99,14 @@ pub fn extraction_drift_limit(deck_tolerance: f64, windows: usize) -> f64 {
 /// ([`extraction_drift_limit`]); the yield rule is the one the yield decks
 /// stop on.
 pub fn options(manifest: &Manifest, scene: &Scene) -> ExtractOptions {
+    options_at(manifest, scene, manifest.timestep.dt_s)
+}
+
+/// [`options`] for a stage that runs at time step `dt_s` [s]
+/// (`numerics.stage_dt_fraction`): its windows last that many seconds.
+pub fn options_at(manifest: &Manifest, scene: &Scene, dt_s: f64) -> ExtractOptions {
     let n = &scene.numerics;
-    let window_s = |windows: usize| SteadyWindow::LastSeconds(windows as f64 * n.window_steps as f64 * manifest.timestep.dt_s);
+    let window_s = |windows: usize| SteadyWindow::LastSeconds(windows as f64 * n.window_steps as f64 * dt_s);
     let mut o = ExtractOptions::default();
     if let Some(rule) = manifest.yield_rule {
         o.yield_rule = rule;

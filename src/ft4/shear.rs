@@ -46,7 +46,7 @@ fn plan_pre_shear(p: &mut Planner) -> Result<(), DeckError> {
     c.insert("omega", &(s.tip_speed_m_s / p.geometry.head_radius_m));
     c.insert("relax_windows", &s.relax_windows);
     let inner = p.scene.geometry.blade_inner_radius_fraction;
-    let min_windows = s.pre_shear_min_windows(p.scene.material.diameter_m, n.window_steps, p.timestep.dt_s, inner);
+    let min_windows = s.pre_shear_min_windows(p.scene.material.diameter_m, n.window_steps, p.stage_dt_s("shear_pre"), inner);
     if min_windows + n.steady_windows > 2 * n.max_windows {
         return Err(DeckError::Scene(format!(
             "shear.pre_shear_min_travel_d = {} d needs {min_windows} pre-shear windows at {} m/s, more than the pre-shear cap 2·max_windows = {} leaves for the {} steady windows; raise numerics.max_windows or lower the travel",
@@ -66,6 +66,7 @@ fn plan_pre_shear(p: &mut Planner) -> Result<(), DeckError> {
         depends_on: Some(p.start()?.stage.clone()),
         restart: Some(PRE_RESTART.into()),
         max_steps: 3 * p.loop_cap_steps() + (1 + s.relax_windows as u64) * p.window_steps(),
+        reference_speed_m_s: s.tip_speed_m_s.max(p.tool_speed_m_s(s.pre_shear_pa)),
     };
     p.stage(spec, "shear_pre.tera", &c)
 }
@@ -90,6 +91,7 @@ fn plan_yield(p: &mut Planner, k: usize, sigma_pa: f64, rule: &YieldRule) -> Res
         depends_on: Some(PRE.into()),
         restart: None,
         max_steps: p.loop_cap_steps() + max_peak as u64 * peak_window as u64,
+        reference_speed_m_s: s.yield_tip_speed_m_s(sigma_pa).max(p.tool_speed_m_s(sigma_pa)),
     };
     p.stage(spec, "shear_yield.tera", &c)
 }

@@ -46,6 +46,7 @@ impl Ft4Test for WallFriction {
             depends_on: Some(p.start()?.stage.clone()),
             restart: None,
             max_steps: p.loop_cap_steps() + wf.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
+            reference_speed_m_s: wf.steps_pa.iter().map(|&s| wf.step_tip_speed_m_s(s).max(p.tool_speed_m_s(s))).fold(p.tool_speed_m_s(wf.consolidation_pa), f64::max),
         };
         p.stage(spec, "wallfric.tera", &c)?;
         disc_mesh(p);

@@ -235,3 +235,48 @@ pub fn fidelity(path: &Path, points: &[(String, bool, f64, f64)]) -> Result<(), 
         Ok(())
     })
 }
+
+/// One fraction of a time-step sweep, as [`stability`] draws it.
+pub struct StabilityPoint {
+    /// dt / t_R.
+    pub fraction: f64,
+    /// Largest |relative response error| [-].
+    pub max_error: Option<f64>,
+    /// Deepest overlap / d_min [-].
+    pub max_overlap_d: Option<f64>,
+    pub unstable: bool,
+}
+
+/// Time-step sweep of one stage type: the largest |response error| and
+/// the deepest overlap [%] against dt/t_R; an unstable fraction is a red
+/// cross at the top, the noise band (relative) a grey line.
+pub fn stability(path: &Path, stage: &str, rows: &[StabilityPoint], band: Option<f64>) -> Result<(), FigureError> {
+    if rows.is_empty() {
+        return Err(FigureError { path: path.to_path_buf(), message: "no fraction to plot".into() });
+    }
+    let pct = |v: Option<f64>| v.map(|x| 100.0 * x);
+    let xmax = rows.iter().map(|r| r.fraction).fold(0.0, f64::max) * 1.1;
+    let ymax = rows.iter().flat_map(|r| [pct(r.max_error), pct(r.max_overlap_d)]).flatten().chain(band.map(|b| 100.0 * b)).fold(1e-6, f64::max) * 1.2;
+    write_svg(path, (720, 480), |root| {
+        let title = format!("Time-step sweep of {stage}");
+        let mut c = axes(&root, &title, 0f64..xmax, 0f64..ymax, ("dt / Rayleigh time", "[%]"))?;
+        let line = |sel: fn(&StabilityPoint) -> Option<f64>| -> Vec<(f64, f64)> { rows.iter().filter_map(|r| Some((r.fraction, 100.0 * sel(r)?))).collect() };
+        for (pts, colour, label) in [(line(|r| r.max_error), BLUE.mix(1.0), "largest |response error|"), (line(|r| r.max_overlap_d), GREEN.mix(1.0), "deepest overlap / d_min")] {
+            c.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled()))).map_err(|e| e.to_string())?;
+        }
+        if let Some(b) = band {
+            c.draw_series(LineSeries::new(vec![(0.0, 100.0 * b), (xmax, 100.0 * b)], BLACK.mix(0.4)))
+                .map_err(|e| e.to_string())?
+                .label("noise band (smallest)")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK.mix(0.4)));
+        }
+        let crosses: Vec<(f64, f64)> = rows.iter().filter(|r| r.unstable).map(|r| (r.fraction, 0.95 * ymax)).collect();
+        c.draw_series(crosses.into_iter().map(|p| Cross::new(p, 6, RED.stroke_width(2)))).map_err(|e| e.to_string())?;
+        c.configure_series_labels().position(SeriesLabelPosition::UpperLeft).background_style(WHITE).border_style(BLACK).draw().map_err(|e| e.to_string())?;
+        Ok(())
+    })
+}

@@ -99,6 +99,8 @@ pub struct FidelityRow {
     /// Σ atoms × steps over the stages.
     pub atom_steps: f64,
     pub particles: u64,
+    /// The deepest overlap of any stage / d_min (`None`: no figures).
+    pub max_overlap_d: Option<f64>,
     pub responses: BTreeMap<ResponseKey, f64>,
     /// (value − reference)/|reference| per response both runs have.
     pub relative_error: BTreeMap<ResponseKey, f64>,
@@ -132,6 +134,7 @@ pub fn compare(variant: &Variant, out: &RunOutput, reference: &RunOutput) -> Fid
         cost_ratio: if ref_core_s > 0.0 { core_seconds / ref_core_s } else { f64::NAN },
         atom_steps,
         particles: out.provenance.particle_count,
+        max_overlap_d: out.worst_overlap_d().map(|(d, _)| d),
         responses: out.responses.clone(),
         max_abs_relative_error: relative_error.values().map(|e| e.abs()).reduce(f64::max),
         relative_error,
@@ -186,12 +189,12 @@ pub fn run(
 }
 
 /// The rows as CSV: label, knob, value, status, core_seconds, cost_ratio,
-/// atom_steps, particles, then value and relative error per response, and
+/// atom_steps, particles, max_overlap_d, then value and relative error per response, and
 /// the largest |relative error| (empty cells where a value is undefined).
 pub fn to_csv(rows: &[FidelityRow]) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> =
-        ["label", "knob", "value", "status", "core_seconds", "cost_ratio", "atom_steps", "particles"].map(String::from).to_vec();
+        ["label", "knob", "value", "status", "core_seconds", "cost_ratio", "atom_steps", "particles", "max_overlap_d"].map(String::from).to_vec();
     for k in ResponseKey::ALL {
         header.push(k.as_str().to_string()); // units fixed by the key
         header.push(format!("{}_relative_error", k.as_str()));
@@ -209,6 +212,7 @@ pub fn to_csv(rows: &[FidelityRow]) -> String {
             format!("{}", r.cost_ratio),
             format!("{}", r.atom_steps),
             r.particles.to_string(),
+            num(r.max_overlap_d),
         ];
         for k in ResponseKey::ALL {
             rec.push(num(r.responses.get(&k).copied()));

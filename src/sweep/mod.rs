@@ -18,6 +18,7 @@
 
 pub mod audit;
 pub mod fidelity;
+pub mod stability;
 pub mod runner;
 pub mod store;
 

@@ -93,7 +93,8 @@ impl Store {
     /// written when unchanged).
     /// Columns: `run`, factors (physical), every response key, `status`
     /// (`ok`, `failed`, `pending`), `replicate`, `seed`, then `wall_time_s`,
-    /// `particles`, `message`.
+    /// `particles`, `max_overlap_d` (the deepest overlap of any stage / d_min),
+    /// `message`.
     pub fn write_results(&self) -> Result<(), SweepError> {
         let path = self.dir.join("results.csv");
         let err = |m: String| SweepError::Store { path: path.clone(), message: m };
@@ -101,7 +102,7 @@ impl Store {
         let mut header: Vec<String> = vec!["run".into()];
         header.extend(self.design.factors.iter().cloned());
         header.extend(ResponseKey::ALL.iter().map(|k| k.as_str().to_string()));
-        header.extend(["status", "replicate", "seed", "wall_time_s", "particles", "message"].map(String::from));
+        header.extend(["status", "replicate", "seed", "wall_time_s", "particles", "max_overlap_d", "message"].map(String::from));
         w.write_record(&header).map_err(|e| err(e.to_string()))?;
         for r in &self.design.runs {
             let mut row = vec![r.run.to_string()];
@@ -114,13 +115,14 @@ impl Store {
                     row.extend(replicate_and_seed);
                     row.push(format!("{:.1}", o.provenance.wall_time_s));
                     row.push(o.provenance.particle_count.to_string());
+                    row.push(o.worst_overlap_d().map_or(String::new(), |(d, _)| format!("{d:.3e}")));
                     row.push(o.failures.iter().map(|f| format!("{}: {} {}", f.stage, f.kind, f.message)).collect::<Vec<_>>().join("; "));
                 }
                 _ => {
                     row.extend(ResponseKey::ALL.iter().map(|_| String::new()));
                     row.push("pending".to_string());
                     row.extend(replicate_and_seed);
-                    row.extend([String::new(), String::new(), String::new()]);
+                    row.extend([String::new(), String::new(), String::new(), String::new()]);
                 }
             }
             w.write_record(&row).map_err(|e| err(e.to_string()))?;

@@ -3,6 +3,7 @@
 mod crosscheck;
 mod docs;
 mod doe;
+mod energy;
 mod export;
 mod faults;
 mod helpers;
@@ -13,4 +14,5 @@ mod provenance;
 mod report;
 mod rolling;
 mod plugins;
+mod stability;
 mod sweep;

@@ -327,6 +327,28 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     assert!(svg(figs[0]).contains(&format!("τ = {slope:.3}·σ")), "yield-locus title lacks the slope {slope:.3}");
     assert!(svg(figs[2]).contains(&format!("{:.2} %", resp["compressibility"].as_f64().unwrap())));
     assert!(svg(figs[3]).contains(&format!("{phi:.2}°")));
+    // Numerical figures in every stage's entry (docs/ft4-procedures.md#numerical-figures).
+    let stages = r["stages"].as_array().unwrap();
+    let fig = |name: &str| &stages.iter().find(|s| s["name"] == name).unwrap()["figures"];
+    for s in stages {
+        let f = &s["figures"];
+        let num = |k: &str| f[k].as_f64().unwrap_or_else(|| panic!("{}: {k} missing: {f}", s["name"]));
+        assert!(f["samples"].as_u64().unwrap() > 0 && f["lost_particles"] == 0, "{}: {f}", s["name"]);
+        let (max, mean) = (num("max_overlap_d"), num("mean_overlap_d"));
+        assert!(0.0 < mean && mean < max && max < 0.1, "{}: overlaps {mean} … {max}", s["name"]);
+        assert!(num("max_speed_ratio").is_finite() && num("final_kinetic_energy_j") >= 0.0, "{}: {f}", s["name"]);
+        let tool = s["name"] != "fill";
+        assert_eq!(f["max_tool_overlap_d"].is_number(), tool, "{}: tool overlap {f}", s["name"]);
+        let deep = max > 0.01;
+        let warned = warnings.iter().any(|w| w.starts_with(&format!("{}: deepest overlap", s["name"].as_str().unwrap())));
+        assert_eq!(deep, warned, "{}: overlap {max} and its warning", s["name"]);
+    }
+    // Independent values: a particle settling under the drag F = −m g v/v_t
+    // falls at most at v_t (0.1 m/s) unless struck; loading to 15 kPa presses
+    // contacts deeper than gravity alone does in the fill.
+    let fill_ratio = fig("fill")["max_speed_ratio"].as_f64().unwrap();
+    assert!((0.95..1.3).contains(&fill_ratio), "fill: fastest particle / terminal velocity = {fill_ratio}");
+    assert!(fig("compress")["mean_overlap_d"].as_f64().unwrap() > 2.0 * fig("fill")["mean_overlap_d"].as_f64().unwrap());
 }
 
 /// The fidelity benchmark with real LIGGGHTS: the reference, a smaller bed

@@ -85,7 +85,20 @@ pub struct Numerics {
     pub ranks: usize,
     /// Write dump files of every stage (off by default).
     pub dumps: bool,
+    /// Warn when a stage's deepest overlap exceeds this fraction of the
+    /// smallest particle diameter **\[decision\]** (1 %: Hertz contacts
+    /// stay in their small-strain range, and a time step that lets a
+    /// contact close this far in a step is near its limit).
+    pub overlap_warning_d: f64,
+    /// Time step per stage kind, as a fraction of the Rayleigh time,
+    /// instead of `dt_fraction` (keys: the [`STAGE_KINDS`]; e.g.
+    /// `{ compress = 0.3 }`). `ft4cal stability` sweeps it; every value is
+    /// held to `max_dt_fraction` like `dt_fraction`.
+    pub stage_dt_fraction: std::collections::BTreeMap<String, f64>,
 }
+
+/// The stage kinds a time step can be set for (`numerics.stage_dt_fraction`).
+pub const STAGE_KINDS: [&str; 6] = ["fill", "condition", "shear_pre", "shear_yield", "compress", "wallfric"];
 
 impl Default for Numerics {
     fn default() -> Self {
@@ -112,6 +125,8 @@ impl Default for Numerics {
             stage_timeout_s: 1800.0,
             ranks: 1,
             dumps: false,
+            overlap_warning_d: 0.01,
+            stage_dt_fraction: Default::default(),
         }
     }
 }
@@ -120,6 +135,11 @@ impl Numerics {
     /// Target particle count (explicit or from the preset).
     pub fn target_particles(&self) -> usize {
         self.particles.unwrap_or_else(|| self.preset.particles())
+    }
+
+    /// The time-step fraction of stage kind `kind` (`stage_dt_fraction`, else `dt_fraction`).
+    pub fn dt_fraction_of(&self, kind: &str) -> f64 {
+        self.stage_dt_fraction.get(kind).copied().unwrap_or(self.dt_fraction)
     }
 }
 

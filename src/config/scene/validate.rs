@@ -82,6 +82,7 @@ impl Scene {
             ("numerics.approach_speed_m_s", n.approach_speed_m_s),
             ("numerics.controller_stress_scale_pa", n.controller_stress_scale_pa),
             ("numerics.controller_integral_windows", n.controller_integral_windows),
+            ("numerics.overlap_warning_d", n.overlap_warning_d),
             ("shear.peak_drop", s.peak_drop),
             ("shear.softening_sds", s.softening_sds),
             ("shear.height_tolerance", s.height_tolerance),
@@ -136,6 +137,18 @@ impl Scene {
         let n = &self.numerics;
         if n.dt_fraction > n.max_dt_fraction {
             return self.bad("numerics.dt_fraction", format!("{} exceeds numerics.max_dt_fraction = {}", n.dt_fraction, n.max_dt_fraction));
+        }
+        for (kind, &f) in &n.stage_dt_fraction {
+            let key = format!("numerics.stage_dt_fraction.{kind}");
+            if !super::numerics::STAGE_KINDS.contains(&kind.as_str()) {
+                return self.bad(&key, format!("unknown stage kind `{kind}`; accepted: {}", super::numerics::STAGE_KINDS.join(", ")));
+            }
+            if !(f.is_finite() && f > 0.0) {
+                return self.bad(&key, format!("{f} must be a positive number"));
+            }
+            if f > n.max_dt_fraction {
+                return self.bad(&key, format!("{f} exceeds numerics.max_dt_fraction = {}", n.max_dt_fraction));
+            }
         }
         if !(n.overfill > 1.0 && n.overfill < 3.0) {
             return self.bad("numerics.overfill", format!("{} must be in (1, 3)", n.overfill));

@@ -25,6 +25,7 @@
 //!   branch: the full damping force -γ_t v_t is applied without the Coulomb
 //!   cap for that one evaluation.
 
+pub mod collision;
 pub mod compare;
 pub mod deck;
 pub mod dump;

@@ -1,0 +1,56 @@
+//! `ft4cal stability` with real LIGGGHTS on a 300-particle compress-only
+//! bed: compress's time step alone raised to 0.3 and 3.0 Rayleigh times.
+//! At 3.0 the stage blows up (a Hertz contact under 4 kPa is unstable for
+//! ω·dt > 2, ω = √(k_n/m*): about 1.5 t_R for one contact, less with six);
+//! the figures are checked against the runs' own files.
+
+use crate::helpers::{ft4cal, read_json, require_program, scene_file};
+use std::time::Duration;
+
+#[test]
+fn stability_sweeps_one_stage_type_finds_its_limit_and_reuses_the_rest() {
+    require_program("liggghts");
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_file(dir.path(), "seed = 5\ntests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, 4000.0]\n");
+    let out = dir.path().join("stab");
+    let o = ft4cal()
+        .args(["stability", "--scene", scene.to_str().unwrap(), "--runner", "liggghts", "--stages", "compress", "--fractions", "0.3,3.0"])
+        .args(["--reference-seeds", "2", "--jobs", "2", "--out", out.to_str().unwrap()])
+        .timeout(Duration::from_secs(900))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{err}");
+    assert!(text.contains("compress   stable up to 0.3"), "{text}");
+    let s = read_json(&out.join("stability.json"));
+    let st = &s["stages"][0];
+    assert_eq!(st["stage"], "compress");
+    assert_eq!(st["dt_fractions"], serde_json::json!([0.3, 3.0]));
+    assert_eq!(st["status"][1], "unstable", "{st}");
+    let why = st["failures"][1].as_str().unwrap();
+    assert!(why.starts_with("compress: lost_atoms") || why.starts_with("compress: nan"), "{why}");
+    assert_eq!(st["stable_limit"], 0.3);
+    assert_eq!(st["accurate_limit"] == 0.3, st["status"][0] == "ok", "{st}");
+    // The error is recomputed from the runs' responses.json: the swept run
+    // against the mean of the two reference seeds.
+    let c = |p: &str| read_json(&out.join(p))["responses"]["compressibility"].as_f64().unwrap();
+    let mean = 0.5 * (c("reference-seed5/responses.json") + c("reference-seed6/responses.json"));
+    let e = (c("compress/dt=0.3/responses.json") - mean) / mean;
+    let got = st["response_error"]["compressibility"][0].as_f64().unwrap();
+    assert!((got - e).abs() < 1e-12, "{got} vs {e}");
+    assert!(st["max_overlap_d"][0].as_f64().unwrap() > 0.0);
+    // Only compress ran again: the fill is the reference's, reused.
+    let r = read_json(&out.join("compress/dt=0.3/responses.json"));
+    let fill = r["stages"].as_array().unwrap().iter().find(|x| x["name"] == "fill").unwrap().clone();
+    assert_eq!(fill["reused"], true, "{fill}");
+    // The swept deck runs at 0.3 t_R, the fill at the scene's 0.2.
+    let m = read_json(&out.join("compress/dt=0.3/manifest.json"));
+    let t_r = m["timestep"]["rayleigh_s"].as_f64().unwrap();
+    let dt_of = |stage: &str| -> f64 {
+        let deck = std::fs::read_to_string(out.join(format!("compress/dt=0.3/{stage}/in.deck"))).unwrap();
+        deck.lines().find_map(|l| l.strip_prefix("timestep ")).unwrap().trim().parse().unwrap()
+    };
+    assert!((dt_of("compress") / t_r - 0.3).abs() < 1e-12 && (dt_of("fill") / t_r - 0.2).abs() < 1e-12);
+    assert!(std::fs::read_to_string(out.join("stability-compress.svg")).unwrap().starts_with("<svg"));
+}
