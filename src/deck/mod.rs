@@ -23,6 +23,7 @@
 
 pub mod contact;
 pub mod geometry;
+pub mod limits;
 pub mod mesh;
 pub mod render;
 pub mod timestep;
@@ -37,6 +38,23 @@ pub enum DeckError {
     /// The time step would exceed the allowed fraction of the Rayleigh time.
     #[error("time step {dt_s:.3e} s is {fraction:.3} of the Rayleigh time {rayleigh_s:.3e} s, above numerics.max_dt_fraction = {max_fraction}; lower numerics.dt_fraction")]
     TimeStepTooLarge { dt_s: f64, rayleigh_s: f64, fraction: f64, max_fraction: f64 },
+    /// A stage's time step is above the stable limit measured for its kind.
+    #[error(
+        "stage `{stage}`: time step {fraction:.3} of the Rayleigh time is above its stable limit {limit:.3} (measured by ft4cal stability: {kind} ran at {measured} and blew up at {blew_up} with E = {measured_young:.3e} Pa and σ = {measured_stress:.0} Pa, scaled as (E/σ)^(1/6) to this scene's E = {young:.3e} Pa, σ = {stress:.0} Pa; {origin}); lower numerics.dt_fraction or numerics.stage_dt_fraction.{kind}, or set numerics.check_dt_limits = false to run it anyway"
+    )]
+    AboveStableLimit {
+        stage: String,
+        kind: String,
+        fraction: f64,
+        limit: f64,
+        measured: f64,
+        blew_up: String,
+        measured_young: f64,
+        measured_stress: f64,
+        young: f64,
+        stress: f64,
+        origin: &'static str,
+    },
     /// The scene cannot be turned into decks.
     #[error("scene: {0}")]
     Scene(String),

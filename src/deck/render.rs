@@ -410,6 +410,25 @@ impl<'a> Planner<'a> {
             ctx.insert("dt", &ts.dt_s);
             ctx.insert("dt_fraction", &ts.fraction);
         }
+        if n.check_dt_limits {
+            if let Some(l) = super::limits::for_stage(&spec.kind, self.scene, self.geometry.vessel_height_m, super::limits::MEASURED) {
+                if fraction > l.stable_fraction {
+                    return Err(DeckError::AboveStableLimit {
+                        stage: spec.name.clone(),
+                        kind: spec.kind.as_str().to_string(),
+                        fraction,
+                        limit: l.stable_fraction,
+                        measured: l.measured.stable_fraction,
+                        blew_up: l.measured.blew_up_at.map_or("no fraction tried".into(), |b| b.to_string()),
+                        measured_young: l.measured.young_pa,
+                        measured_stress: l.measured.stress_pa,
+                        young: self.scene.material.young_pa,
+                        stress: l.stress_pa,
+                        origin: super::limits::SOURCE,
+                    });
+                }
+            }
+        }
         let text = self
             .tera
             .render(template, &ctx)

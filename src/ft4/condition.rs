@@ -68,7 +68,7 @@ pub fn bed(run: &FinishedRun) -> Option<Result<Bed, Failure>> {
     let last = |col: &str| table.column(col).ok().and_then(|c| c.last().copied());
     let g = &run.manifest.geometry;
     let got = match (last("atoms"), last("mass")) {
-        (Some(n), Some(m)) => bed_of(&stage.name, n as u64, m, g.vessel_radius_m, g.vessel_height_m).map_err(|e| e.to_string()),
+        (Some(n), Some(m)) => bed_of(&stage.name, n as u64, m, g.vessel_radius_m, g.vessel_height_m, run.scene.material.density_kg_m3).map_err(|e| e.to_string()),
         _ => Err(format!("{} has no `atoms` and `mass` columns", crate::deck::SERIES_FILE)),
     };
     Some(got.map_err(|m| Failure::extraction(name, m)))

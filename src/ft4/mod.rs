@@ -199,13 +199,26 @@ pub struct Evaluation {
     pub warnings: Vec<String>,
 }
 
-/// Evaluate every test of the run's manifest, then the checks common to
-/// all: figures listed (a figure that fails is a warning), set points
+/// Evaluate the prepared bed (a bed that does not fill the vessel fails
+/// the run, and no test is evaluated on it), every test of the run's
+/// manifest, then the checks common to all: figures listed (a figure that fails is a warning), set points
 /// missed, inertial numbers above the quasi-static limit.
 pub fn evaluate(run: &FinishedRun) -> Evaluation {
     let mut e = Evaluation::default();
     e.details.geometry = Some(run.manifest.geometry.clone());
     e.details.timestep = Some(run.manifest.timestep);
+    match condition::bed(run) {
+        Some(Ok(b)) => {
+            e.responses.insert(ResponseKey::BulkDensity, b.bulk_density_kg_m3);
+            e.details.bed = Some(b);
+        }
+        // A bed that does not fill the vessel: no test result means anything.
+        Some(Err(f)) => {
+            e.failures.push(f);
+            return e;
+        }
+        None => {}
+    }
     for &kind in &run.manifest.tests {
         match test(kind).evaluate(run) {
             None => {}
@@ -224,14 +237,6 @@ pub fn evaluate(run: &FinishedRun) -> Evaluation {
                 r.details.store(&mut e.details);
             }
         }
-    }
-    match condition::bed(run) {
-        Some(Ok(b)) => {
-            e.responses.insert(ResponseKey::BulkDensity, b.bulk_density_kg_m3);
-            e.details.bed = Some(b);
-        }
-        Some(Err(f)) => e.failures.push(f),
-        None => {}
     }
     for s in e.details.set_points.iter().filter(|s| s.warning) {
         e.warnings.push(format!(

@@ -12,14 +12,13 @@
 
 pub mod scatter;
 
-use crate::config::ConfigError;
 use crate::config::scene::Scene;
-use crate::engine::{EngineError, RunOptions, RunOutput, RunStatus, Runner};
+use crate::engine::{RunOptions, RunOutput, RunStatus, Runner};
 use crate::responses::ResponseKey;
 use scatter::{PowerLaw, ScatterLaw, SizeScatter};
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A requested precision: the CV of a response's mean over seeds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -159,19 +158,7 @@ pub struct Plan {
 }
 
 /// Why a plan cannot be made.
-#[derive(Debug, thiserror::Error)]
-pub enum PlanError {
-    #[error(transparent)]
-    Config(#[from] ConfigError),
-    #[error("{label}: {source}")]
-    Engine { label: String, source: EngineError },
-    #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, source: std::io::Error },
-    #[error("{0}")]
-    Request(String),
-    #[error("{0}")]
-    Measurement(String),
-}
+pub type PlanError = crate::sweep::ScenesError;
 
 impl PlanRequest {
     /// Refuse what cannot be planned, before anything runs.

@@ -12,7 +12,7 @@
 
 use crate::config::scene::Scene;
 use crate::config::ConfigError;
-use crate::engine::{EngineError, RunOptions, RunOutput, RunStatus, Runner};
+use crate::engine::{RunOptions, RunOutput, RunStatus, Runner};
 use crate::pipeline::run_scene;
 use crate::responses::ResponseKey;
 use serde::Serialize;
@@ -142,17 +142,7 @@ pub fn compare(variant: &Variant, out: &RunOutput, reference: &RunOutput) -> Fid
 }
 
 /// Why the benchmark stopped.
-#[derive(Debug, thiserror::Error)]
-pub enum FidelityError {
-    #[error(transparent)]
-    Config(#[from] ConfigError),
-    #[error("{label}: {source}")]
-    Engine { label: String, source: EngineError },
-    #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, source: std::io::Error },
-    #[error("the reference run failed ({0}); nothing to compare with")]
-    ReferenceFailed(String),
-}
+pub type FidelityError = super::ScenesError;
 
 /// Run the reference and every variant (one after the other, each with
 /// `opts`) into `out_dir`, compare, and write `fidelity.csv`,

@@ -26,6 +26,27 @@ use crate::config::scene::Scene;
 use crate::config::{ConfigError, Study};
 use crate::doe::design_file::DesignDoc;
 pub use runner::PointRunner;
+
+/// Why a command that runs a series of scenes (`fidelity`, `stability`,
+/// `plan`) stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenesError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error("{label}: {source}")]
+    Engine { label: String, source: crate::engine::EngineError },
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, source: std::io::Error },
+    /// A reference run failed: nothing to compare with.
+    #[error("the reference run failed ({0}); nothing to compare with")]
+    ReferenceFailed(String),
+    /// The request itself cannot be met.
+    #[error("{0}")]
+    Request(String),
+    /// The runs do not support the result asked for.
+    #[error("{0}")]
+    Measurement(String),
+}
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;

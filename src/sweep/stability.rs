@@ -19,14 +19,13 @@
 //! `ok`. Layout: `DIR/reference-seed<k>/`, `DIR/<stage>/dt=<f>/`,
 //! `DIR/stability.json`, `DIR/stability-<stage>.svg`.
 
-use crate::config::ConfigError;
 use crate::config::scene::{Scene, TestKind};
-use crate::engine::{EngineError, RunOptions, Runner};
+use crate::engine::{RunOptions, Runner};
 use crate::pipeline::run_scene;
 use crate::responses::ResponseKey;
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A stage type whose time step is swept.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -190,19 +189,7 @@ pub struct Stability {
 }
 
 /// Why the sweep stopped.
-#[derive(Debug, thiserror::Error)]
-pub enum StabilityError {
-    #[error(transparent)]
-    Config(#[from] ConfigError),
-    #[error("{label}: {source}")]
-    Engine { label: String, source: EngineError },
-    #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, source: std::io::Error },
-    #[error("reference seed {seed} failed ({why}); nothing to compare with")]
-    ReferenceFailed { seed: u64, why: String },
-    #[error("{0}")]
-    Invalid(String),
-}
+pub type StabilityError = super::ScenesError;
 
 /// Copy the finished stage folders of `from` that `to` will reuse (every
 /// stage whose kind is not swept), so only the swept stages run again.
@@ -228,10 +215,10 @@ fn seed_reused_stages(from: &Path, to: &Path, swept: &[&str], plan: &crate::deck
 /// `stability.json` and one figure per stage there.
 pub fn run(scene: &Scene, o: &StabilityOptions, runner: Runner, opts: &RunOptions, out_dir: &Path) -> Result<Stability, StabilityError> {
     if o.stages.is_empty() || o.fractions.is_empty() || o.reference_seeds == 0 {
-        return Err(StabilityError::Invalid("stability needs at least one stage, one fraction and one reference seed".into()));
+        return Err(StabilityError::Request("stability needs at least one stage, one fraction and one reference seed".into()));
     }
     if let Some(f) = o.fractions.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
-        return Err(StabilityError::Invalid(format!("--fractions: {f} is not a positive number")));
+        return Err(StabilityError::Request(format!("--fractions: {f} is not a positive number")));
     }
     let mut tests: Vec<TestKind> = o.stages.iter().map(|s| s.test()).collect();
     tests.sort();
@@ -249,7 +236,7 @@ pub fn run(scene: &Scene, o: &StabilityOptions, runner: Runner, opts: &RunOption
         progress.finished(&format!("{label}: {}", out.status.as_str()), 1.0, t0.elapsed().as_secs_f64(), out.is_complete());
         if !out.is_complete() {
             let why: Vec<String> = out.failures.iter().map(|f| format!("{}: {}", f.stage, f.message)).collect();
-            return Err(StabilityError::ReferenceFailed { seed, why: why.join("; ") });
+            return Err(StabilityError::ReferenceFailed(format!("seed {seed}: {}", why.join("; "))));
         }
         refs.push(out);
     }
@@ -277,6 +264,7 @@ pub fn run(scene: &Scene, o: &StabilityOptions, runner: Runner, opts: &RunOption
         for &f in &o.fractions {
             let mut s = Scene { seed: seeds[0], ..scene.clone() };
             s.numerics.max_dt_fraction = s.numerics.max_dt_fraction.max(f);
+            s.numerics.check_dt_limits = false;
             for k in kinds {
                 s.numerics.stage_dt_fraction.insert(k.to_string(), f);
             }

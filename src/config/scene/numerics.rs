@@ -95,6 +95,10 @@ pub struct Numerics {
     /// `{ compress = 0.3 }`). `ft4cal stability` sweeps it; every value is
     /// held to `max_dt_fraction` like `dt_fraction`.
     pub stage_dt_fraction: std::collections::BTreeMap<String, f64>,
+    /// Refuse a stage whose time step is above the stable limit measured
+    /// for its kind (`crate::deck::limits`), scaled to the scene's
+    /// stiffness and stress. `ft4cal stability` turns it off to go beyond.
+    pub check_dt_limits: bool,
 }
 
 /// The stage kinds a time step can be set for (`numerics.stage_dt_fraction`).
@@ -127,6 +131,7 @@ impl Default for Numerics {
             dumps: false,
             overlap_warning_d: 0.01,
             stage_dt_fraction: Default::default(),
+            check_dt_limits: true,
         }
     }
 }

@@ -1,0 +1,104 @@
+//! Time-step limits measured by `ft4cal stability`
+//! (`docs/numerics.md#time-step-limits`), and how they carry over to other
+//! stiffnesses and stresses.
+//!
+//! A stage blows up when its stiffest contacts oscillate faster than
+//! velocity Verlet can follow, ω·dt ≳ 2, with ω = √(k_n/m*). A Hertz contact
+//! carrying the force F ∝ σ d² of a bed under the normal stress σ has
+//! k_n = 2E*√(R*δ) with δ = (3F/(4E*√R*))^{2/3}, so ω ∝ E^{1/3} σ^{1/6} / d,
+//! while the Rayleigh time is t_R ∝ d √ρ / √E. The stable fraction
+//! dt/t_R ∝ 1/(ω t_R) therefore scales as (E/σ)^{1/6} (size and density
+//! drop out), and a limit measured at (E_m, σ_m) becomes
+//! f(E, σ) = f_m · ((E/σ)/(E_m/σ_m))^{1/6}.
+
+use super::StageKind;
+use crate::config::scene::{GRAVITY_M_S2, Scene};
+use serde::Serialize;
+
+/// A stage kind's limits as measured.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MeasuredLimit {
+    /// `numerics.stage_dt_fraction` key.
+    pub kind: &'static str,
+    /// Largest dt/t_R that ran; the next fraction of the sweep blew up [-].
+    pub stable_fraction: f64,
+    /// The fraction that blew up (`None`: nothing did up to the largest tried).
+    pub blew_up_at: Option<f64>,
+    /// Largest dt/t_R up to which every response stayed in the seed band [-].
+    pub accurate_fraction: Option<f64>,
+    /// Young's modulus of the measurement [Pa].
+    pub young_pa: f64,
+    /// The stage's largest normal stress in the measurement [Pa].
+    pub stress_pa: f64,
+}
+
+/// Where [`MEASURED`] comes from.
+pub const SOURCE: &str = "validation/stability/smoke (ft4cal stability on examples/scenes/smoke.toml)";
+
+/// The measured limits, per stage kind (a kind not listed has none).
+pub const MEASURED: &[MeasuredLimit] = &[];
+
+/// The largest normal stress a stage of `kind` puts on the bed [Pa]: its
+/// set points, or for the preparation the weight of the bed over the
+/// bottom (ρ_p·φ·g·H at the packing fraction φ).
+pub fn stage_stress_pa(kind: &StageKind, scene: &Scene, vessel_height_m: f64) -> f64 {
+    let hydrostatic = scene.material.density_kg_m3 * scene.numerics.packing_fraction * GRAVITY_M_S2 * vessel_height_m;
+    match kind {
+        StageKind::Fill | StageKind::Condition { .. } => hydrostatic,
+        StageKind::ShearPre { sigma_pa } | StageKind::ShearYield { sigma_pa } => *sigma_pa,
+        StageKind::Compress { steps_pa } => steps_pa.iter().copied().fold(hydrostatic, f64::max),
+        StageKind::Wallfric { consolidation_pa, steps_pa } => steps_pa.iter().copied().fold(*consolidation_pa, f64::max),
+    }
+}
+
+/// Scale a measured fraction to Young's modulus `young_pa` and stress
+/// `stress_pa`: f · ((E/σ)/(E_m/σ_m))^{1/6}.
+pub fn scaled(fraction: f64, m: &MeasuredLimit, young_pa: f64, stress_pa: f64) -> f64 {
+    fraction * ((young_pa / stress_pa) / (m.young_pa / m.stress_pa)).powf(1.0 / 6.0)
+}
+
+/// The limits that apply to a stage, scaled to its scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageLimit {
+    pub measured: MeasuredLimit,
+    /// The stable limit at this stage's E and σ [-].
+    pub stable_fraction: f64,
+    /// The accurate limit at this stage's E and σ [-].
+    pub accurate_fraction: Option<f64>,
+    pub stress_pa: f64,
+}
+
+/// The measured limits of stage `kind`, scaled to `scene` (`None`: no measurement).
+pub fn for_stage(kind: &StageKind, scene: &Scene, vessel_height_m: f64, table: &[MeasuredLimit]) -> Option<StageLimit> {
+    let m = *table.iter().find(|m| m.kind == kind.as_str())?;
+    let stress = stage_stress_pa(kind, scene, vessel_height_m);
+    let e = scene.material.young_pa;
+    Some(StageLimit { measured: m, stable_fraction: scaled(m.stable_fraction, &m, e, stress), accurate_fraction: m.accurate_fraction.map(|a| scaled(a, &m, e, stress)), stress_pa: stress })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const M: MeasuredLimit = MeasuredLimit { kind: "compress", stable_fraction: 0.6, blew_up_at: Some(0.8), accurate_fraction: Some(0.4), young_pa: 25e6, stress_pa: 15e3 };
+
+    /// Hand values: 64× the stiffness at the same stress allows 64^{1/6} = 2×
+    /// the fraction; 64× the stress at the same stiffness half of it.
+    #[test]
+    fn limits_scale_as_the_sixth_root_of_stiffness_over_stress() {
+        approx::assert_relative_eq!(scaled(0.6, &M, 64.0 * 25e6, 15e3), 1.2, max_relative = 1e-12);
+        approx::assert_relative_eq!(scaled(0.6, &M, 25e6, 64.0 * 15e3), 0.3, max_relative = 1e-12);
+        approx::assert_relative_eq!(scaled(0.6, &M, 25e6, 15e3), 0.6, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn a_stage_takes_the_limit_of_its_kind_at_its_largest_stress() {
+        let scene = Scene::parse(std::path::Path::new("s.toml"), "[material]\nyoung_pa = 25e6\n").unwrap();
+        let kind = StageKind::Compress { steps_pa: vec![1e3, 15e3] };
+        let l = for_stage(&kind, &scene, 0.01, &[M]).unwrap();
+        assert_eq!((l.stress_pa, l.stable_fraction, l.accurate_fraction), (15e3, 0.6, Some(0.4)));
+        assert_eq!(for_stage(&StageKind::Fill, &scene, 0.01, &[M]), None);
+        // The fill's stress is the bed's weight: 1540·0.5·9.81·0.01 = 75.5 Pa.
+        approx::assert_relative_eq!(stage_stress_pa(&StageKind::Fill, &scene, 0.01), 75.537, max_relative = 1e-12);
+    }
+}
