@@ -295,11 +295,17 @@ fn read_figures(stage: &Stage, dir: &Path, log: Option<&LiggghtsLog>, warnings: 
         return None;
     }
     let lost = log.map_or(0, |l| l.lost_atoms.iter().filter_map(|x| Some(x.original?.saturating_sub(x.current?))).max().unwrap_or(0));
-    let read = parse_print_file(&path).map_err(|e| e.to_string()).and_then(|p| StageFigures::from_table(&p.table, &stage.figures, lost).map_err(|e| e.to_string()));
+    let read = parse_print_file(&path).map_err(|e| e.to_string()).and_then(|p| match StageFigures::from_table(&p.table, &stage.figures, lost) {
+        // A stage that stopped before its first sample has no figures to report.
+        Err(super::figures::FiguresError::Empty) => Ok(None),
+        other => other.map(Some).map_err(|e| e.to_string()),
+    });
     match read {
         Ok(f) => {
-            warnings.extend(f.warnings(&stage.name, &stage.figures));
-            Some(f)
+            if let Some(f) = &f {
+                warnings.extend(f.warnings(&stage.name, &stage.figures));
+            }
+            f
         }
         Err(e) => {
             warnings.push(format!("{}: {FIGURES_FILE} unreadable ({e}): no numerical figures", stage.name));

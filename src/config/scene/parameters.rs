@@ -137,7 +137,8 @@ pub const PARAMETERS: &[Parameter] = &[
         unit: "Pa",
         meaning: "particle Young's modulus",
         key: "material.young_pa",
-        accepts: Accepts::PositiveUpTo(1.2e12),
+        // LIGGGHTS 3.8 refuses E < 5e6 Pa in SI units (a stress case found it at run time).
+        accepts: Accepts::Between(5e6, 1.2e12),
         cohesion: None,
         get: |s| Some(s.material.young_pa),
         set: |s, v| s.material.young_pa = v,
@@ -247,7 +248,8 @@ pub const PARAMETERS: &[Parameter] = &[
         unit: "Pa",
         meaning: "wall Young's modulus",
         key: "wall.young_pa",
-        accepts: Accepts::PositiveUpTo(1.2e12),
+        // LIGGGHTS 3.8 refuses E < 5e6 Pa in SI units (a stress case found it at run time).
+        accepts: Accepts::Between(5e6, 1.2e12),
         cohesion: None,
         get: |s| Some(s.wall_young_pa()),
         set: |s, v| s.wall.young_pa = Some(v),
