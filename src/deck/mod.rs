@@ -40,7 +40,7 @@ pub enum DeckError {
     TimeStepTooLarge { dt_s: f64, rayleigh_s: f64, fraction: f64, max_fraction: f64 },
     /// A stage's time step is above the stable limit measured for its kind.
     #[error(
-        "stage `{stage}`: time step {fraction:.3} of the Rayleigh time is above its stable limit {limit:.3} (measured by ft4cal stability: {kind} ran at {measured} and blew up at {blew_up} with E = {measured_young:.3e} Pa and σ = {measured_stress:.0} Pa, scaled as (E/σ)^(1/6) to this scene's E = {young:.3e} Pa, σ = {stress:.0} Pa; {origin}); lower numerics.dt_fraction or numerics.stage_dt_fraction.{kind}, or set numerics.check_dt_limits = false to run it anyway"
+        "stage `{stage}`: time step {fraction:.3} of the Rayleigh time is above its stable limit {limit:.3} (measured by ft4cal stability: {kind} ran at {measured} {beyond} with E = {measured_young:.3e} Pa and σ = {measured_stress:.0} Pa, scaled as (E/σ)^(1/6) to this scene's E = {young:.3e} Pa, σ = {stress:.0} Pa; {origin}); lower numerics.dt_fraction or numerics.stage_dt_fraction.{kind}, or set numerics.check_dt_limits = false to run it anyway"
     )]
     AboveStableLimit {
         stage: String,
@@ -48,7 +48,7 @@ pub enum DeckError {
         fraction: f64,
         limit: f64,
         measured: f64,
-        blew_up: String,
+        beyond: String,
         measured_young: f64,
         measured_stress: f64,
         young: f64,

@@ -92,6 +92,20 @@ pub struct Stage {
     /// Its time step as a fraction of the Rayleigh time
     /// (`numerics.stage_dt_fraction`, else `dt_fraction`).
     pub dt_fraction: f64,
+    /// The mesh files its deck reads (`../meshes/<file>`), in order of first mention.
+    pub meshes: Vec<String>,
+}
+
+/// The mesh files a deck reads: every `../meshes/<file>` it names.
+fn meshes_read_by(deck: &str) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for part in deck.split("../meshes/").skip(1) {
+        let file: String = part.chars().take_while(|c| !c.is_whitespace()).collect();
+        if !file.is_empty() && !out.contains(&file) {
+            out.push(file);
+        }
+    }
+    out
 }
 
 /// The scales of a stage's numerical figures (`figures.txt`,
@@ -419,7 +433,7 @@ impl<'a> Planner<'a> {
                         fraction,
                         limit: l.stable_fraction,
                         measured: l.measured.stable_fraction,
-                        blew_up: l.measured.blew_up_at.map_or("no fraction tried".into(), |b| b.to_string()),
+                        beyond: l.measured.blew_up_at.map_or("(the largest fraction tried: above it nothing is known)".into(), |b| format!("and blew up at {b}")),
                         measured_young: l.measured.young_pa,
                         measured_stress: l.measured.stress_pa,
                         young: self.scene.material.young_pa,
@@ -447,6 +461,7 @@ impl<'a> Planner<'a> {
                 overlap_warning_d: self.scene.numerics.overlap_warning_d,
             },
             dt_fraction: fraction,
+            meshes: meshes_read_by(&text),
         };
         self.stages.push((stage, text));
         Ok(())
@@ -529,6 +544,13 @@ pub fn tool_torque_factor(scene: &Scene, shear_head: bool) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_deck_reads_the_meshes_it_names() {
+        let deck = "fix head all mesh/surface/stress file ../meshes/head.stl type 3\n# ../meshes/head.stl again\nfix b all mesh/surface file ../meshes/disc.stl type 2\n";
+        assert_eq!(meshes_read_by(deck), ["head.stl", "disc.stl"]);
+        assert!(meshes_read_by("read_restart ../fill/fill.restart\n").is_empty());
+    }
 
     #[test]
     fn prime_seeds_are_primes_above_10000_and_differ_by_salt() {

@@ -340,6 +340,7 @@ mod tests {
             max_steps: 0,
             figures: crate::deck::FigureScales { d_min_m: 1e-4, reference_speed_m_s: 0.1, overlap_warning_d: 0.01 },
             dt_fraction: 0.2,
+            meshes: Vec::new(),
         };
         for garble in [&b""[..], &b" r\xfe,W (./src/modify.cpp:850)\n"[..]] {
             let dir = tempfile::tempdir().unwrap();

@@ -20,7 +20,8 @@ pub const STAGE_STAMP: &str = "stage.json";
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StageKey {
     pub deck_sha256: String,
-    /// SHA-256 of every mesh of the plan (a deck names its mesh files only).
+    /// SHA-256 of every mesh the stage's deck reads ([`Stage::meshes`]; a
+    /// deck names its mesh files only).
     pub meshes_sha256: Vec<String>,
     pub program: PathBuf,
     /// The program and its engine libraries by content: a rebuilt plugin

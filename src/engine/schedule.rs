@@ -36,11 +36,12 @@ pub fn run_stages(
     let bounds: Vec<f64> = manifest.stages.iter().map(|s| s.max_steps as f64).collect();
     let progress = Progress::new(opts.progress, &format!("run ({})", engine.name()), "stages", 0, &bounds, slots);
     let say = |line: String| progress.say(&line);
-    let meshes_sha256: Vec<String> = manifest.meshes.iter().map(|m| m.sha256.clone()).collect();
     let identity = super::identity::ProgramIdentity::of(engine.program()).map_err(|e| EngineError::io(engine.program(), e))?;
+    // A stage depends on the meshes its deck reads, not on those other
+    // tests add to the plan: a compress-only run reuses a full run's fill.
     let key_of = |st: &Stage| StageKey {
         deck_sha256: st.sha256.clone(),
-        meshes_sha256: meshes_sha256.clone(),
+        meshes_sha256: manifest.meshes.iter().filter(|m| st.meshes.contains(&m.file)).map(|m| m.sha256.clone()).collect(),
         program: engine.program().to_path_buf(),
         identity: identity.clone(),
         ranks: engine.ranks(),

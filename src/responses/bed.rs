@@ -43,7 +43,7 @@ pub fn bed(stage: &str, particles: u64, mass_kg: f64, radius_m: f64, height_m: f
         return Err(ResponseError::InvalidParameter {
             what: format!("the bed stage `{stage}` prepared"),
             message: format!(
-                "{particles} particles fill the vessel to a solid fraction of {solid:.3}, below {MIN_SOLID_FRACTION}: the vessel is not full (did the fill settle below the rim before the split?); no test is run on it"
+                "{particles} particles fill the vessel to a solid fraction of {solid:.3}, below {MIN_SOLID_FRACTION}: the vessel is not full (a cohesive fill that stood above the rim, and the split took the rest; cohesion.during_fill = false fills sjkr2 and sjkr3 beds without cohesion); no test is run on it"
             ),
         });
     }

@@ -184,7 +184,7 @@ fn failed_run(scene: &Path, out: &Path) -> serde_json::Value {
 fn a_deck_that_blows_up_is_reported_as_such() {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
-    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\nmax_dt_fraction = 5.0\ndt_fraction = 3.0\n");
+    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\nmax_dt_fraction = 5.0\ndt_fraction = 3.0\ncheck_dt_limits = false\n");
     let r = failed_run(&scene, &dir.path().join("run"));
     let kind = r["failures"][0]["kind"].as_str().unwrap();
     assert!(kind == "lost_atoms" || kind == "nan", "{}", r["failures"]);

@@ -54,3 +54,22 @@ fn stability_sweeps_one_stage_type_finds_its_limit_and_reuses_the_rest() {
     assert!((dt_of("compress") / t_r - 0.3).abs() < 1e-12 && (dt_of("fill") / t_r - 0.2).abs() < 1e-12);
     assert!(std::fs::read_to_string(out.join("stability-compress.svg")).unwrap().starts_with("<svg"));
 }
+
+/// A stage above the stable limit `ft4cal stability` measured for its kind
+/// is refused before any deck is written, with the limit and where it
+/// comes from; `check_dt_limits = false` lets it through.
+#[test]
+fn a_stage_above_its_measured_stable_limit_is_refused_with_the_source() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = |check: bool| format!("tests = [\"compress\"]\n[numerics]\nmax_dt_fraction = 10.0\ncheck_dt_limits = {check}\nstage_dt_fraction = {{ compress = 5.0 }}\n");
+    let refused = scene_file(dir.path(), &text(true));
+    let o = ft4cal().args(["gen-deck", "--scene", refused.to_str().unwrap(), "--out", dir.path().join("a").to_str().unwrap()]).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(err.contains("stage `compress`: time step 5.000 of the Rayleigh time is above its stable limit") && err.contains("validation/stability/smoke"), "{err}");
+    assert!(!dir.path().join("a/compress/in.deck").exists());
+    let allowed = dir.path().join("allowed.toml");
+    std::fs::write(&allowed, text(false)).unwrap();
+    let o = ft4cal().args(["gen-deck", "--scene", allowed.to_str().unwrap(), "--out", dir.path().join("b").to_str().unwrap()]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}

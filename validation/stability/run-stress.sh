@@ -11,7 +11,9 @@ ft4cal="${FT4CAL:-$here/../../target/release/ft4cal}"
 mkdir -p "$out"
 for scene in "$here"/stress/*.toml; do
   name="$(basename "$scene" .toml)"
-  # A refused scene is an outcome too: keep its message.
+  # A refused scene is an outcome too: keep its message. An earlier run's
+  # responses.json must not stand in for this one (its stages are reused).
+  rm -f "$out/$name/responses.json"
   if ! "$ft4cal" run --scene "$scene" --runner liggghts --out "$out/$name" --jobs "$jobs" --quiet > "$out/$name.stdout" 2> "$out/$name.stderr"; then
     echo "$name: ft4cal exited with an error: $(tail -n 3 "$out/$name.stderr" | tr '\n' ' ')"
   fi
@@ -45,6 +47,7 @@ for row in rows:
     worst = max((s for s in row["stages"] if s["max_overlap_d"] is not None), key=lambda s: s["max_overlap_d"], default=None)
     fast = max((s for s in row["stages"] if s["max_speed_ratio"] is not None), key=lambda s: s["max_speed_ratio"], default=None)
     resp = ", ".join(f"{k} {v:.4g}" for k, v in row["responses"].items())
-    print(f"{row['case']:<14} {row['outcome']:<7} deepest overlap {100*worst['max_overlap_d']:.2f} % d_min ({worst['stage']}), "
-          f"fastest {fast['max_speed_ratio']:.1f}× ({fast['stage']}); {resp}; {'; '.join(row['failures'])}")
+    figs = (f"deepest overlap {100*worst['max_overlap_d']:.2f} % d_min ({worst['stage']}), fastest {fast['max_speed_ratio']:.1f}× ({fast['stage']})"
+            if worst and fast else "no figures")
+    print(f"{row['case']:<14} {row['outcome']:<7} {figs}; {resp}; {'; '.join(row['failures'])}")
 PY
