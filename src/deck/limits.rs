@@ -35,8 +35,31 @@ pub struct MeasuredLimit {
 /// Where [`MEASURED`] comes from.
 pub const SOURCE: &str = "validation/stability/smoke (ft4cal stability on examples/scenes/smoke.toml)";
 
-/// The measured limits, per stage kind (a kind not listed has none).
-pub const MEASURED: &[MeasuredLimit] = &[];
+/// E of the smoke scene the limits were measured on [Pa].
+const SMOKE_YOUNG_PA: f64 = 25e6;
+
+/// The measured limits, per stage kind (a kind not listed has none):
+/// `ft4cal stability` on the smoke scene (1 234 particles, SJKR2 60 kJ/m³),
+/// 3 reference seeds at 0.2 t_R, fractions 0.3, 0.5, 0.8, 1.2 (the fill
+/// also 1.8, 2.6 on one seed). The stress of the fill is its bed's weight
+/// over the bottom (smoke vessel H = 1.99 mm: 15.0 Pa).
+pub const MEASURED: &[MeasuredLimit] = &[
+    // Bulk density and compressibility within the seed band up to 1.2;
+    // 2.6 flung the bed out of the vessel.
+    MeasuredLimit { kind: "fill", stable_fraction: 1.8, blew_up_at: Some(2.6), accurate_fraction: Some(1.2), young_pa: SMOKE_YOUNG_PA, stress_pa: 15.05 },
+    // τ_pre 1.38, 1.49 kPa at 0.3, 0.5 (reference 1.51 ± 0.18); 0.58 kPa at 0.8; particles lost at 1.2.
+    MeasuredLimit { kind: "shear_pre", stable_fraction: 0.8, blew_up_at: Some(1.2), accurate_fraction: Some(0.5), young_pa: SMOKE_YOUNG_PA, stress_pa: 3000.0 },
+    MeasuredLimit { kind: "shear_yield", stable_fraction: 0.8, blew_up_at: Some(1.2), accurate_fraction: Some(0.5), young_pa: SMOKE_YOUNG_PA, stress_pa: 3000.0 },
+    // Compressibility 9.79 % at 0.3 (reference 9.76 ± 0.51), 15.2 % at 0.5, 16.1 % at 0.8; particles lost at 1.2.
+    MeasuredLimit { kind: "compress", stable_fraction: 0.8, blew_up_at: Some(1.2), accurate_fraction: Some(0.3), young_pa: SMOKE_YOUNG_PA, stress_pa: 15000.0 },
+];
+
+/// The default `numerics.max_dt_fraction`: the smallest accurate limit
+/// measured (compress, 0.3): above it some stage's responses leave the
+/// seed band on the smoke scene.
+pub fn default_max_fraction() -> f64 {
+    MEASURED.iter().filter_map(|m| m.accurate_fraction).fold(f64::INFINITY, f64::min)
+}
 
 /// The largest normal stress a stage of `kind` puts on the bed [Pa]: its
 /// set points, or for the preparation the weight of the bed over the

@@ -39,7 +39,9 @@ pub struct Numerics {
     pub particles: Option<usize>,
     /// Time step as a fraction of the Rayleigh time of the smallest particle.
     pub dt_fraction: f64,
-    /// Refuse a time step above this fraction of the Rayleigh time.
+    /// Refuse a time step above this fraction of the Rayleigh time
+    /// (default: the smallest accurate limit measured,
+    /// [`crate::deck::limits::default_max_fraction`], 0.3).
     pub max_dt_fraction: f64,
     /// Insert this many times the particles the vessel holds (trim removes the rest).
     pub overfill: f64,
@@ -110,7 +112,7 @@ impl Default for Numerics {
             preset: Preset::Smoke,
             particles: None,
             dt_fraction: 0.2,
-            max_dt_fraction: 0.35,
+            max_dt_fraction: crate::deck::limits::default_max_fraction(),
             overfill: 1.2,
             packing_fraction: 0.5,
             skin_fraction: 0.5,

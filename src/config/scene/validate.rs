@@ -136,7 +136,10 @@ impl Scene {
     fn check_numerics(&self) -> Checked {
         let n = &self.numerics;
         if n.dt_fraction > n.max_dt_fraction {
-            return self.bad("numerics.dt_fraction", format!("{} exceeds numerics.max_dt_fraction = {}", n.dt_fraction, n.max_dt_fraction));
+            return self.bad(
+                "numerics.dt_fraction",
+                format!("{} exceeds numerics.max_dt_fraction = {} (its default is the smallest accurate limit ft4cal stability measured, docs/numerics.md#time-step-limits)", n.dt_fraction, n.max_dt_fraction),
+            );
         }
         for (kind, &f) in &n.stage_dt_fraction {
             let key = format!("numerics.stage_dt_fraction.{kind}");
