@@ -40,8 +40,9 @@ const SMOKE_YOUNG_PA: f64 = 25e6;
 
 /// The measured limits, per stage kind (a kind not listed has none):
 /// `ft4cal stability` on the smoke scene (1 234 particles, SJKR2 60 kJ/m³),
-/// 3 reference seeds at 0.2 t_R, fractions 0.3, 0.5, 0.8, 1.2 (the fill
-/// also 1.8, 2.6 on one seed). The stress of the fill is its bed's weight
+/// 3 reference seeds at 0.2 t_R, fractions 0.3, 0.5, 0.8, 1.2
+/// (`validation/stability/smoke/`; the fill also 1.8, 2.6 on one seed,
+/// `validation/stability/smoke-fill/`). The stress of the fill is its bed's weight
 /// over the bottom (smoke vessel H = 1.99 mm: 15.0 Pa).
 pub const MEASURED: &[MeasuredLimit] = &[
     // Bulk density and compressibility within the seed band up to 1.2;
@@ -52,6 +53,8 @@ pub const MEASURED: &[MeasuredLimit] = &[
     MeasuredLimit { kind: "shear_yield", stable_fraction: 0.8, blew_up_at: Some(1.2), accurate_fraction: Some(0.5), young_pa: SMOKE_YOUNG_PA, stress_pa: 3000.0 },
     // Compressibility 9.79 % at 0.3 (reference 9.76 ± 0.51), 15.2 % at 0.5, 16.1 % at 0.8; particles lost at 1.2.
     MeasuredLimit { kind: "compress", stable_fraction: 0.8, blew_up_at: Some(1.2), accurate_fraction: Some(0.3), young_pa: SMOKE_YOUNG_PA, stress_pa: 15000.0 },
+    // φw 10.51° at 0.3 (reference 10.66 ± 0.62°), 6.99° at 0.5; particles lost at 1.2.
+    MeasuredLimit { kind: "wallfric", stable_fraction: 0.8, blew_up_at: Some(1.2), accurate_fraction: Some(0.3), young_pa: SMOKE_YOUNG_PA, stress_pa: 9000.0 },
 ];
 
 /// The default `numerics.max_dt_fraction`: the smallest accurate limit
