@@ -39,22 +39,8 @@ pub enum DeckError {
     #[error("time step {dt_s:.3e} s is {fraction:.3} of the Rayleigh time {rayleigh_s:.3e} s, above numerics.max_dt_fraction = {max_fraction}; lower numerics.dt_fraction")]
     TimeStepTooLarge { dt_s: f64, rayleigh_s: f64, fraction: f64, max_fraction: f64 },
     /// A stage's time step is above the stable limit measured for its kind.
-    #[error(
-        "stage `{stage}`: time step {fraction:.3} of the Rayleigh time is above its stable limit {limit:.3} (measured by ft4cal stability: {kind} ran at {measured} {beyond} with E = {measured_young:.3e} Pa and σ = {measured_stress:.0} Pa, scaled as (E/σ)^(1/6) to this scene's E = {young:.3e} Pa, σ = {stress:.0} Pa; {origin}); lower numerics.dt_fraction or numerics.stage_dt_fraction.{kind}, or set numerics.check_dt_limits = false to run it anyway"
-    )]
-    AboveStableLimit {
-        stage: String,
-        kind: String,
-        fraction: f64,
-        limit: f64,
-        measured: f64,
-        beyond: String,
-        measured_young: f64,
-        measured_stress: f64,
-        young: f64,
-        stress: f64,
-        origin: &'static str,
-    },
+    #[error("{0}")]
+    AboveStableLimit(Box<AboveStableLimit>),
     /// The scene cannot be turned into decks.
     #[error("scene: {0}")]
     Scene(String),
@@ -68,4 +54,32 @@ pub enum DeckError {
         #[source]
         source: std::io::Error,
     },
+}
+
+/// A stage whose time step is above the stable limit measured for its kind
+/// ([`limits`]), and where that limit comes from.
+#[derive(Debug)]
+pub struct AboveStableLimit {
+    pub stage: String,
+    pub kind: String,
+    pub fraction: f64,
+    pub limit: f64,
+    pub measured: f64,
+    /// "and blew up at X", or that the measured fraction was the largest tried.
+    pub beyond: String,
+    pub measured_young: f64,
+    pub measured_stress: f64,
+    pub young: f64,
+    pub stress: f64,
+    pub origin: &'static str,
+}
+
+impl std::fmt::Display for AboveStableLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "stage `{}`: time step {:.3} of the Rayleigh time is above its stable limit {:.3} (measured by ft4cal stability: {} ran at {} {} with E = {:.3e} Pa and σ = {:.0} Pa, scaled as (E/σ)^(1/6) to this scene's E = {:.3e} Pa, σ = {:.0} Pa; {}); lower numerics.dt_fraction or numerics.stage_dt_fraction.{}, or set numerics.check_dt_limits = false to run it anyway",
+            self.stage, self.fraction, self.limit, self.kind, self.measured, self.beyond, self.measured_young, self.measured_stress, self.young, self.stress, self.origin, self.kind
+        )
+    }
 }
