@@ -286,6 +286,14 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &Outcome) -> StageOutcome {
     }
 }
 
+/// Particles the log says were lost: original − current of its lost-atoms
+/// lines, and at least 1 when one was logged (LIGGGHTS 3.8 prints
+/// "Lost atoms: original 2 current 2" while its thermo holds 1 234 atoms:
+/// the counts it prints are wrong, the loss is not).
+fn lost_particles(l: &LiggghtsLog) -> u64 {
+    l.lost_atoms.iter().map(|x| x.original.zip(x.current).map_or(0, |(o, c)| o.saturating_sub(c)).max(1)).max().unwrap_or(0)
+}
+
 /// The stage's numerical figures from its `figures.txt`, with the lost
 /// particles from its log; their warnings (and a figures file that cannot
 /// be read) go into `warnings`. `None` when the stage wrote none.
@@ -294,7 +302,7 @@ fn read_figures(stage: &Stage, dir: &Path, log: Option<&LiggghtsLog>, warnings: 
     if !path.is_file() {
         return None;
     }
-    let lost = log.map_or(0, |l| l.lost_atoms.iter().filter_map(|x| Some(x.original?.saturating_sub(x.current?))).max().unwrap_or(0));
+    let lost = log.map_or(0, lost_particles);
     let read = parse_print_file(&path).map_err(|e| e.to_string()).and_then(|p| match StageFigures::from_table(&p.table, &stage.figures, lost) {
         // A stage that stopped before its first sample has no figures to report.
         Err(super::figures::FiguresError::Empty) => Ok(None),
@@ -318,6 +326,16 @@ fn read_figures(stage: &Stage, dir: &Path, log: Option<&LiggghtsLog>, warnings: 
 mod tests {
     use super::*;
     use crate::deck::StageKind;
+
+    /// The counts a lost-atoms line gives, or at least 1 when they cannot
+    /// be right (LIGGGHTS 3.8's "original 2 current 2" after a blow-up).
+    #[test]
+    fn lost_particles_count_at_least_one_when_a_loss_is_logged() {
+        let log = |text: &str| parse_log(text).unwrap();
+        assert_eq!(lost_particles(&log("WARNING: Lost atoms: original 100 current 97 (./src/thermo.cpp:445)\n")), 3);
+        assert_eq!(lost_particles(&log("ERROR: Lost atoms: original 2 current 2 (./src/thermo.cpp:445)\n")), 1);
+        assert_eq!(lost_particles(&log("Step Atoms\n")), 0);
+    }
 
     fn capture(name: &str) -> Vec<u8> {
         std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/liggghts").join(name)).unwrap()
