@@ -100,11 +100,18 @@ pub fn spawn(launch: &Launch) -> std::io::Result<Running> {
     // its MPI ranks), which a Ctrl-C or kill of ft4cal no longer reaches: ask
     // the kernel to send SIGTERM when the spawning thread dies, so an
     // interrupted ft4cal never leaves LIGGGHTS running in a sweep directory.
-    // SAFETY: `prctl` is async-signal-safe and touches no memory of ours.
+    // A parent killed between the fork and the prctl sends nothing (a kill
+    // trial at 0.4 s left two fills running): the child checks that its
+    // parent is still the one that forked it, and gives up otherwise.
+    let parent = std::process::id() as libc::pid_t;
+    // SAFETY: `prctl` and `getppid` are async-signal-safe and touch no memory of ours.
     unsafe {
-        cmd.pre_exec(|| {
+        cmd.pre_exec(move || {
             if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM as libc::c_ulong, 0, 0, 0) != 0 {
                 return Err(std::io::Error::last_os_error());
+            }
+            if libc::getppid() != parent {
+                return Err(std::io::Error::other("ft4cal exited before the stage started"));
             }
             Ok(())
         });
