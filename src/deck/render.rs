@@ -34,7 +34,8 @@ const TEMPLATES: &[(&str, &str)] = &[
 const SAMPLE_EVERY: usize = 10;
 
 /// Samples of the numerical figures per window: each costs one extra
-/// force pass (0.5 % of the pair time at 2 000-step windows).
+/// force pass (one per 200 steps at 2 000-step windows: about 0.5 % of
+/// the pair time by count, not benchmarked).
 const FIGURES_PER_WINDOW: usize = 10;
 
 /// What a stage does (and the set points its responses are read against),

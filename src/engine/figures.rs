@@ -69,7 +69,7 @@ impl StageFigures {
         let mesh = col("mesh_max")?;
         let tool = mesh.iter().any(|x| *x > EMPTY_BELOW).then(|| max_of(mesh) / d);
         let means: Vec<f64> = col("pair_mean")?.iter().copied().filter(|x| *x > 0.0).collect();
-        let mean = if means.is_empty() { 0.0 } else { means.iter().sum::<f64>() / means.len() as f64 / d };
+        let mean = if means.is_empty() { 0.0 } else { crate::responses::stats::mean(&means) / d };
         let speed = max_of(col("speed_max")?);
         let ke = *col("ke")?.last().expect("a non-empty table has a last row");
         Ok(StageFigures {

@@ -131,10 +131,8 @@ impl Reference {
         for k in ResponseKey::ALL {
             let v: Vec<f64> = runs.iter().filter_map(|r| r.get(&k).copied()).collect();
             if v.len() == runs.len() && !v.is_empty() {
-                let m = v.iter().sum::<f64>() / v.len() as f64;
-                let s = if v.len() > 1 { (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt() } else { 0.0 };
-                mean.insert(k, m);
-                sd.insert(k, s);
+                mean.insert(k, crate::responses::stats::mean(&v));
+                sd.insert(k, crate::responses::stats::std_dev(&v));
             }
         }
         Reference { dt_fraction, seeds, mean, sd }
@@ -276,7 +274,6 @@ pub fn run(scene: &Scene, o: &StabilityOptions, runner: Runner, opts: &RunOption
             let t0 = std::time::Instant::now();
             let out = run_scene(&s, runner, &run_opts, &dir).map_err(|source| StabilityError::Engine { label: label.clone(), source })?;
             let swept = |name: &str| plan.manifest.stage(name).is_some_and(|x| kinds.contains(&x.kind.as_str()));
-            let failure = out.failures.iter().find(|x| swept(&x.stage));
             let overlap = out.stages.iter().filter(|x| swept(&x.name)).filter_map(|x| Some(x.figures.as_ref()?.max_overlap_d)).reduce(f64::max);
             let mut drift = false;
             for (k, errs) in r.response_error.iter_mut() {
@@ -287,7 +284,8 @@ pub fn run(scene: &Scene, o: &StabilityOptions, runner: Runner, opts: &RunOption
                 drift |= matches!((e, r.noise_band.get(k)), (Some(e), Some(b)) if e.abs() > *b);
                 errs.push(e);
             }
-            let status = if failure.is_some() || !out.is_complete() {
+            // Any failed stage: the swept one, or one after it that its blow-up broke.
+            let status = if !out.is_complete() {
                 FractionStatus::Unstable
             } else if drift {
                 FractionStatus::Drift

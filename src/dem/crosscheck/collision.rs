@@ -212,15 +212,7 @@ pub fn measure(case: &CollisionCase, frames: &[Frame]) -> Result<CollisionFigure
 /// Least-squares slope of ln(error) against ln(dt): the order p of
 /// error ∝ dt^p (`None` with fewer than two positive errors).
 pub fn convergence_order(dt_and_error: &[(f64, f64)]) -> Option<f64> {
-    let pts: Vec<(f64, f64)> = dt_and_error.iter().filter(|(d, e)| *d > 0.0 && *e > 0.0).map(|(d, e)| (d.ln(), e.ln())).collect();
-    if pts.len() < 2 {
-        return None;
-    }
-    let n = pts.len() as f64;
-    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    Some(sxy / sxx)
+    crate::plan::scatter::PowerLaw::fit(dt_and_error).map(|p| p.exponent)
 }
 
 /// Steps per contact of the convergence study (dt halves each time).
