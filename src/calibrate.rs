@@ -44,6 +44,10 @@ pub enum CalibrateError {
     Html(#[from] crate::report::html::HtmlError),
     #[error("{}: {source}", path.display())]
     Io { path: PathBuf, source: std::io::Error },
+    /// The sweep has not run every point (written for submission by hand,
+    /// or Slurm tasks that ended without results): nothing to fit yet.
+    #[error("{0}")]
+    SweepNotDone(String),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> CalibrateError + '_ {
@@ -85,6 +89,16 @@ pub fn calibrate(req: &CalibrateRequest, runner: &PointRunner, sweep_opts: &Swee
     let sweep_dir = out.join("sweep");
     say(&format!("[2/5] sweep into {}", sweep_dir.display()));
     let sweep = run_sweep(study, runner, &sweep_dir, sweep_opts)?;
+    if let Some(script) = &sweep.emitted {
+        return Err(CalibrateError::SweepNotDone(format!(
+            "the sweep's batch script is {} (nothing submitted): submit it with `sbatch`, then run this command again without --emit-only",
+            script.display()
+        )));
+    }
+    if !sweep.unfinished.is_empty() {
+        let which: Vec<String> = sweep.unfinished.iter().map(|(r, how)| format!("point {r}: {how}")).collect();
+        return Err(CalibrateError::SweepNotDone(format!("{} sweep point(s) have no results ({}); run this command again to submit them again", which.len(), which.join("; "))));
+    }
     say(&format!("      {} points: {} reused, {} run, {} failed", sweep.total, sweep.already_done, sweep.ran, sweep.failed.len()));
 
     say("[3/5] fit");

@@ -233,8 +233,15 @@ pub struct StageArgs {
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Scene file (TOML).
-    #[arg(long)]
-    pub scene: PathBuf,
+    #[arg(long, required_unless_present = "study", conflicts_with = "study")]
+    pub scene: Option<PathBuf>,
+    /// Instead of --scene: one design point of a study, exactly as a sweep
+    /// runs it (with --point; the Slurm executor's array tasks run this).
+    #[arg(long, requires = "point")]
+    pub study: Option<PathBuf>,
+    /// The design point's run number (1-based, as in `ft4cal design`).
+    #[arg(long, requires = "study")]
+    pub point: Option<usize>,
     /// Engine that runs the scene.
     #[arg(long, value_enum)]
     pub runner: RunnerArg,
@@ -351,6 +358,53 @@ pub struct ChangedArgs {
     pub keep_changed: bool,
 }
 
+/// Where a sweep's points run, and how Slurm is asked.
+#[derive(Debug, Args, Clone)]
+pub struct ExecutorArgs {
+    /// Where the points run: on this machine, or as one Slurm job array.
+    #[arg(long, value_enum, default_value_t = ExecutorArg::Local)]
+    pub executor: ExecutorArg,
+    /// Slurm partition (#SBATCH --partition; default: the study's [slurm] partition, else the cluster's default).
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Time limit of each array task (#SBATCH --time, Slurm's format, e.g. 2:00:00).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// Array tasks running at once (the %K of --array).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub array_limit: Option<u32>,
+    /// An extra #SBATCH argument, e.g. --sbatch=--account=dem (repeatable;
+    /// after the study's [slurm] sbatch lines).
+    #[arg(long, allow_hyphen_values = true)]
+    pub sbatch: Vec<String>,
+    /// Write the batch script (DIR/slurm/sweep.sbatch) and the manifest,
+    /// submit nothing; the same command without it collects the results later.
+    #[arg(long)]
+    pub emit_only: bool,
+    /// How array tasks start a stage's MPI ranks (default: mpirun).
+    #[arg(long, value_enum)]
+    pub mpi_launcher: Option<LauncherArg>,
+    /// Seconds between two looks at the queue (default: 10).
+    #[arg(long)]
+    pub poll_interval: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ExecutorArg {
+    /// This machine (the default).
+    Local,
+    /// One Slurm job array: sbatch, then squeue/sacct until every task ended.
+    Slurm,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LauncherArg {
+    /// mpirun -np N (OpenMPI uses the Slurm allocation).
+    Mpirun,
+    /// srun --ntasks=N (the cluster's MPI must support srun's PMI).
+    Srun,
+}
+
 impl From<ChangedArgs> for ft4cal::sweep::ChangedPoints {
     fn from(a: ChangedArgs) -> Self {
         match (a.rerun_changed, a.keep_changed) {
@@ -380,6 +434,8 @@ pub struct SweepArgs {
     pub retry_failed: bool,
     #[command(flatten)]
     pub changed: ChangedArgs,
+    #[command(flatten)]
+    pub exec: ExecutorArgs,
     /// Show no progress (by default a bar on a terminal, plain lines on stderr otherwise).
     #[arg(long)]
     pub quiet: bool,
@@ -468,6 +524,8 @@ pub struct CalibrateArgs {
     pub cores: CoreArgs,
     #[command(flatten)]
     pub changed: ChangedArgs,
+    #[command(flatten)]
+    pub exec: ExecutorArgs,
     /// Show no progress (by default a bar on a terminal, plain lines on stderr otherwise).
     #[arg(long)]
     pub quiet: bool,

@@ -14,7 +14,7 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
     let runner = Runner::from(a.runner);
     runner.check()?;
     let points = PointRunner { runner, options: super::run_options(&a.cores) };
-    let opts = SweepOptions { jobs: a.cores.jobs.map(|j| j as usize), retry_failed: false, progress: ProgressMode::from_quiet(a.quiet), changed: a.changed.into() };
+    let opts = SweepOptions { jobs: a.cores.jobs.map(|j| j as usize), retry_failed: false, progress: ProgressMode::from_quiet(a.quiet), changed: a.changed.into(), executor: super::executor(&a.exec, &study)? };
     let say = |line: &str| eprintln!("{line}");
     let req = CalibrateRequest { study: &study, targets: &targets, targets_path: &a.targets, material: &a.material };
     let c = ft4cal::calibrate::calibrate(&req, &points, &opts, &a.out, &say)?;

@@ -14,7 +14,8 @@ mod run;
 mod stability;
 mod sweep;
 
-use crate::cli::{Command, CoreArgs, StageArgs};
+use crate::cli::{Command, CoreArgs, ExecutorArg, ExecutorArgs, LauncherArg, StageArgs};
+use anyhow::bail;
 use ft4cal::engine::RunOptions;
 
 /// Run one command.
@@ -52,4 +53,42 @@ fn stage_options(a: &StageArgs, scene: &ft4cal::config::scene::Scene) -> RunOpti
         o.jobs = o.ranks_for(scene);
     }
     o
+}
+
+/// The executor of `--executor` and its Slurm flags, over the study's
+/// `[slurm]` table (flags win; `--sbatch` lines come after the study's).
+fn executor(a: &ExecutorArgs, study: &ft4cal::config::Study) -> anyhow::Result<ft4cal::sweep::Executor> {
+    use ft4cal::sweep::slurm::{MpiLauncher, SlurmOptions};
+    if a.executor == ExecutorArg::Local {
+        let given = [
+            ("--partition", a.partition.is_some()),
+            ("--time", a.time.is_some()),
+            ("--array-limit", a.array_limit.is_some()),
+            ("--sbatch", !a.sbatch.is_empty()),
+            ("--emit-only", a.emit_only),
+            ("--mpi-launcher", a.mpi_launcher.is_some()),
+            ("--poll-interval", a.poll_interval.is_some()),
+        ];
+        if let Some((flag, _)) = given.iter().find(|(_, g)| *g) {
+            bail!("{flag} is a Slurm option: give it with --executor slurm");
+        }
+        return Ok(ft4cal::sweep::Executor::Local);
+    }
+    let poll = a.poll_interval.unwrap_or(10.0);
+    if !(poll.is_finite() && (0.1..=3600.0).contains(&poll)) {
+        bail!("--poll-interval {poll}: give seconds between 0.1 and 3600");
+    }
+    let s = &study.slurm;
+    Ok(ft4cal::sweep::Executor::Slurm(SlurmOptions {
+        partition: a.partition.clone().or_else(|| s.partition.clone()),
+        time: a.time.clone().or_else(|| s.time.clone()),
+        array_limit: a.array_limit.map(|k| k as usize).or(s.array_limit),
+        sbatch: s.sbatch.iter().chain(&a.sbatch).cloned().collect(),
+        emit_only: a.emit_only,
+        launcher: match a.mpi_launcher {
+            Some(LauncherArg::Srun) => MpiLauncher::Srun,
+            _ => MpiLauncher::Mpirun,
+        },
+        poll: std::time::Duration::from_secs_f64(poll),
+    }))
 }

@@ -17,6 +17,11 @@
 //! axial = 1.0                      # optional: axial runs at coded ±α appended (central composite)
 //! [factors]                        # name = [low, high], in the scene's units
 //! young_pa = [20e6, 30e6]
+//! [slurm]                          # optional: for `sweep --executor slurm`
+//! partition = "short"
+//! time = "4:00:00"                 # per array task
+//! array_limit = 8                  # tasks at once
+//! sbatch = ["--account=dem"]       # extra #SBATCH lines
 //! ```
 
 use super::{load_toml, ConfigError};
@@ -38,6 +43,25 @@ struct StudyFile {
     #[serde(default)]
     design: DesignSection,
     factors: OrderedMap<[f64; 2]>,
+    #[serde(default)]
+    slurm: StudySlurm,
+}
+
+/// The study's `[slurm]` table: how its sweep asks Slurm for each array
+/// task (`ft4cal sweep --executor slurm`; flags given on the command line
+/// win, `--sbatch` lines add to `sbatch`).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySlurm {
+    /// `#SBATCH --partition`.
+    pub partition: Option<String>,
+    /// `#SBATCH --time` per array task, in Slurm's format (`2:00:00`).
+    pub time: Option<String>,
+    /// Array tasks running at once (`%K`).
+    pub array_limit: Option<usize>,
+    /// Extra `#SBATCH` arguments, one per line: `["--account=dem", "--qos=short"]`.
+    #[serde(default)]
+    pub sbatch: Vec<String>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -102,6 +126,8 @@ pub struct Study {
     /// Scene parameters fixed for the whole study, applied before the factors.
     pub fixed: Vec<(String, f64)>,
     pub design: Design,
+    /// `[slurm]`: defaults of the Slurm executor.
+    pub slurm: StudySlurm,
 }
 
 /// Every factor and fixed value names a scene parameter (canonical name or
@@ -168,6 +194,9 @@ impl Study {
             Some(a) => design.with_axial(a).map_err(|e| ConfigError::invalid(path, "design.axial", e.to_string()))?,
             None => design,
         };
-        Ok(Study { path: path.to_path_buf(), scene, tests, fixed: raw.fixed.0, design })
+        if raw.slurm.array_limit == Some(0) {
+            return Err(ConfigError::invalid(path, "slurm.array_limit", "0 tasks at once: give at least 1 (or leave it out for no limit)"));
+        }
+        Ok(Study { path: path.to_path_buf(), scene, tests, fixed: raw.fixed.0, design, slurm: raw.slurm })
     }
 }

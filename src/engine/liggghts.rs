@@ -75,7 +75,13 @@ impl Liggghts {
     /// `needs_plugin`) and, for more than one rank, the MPI launcher.
     pub fn new(scene: &Scene, needs_plugin: bool, ranks: usize) -> Result<Liggghts, EngineError> {
         let program = executable(scene, needs_plugin)?;
-        let mpirun = scene.resolve(&scene.engine.mpirun);
+        // $FT4CAL_MPIRUN (the Slurm executor's `--mpi-launcher srun`) wins
+        // over the scene's: how ranks start is the machine's business, not
+        // the scene's, and stays out of its provenance key.
+        let mpirun = match std::env::var_os("FT4CAL_MPIRUN").filter(|v| !v.is_empty()) {
+            Some(v) => PathBuf::from(v),
+            None => scene.resolve(&scene.engine.mpirun),
+        };
         if ranks > 1 && find_program(&mpirun).is_none() {
             return Err(EngineError::MissingProgram { what: "MPI launcher".into(), path: mpirun, hint: "install OpenMPI or use 1 rank".into() });
         }

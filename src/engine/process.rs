@@ -64,6 +64,22 @@ pub struct Running {
     launch: Launch,
 }
 
+/// The launcher's words before the program: `srun --ntasks=N
+/// --kill-on-bad-exit=1` for Slurm's srun (inside an allocation), else
+/// OpenMPI's `mpirun -np N [--allow-run-as-root] --oversubscribe`.
+fn mpi_launch_args(mpirun: &Path, ranks: usize) -> Vec<String> {
+    let launcher = mpirun.to_string_lossy().into_owned();
+    if mpirun.file_name().is_some_and(|n| n == "srun") {
+        return vec![launcher, format!("--ntasks={ranks}"), "--kill-on-bad-exit=1".into()];
+    }
+    let mut argv = vec![launcher, "-np".to_string(), ranks.to_string()];
+    if nix_is_root() {
+        argv.push("--allow-run-as-root".into());
+    }
+    argv.push("--oversubscribe".into());
+    argv
+}
+
 /// Start a process: `[mpirun -np N] [stdbuf -o0 -e0] program args…`
 /// with stdout and stderr to `screen.txt` in its directory, in its own
 /// process group (so a time-out kills MPI ranks too).
@@ -76,12 +92,7 @@ pub fn spawn(launch: &Launch) -> std::io::Result<Running> {
     let screen_err = screen.try_clone()?;
     let mut argv: Vec<String> = Vec::new();
     if launch.ranks > 1 {
-        argv.push(launch.mpirun.to_string_lossy().into_owned());
-        argv.extend(["-np".to_string(), launch.ranks.to_string()]);
-        if nix_is_root() {
-            argv.push("--allow-run-as-root".into());
-        }
-        argv.push("--oversubscribe".into());
+        argv.extend(mpi_launch_args(&launch.mpirun, launch.ranks));
     }
     // Unbuffered output: MPI_Abort would otherwise lose the ERROR line.
     if find_program(Path::new("stdbuf")).is_some() {

@@ -20,6 +20,7 @@ pub mod audit;
 pub mod fidelity;
 pub mod stability;
 pub mod runner;
+pub mod slurm;
 pub mod store;
 
 use crate::config::scene::Scene;
@@ -66,6 +67,18 @@ pub enum SweepError {
     Point { run: usize, message: String },
     #[error("{}: {message}", path.display())]
     Changed { path: PathBuf, message: String },
+    #[error("slurm: {0}")]
+    Slurm(#[from] slurm::SlurmError),
+}
+
+/// Where a sweep's points run.
+#[derive(Debug, Clone, Default)]
+pub enum Executor {
+    /// On this machine, `jobs / ranks` points at a time (the default).
+    #[default]
+    Local,
+    /// As one Slurm job array ([`slurm`]).
+    Slurm(slurm::SlurmOptions),
 }
 
 /// What a sweep does with finished points whose inputs changed (their
@@ -94,6 +107,7 @@ pub struct SweepOptions {
     pub progress: ProgressMode,
     /// Finished points computed from other inputs.
     pub changed: ChangedPoints,
+    pub executor: Executor,
 }
 
 /// What a sweep did.
@@ -105,6 +119,15 @@ pub struct SweepSummary {
     pub failed: Vec<usize>,
     /// Finished points whose inputs changed, kept (`--keep-changed`) or run again (`--rerun-changed`).
     pub changed: Vec<usize>,
+    /// Slurm: the arrays submitted now.
+    pub submitted: Vec<String>,
+    /// Slurm: the arrays found queued or running and waited for.
+    pub waited_for: Vec<String>,
+    /// Slurm with `emit_only`: the batch script written for the user to submit.
+    pub emitted: Option<PathBuf>,
+    /// Slurm: points whose task ended without a `responses.json` (cancelled,
+    /// timed out, killed, or `ft4cal run` could not start), with how.
+    pub unfinished: Vec<(usize, String)>,
 }
 
 /// The study's scene before any factor is set: the base scene with the
@@ -148,7 +171,20 @@ pub fn point_scenes(study: &Study, base: &Scene) -> Result<Vec<(usize, Scene)>, 
 pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
     let base = Scene::load(&study.scene)?;
     let points = point_scenes(study, &base)?;
-    let store = Store::open(out, DesignDoc::new(&study.design), base.seed)?;
+    // Slurm: the tasks still queued or running write into their run
+    // directories; the store leaves those alone.
+    let slurm = match &opts.executor {
+        Executor::Slurm(so) => {
+            std::fs::create_dir_all(out).map_err(|e| SweepError::Io { path: out.to_path_buf(), source: e })?;
+            let abs = std::fs::canonicalize(out).map_err(|e| SweepError::Io { path: out.to_path_buf(), source: e })?;
+            let name = slurm::job_name(study, &abs);
+            let flying = slurm::in_flight(&name, so.emit_only)?;
+            Some((so, abs, name, flying))
+        }
+        Executor::Local => None,
+    };
+    let busy: std::collections::BTreeSet<usize> = slurm.as_ref().map(|(_, _, _, f)| f.keys().copied().collect()).unwrap_or_default();
+    let store = Store::open_keeping(out, DesignDoc::new(&study.design), base.seed, &busy)?;
     let mut summary = SweepSummary { total: points.len(), ..Default::default() };
     let mut todo = Vec::new();
     let mut refused: Vec<String> = Vec::new();
@@ -188,10 +224,17 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
         });
     }
     store.write_results()?;
+    let ranks = runner.options.ranks_for(&base);
+    if let Some((so, abs, name, flying)) = &slurm {
+        let bounds = todo.iter().map(|(r, s)| (*r, runner.cost_bound(s))).collect();
+        let runs: Vec<usize> = todo.iter().map(|(r, _)| *r).collect();
+        let s = slurm::SlurmSweep { study, store: &store, out: abs, runner: runner.name(), ranks, job_name: name, bounds };
+        slurm::run(&s, &runs, flying, &mut summary, opts, so)?;
+        return Ok(summary);
+    }
     if todo.is_empty() {
         return Ok(summary);
     }
-    let ranks = runner.options.ranks_for(&base);
     let jobs = (opts.jobs.unwrap_or(ranks).max(1) / ranks).max(1).min(todo.len());
     let bounds: Vec<f64> = todo.iter().map(|(_, s)| runner.cost_bound(s)).collect();
     let bar = Progress::new(opts.progress, &format!("sweep ({})", runner.name()), "points", summary.total - todo.len(), &bounds, jobs);

@@ -5,6 +5,7 @@ use crate::doe::design_file::DesignDoc;
 use crate::engine::RunRecord;
 use crate::responses::ResponseKey;
 use crate::util::write_atomic;
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 /// State of one design point on disk.
@@ -29,10 +30,20 @@ impl Store {
     /// the same design, else the study changed and mixing results would be
     /// wrong.
     pub fn open(dir: &Path, design: DesignDoc, scene_seed: u64) -> Result<Store, SweepError> {
+        Store::open_keeping(dir, design, scene_seed, &BTreeSet::new())
+    }
+
+    /// [`Store::open`], leaving the run directories of `busy` runs as they
+    /// are: their writers (Slurm tasks, maybe on other machines) are not
+    /// this machine's processes.
+    pub fn open_keeping(dir: &Path, design: DesignDoc, scene_seed: u64, busy: &BTreeSet<usize>) -> Result<Store, SweepError> {
         // A killed sweep may have left a write half done: its temporary
-        // (never the file it was replacing) goes. Depth 3 reaches a stage's
-        // files, DIR/runs/run-001/STAGE/.
-        crate::util::remove_stale_temporaries(dir, 3);
+        // (never the file it was replacing) goes: in DIR, DIR/slurm/, and in
+        // each run's directory down to its stages' files, DIR/runs/run-001/STAGE/.
+        crate::util::remove_stale_temporaries(dir, 1);
+        for r in design.runs.iter().filter(|r| !busy.contains(&r.run)) {
+            crate::util::remove_stale_temporaries(&Store::run_dir(dir, r.run), 1);
+        }
         let path = dir.join("design.json");
         let write = |design: &DesignDoc| -> Result<(), SweepError> {
             let json = serde_json::to_string_pretty(design).map_err(|e| SweepError::Store { path: path.clone(), message: e.to_string() })?;
