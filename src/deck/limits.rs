@@ -77,6 +77,24 @@ pub fn stage_stress_pa(kind: &StageKind, scene: &Scene, vessel_height_m: f64) ->
     }
 }
 
+/// The overlap of a mean contact in a bed at rest under normal stress
+/// `stress_pa` [m], by Hertz, for a hand comparison with the measured ones.
+///
+/// A bed of spheres of diameter d at solid fraction φ with Z contacts each
+/// carries σ = φ Z F / (π d²) (the mean-field stress of a contact network),
+/// so a contact carries F = π σ d² / (φ Z); Hertz between two equal spheres,
+/// F = (4/3) E* √R* δ^{3/2} with E* = E / (2 (1 − ν²)) and R* = d/4, gives
+/// δ = (3 F / (4 E* √R*))^{2/3}. Taken at φ Z = 0.6 · 6 (a random packing):
+/// force chains and tools carry several times the mean, so the deepest
+/// overlaps are a few times δ.
+pub fn static_hertz_overlap_m(stress_pa: f64, young_pa: f64, poisson: f64, diameter_m: f64) -> f64 {
+    const PHI_Z: f64 = 0.6 * 6.0;
+    let force = std::f64::consts::PI * stress_pa * diameter_m * diameter_m / PHI_Z;
+    let e_star = young_pa / (2.0 * (1.0 - poisson * poisson));
+    let r_star = diameter_m / 4.0;
+    (3.0 * force / (4.0 * e_star * r_star.sqrt())).powf(2.0 / 3.0)
+}
+
 /// Scale a measured fraction to Young's modulus `young_pa` and stress
 /// `stress_pa`: f · ((E/σ)/(E_m/σ_m))^{1/6}.
 pub fn scaled(fraction: f64, m: &MeasuredLimit, young_pa: f64, stress_pa: f64) -> f64 {
@@ -126,5 +144,18 @@ mod tests {
         assert_eq!(for_stage(&StageKind::Fill, &scene, 0.01, &[M]), None);
         // The fill's stress is the bed's weight: 1540·0.5·9.81·0.01 = 75.5 Pa.
         approx::assert_relative_eq!(stage_stress_pa(&StageKind::Fill, &scene, 0.01), 75.537, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn static_hertz_overlap_by_hand() {
+        // σ = 15 kPa, E = 25 MPa, ν = 0.3, d = 200 µm, by hand:
+        // F = π·15e3·(2e-4)²/3.6 = 5.23599e-4 N; E* = 25e6/1.82 = 1.373626e7 Pa;
+        // √R* = √5e-5 = 7.071068e-3; δ^{3/2} = 3F/(4E*√R*) = 4.0430e-9;
+        // δ = 2.5379e-6 m (1.27 % of d).
+        let d = static_hertz_overlap_m(15e3, 25e6, 0.3, 200e-6);
+        approx::assert_relative_eq!(d, 2.5379e-6, max_relative = 1e-4);
+        // δ ∝ σ^{2/3} E^{-2/3}: 8× the stress gives 4× the overlap, 8× the modulus a quarter.
+        approx::assert_relative_eq!(static_hertz_overlap_m(8.0 * 15e3, 25e6, 0.3, 200e-6) / d, 4.0, max_relative = 1e-12);
+        approx::assert_relative_eq!(static_hertz_overlap_m(15e3, 8.0 * 25e6, 0.3, 200e-6) / d, 0.25, max_relative = 1e-12);
     }
 }

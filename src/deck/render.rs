@@ -121,6 +121,12 @@ pub struct FigureScales {
     /// A deepest overlap above this fraction of `d_min_m` is a warning
     /// (`numerics.overlap_warning_d`).
     pub overlap_warning_d: f64,
+    /// The largest normal stress of the stage [Pa] ([`super::limits::stage_stress_pa`]).
+    pub stress_pa: f64,
+    /// The static Hertz overlap of a mean contact under `stress_pa`, / d_min
+    /// ([`super::limits::static_hertz_overlap_m`]): what a bed at rest
+    /// overlaps whatever the time step.
+    pub static_overlap_d: f64,
 }
 
 /// The file of a stage's numerical figures.
@@ -445,6 +451,15 @@ impl<'a> Planner<'a> {
             .tera
             .render(template, &ctx)
             .map_err(|e| DeckError::Template { template: template.into(), message: error_chain(&e) })?;
+        let m = &self.scene.material;
+        let stress_pa = super::limits::stage_stress_pa(&spec.kind, self.scene, self.geometry.vessel_height_m);
+        let figures = FigureScales {
+            d_min_m: self.geometry.d_min_m,
+            reference_speed_m_s: spec.reference_speed_m_s,
+            overlap_warning_d: self.scene.numerics.overlap_warning_d,
+            stress_pa,
+            static_overlap_d: super::limits::static_hertz_overlap_m(stress_pa, m.young_pa, m.poisson, m.diameter_m) / self.geometry.d_min_m,
+        };
         let stage = Stage {
             name: spec.name,
             kind: spec.kind,
@@ -453,11 +468,7 @@ impl<'a> Planner<'a> {
             deck: "in.deck".into(),
             sha256: crate::util::sha256_hex(text.as_bytes()),
             max_steps: spec.max_steps,
-            figures: FigureScales {
-                d_min_m: self.geometry.d_min_m,
-                reference_speed_m_s: spec.reference_speed_m_s,
-                overlap_warning_d: self.scene.numerics.overlap_warning_d,
-            },
+            figures,
             dt_fraction: fraction,
             meshes: meshes_read_by(&text),
         };

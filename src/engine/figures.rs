@@ -93,12 +93,14 @@ impl StageFigures {
         let mut w = Vec::new();
         if self.max_overlap_d > scales.overlap_warning_d {
             w.push(format!(
-                "{stage}: deepest overlap {:.3} % of d_min (pair {:.3} %, vessel {:.3} %, tool {}) exceeds numerics.overlap_warning_d = {} %: the contacts' deformation is part of the bed's strain (a static overlap is set by young_pa and the stress; a stiffer material needs a smaller time step)",
+                "{stage}: deepest overlap {:.3} % of d_min (pair {:.3} %, vessel {:.3} %, tool {}) exceeds numerics.overlap_warning_d = {} %: the contacts' deformation is part of the bed's strain. For comparison, a mean contact at rest under the stage's {:.3} kPa overlaps {:.3} % by Hertz, whatever the time step (force chains and tools carry several times the mean); a stiffer young_pa makes both shallower, and needs a smaller time step",
                 100.0 * self.max_overlap_d,
                 100.0 * self.max_pair_overlap_d,
                 100.0 * self.max_vessel_overlap_d,
                 self.max_tool_overlap_d.map_or("none".to_string(), |t| format!("{:.3} %", 100.0 * t)),
-                100.0 * scales.overlap_warning_d
+                100.0 * scales.overlap_warning_d,
+                scales.stress_pa / 1e3,
+                100.0 * scales.static_overlap_d,
             ));
         }
         if self.lost_particles > 0 {
@@ -121,7 +123,7 @@ mod tests {
         t
     }
 
-    const SCALES: FigureScales = FigureScales { d_min_m: 1e-4, reference_speed_m_s: 0.01, overlap_warning_d: 0.01 };
+    const SCALES: FigureScales = FigureScales { d_min_m: 1e-4, reference_speed_m_s: 0.01, overlap_warning_d: 0.01, stress_pa: 3e3, static_overlap_d: 0.0043 };
 
     /// Hand values: deepest pair 2e-7 m = 0.2 % of 1e-4 m, vessel 5e-7 m,
     /// tool 1.2e-6 m = 1.2 % (above the 1 % warning); mean over the two
@@ -146,6 +148,7 @@ mod tests {
         let w = f.warnings("compress", &SCALES);
         assert_eq!(w.len(), 1, "{w:?}");
         assert!(w[0].contains("1.200 % of d_min") && w[0].contains("numerics.overlap_warning_d = 1 %"), "{}", w[0]);
+        assert!(w[0].contains("under the stage's 3.000 kPa overlaps 0.430 % by Hertz"), "{}", w[0]);
     }
 
     /// A stage without a tool (fill) reads −1e20 in `mesh_max`: no tool
