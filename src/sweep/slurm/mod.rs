@@ -225,12 +225,7 @@ fn write_array(
     let study = std::fs::canonicalize(&s.study.path).map_err(io(&s.study.path))?;
     let ft4cal = std::env::current_exe().map_err(io(Path::new("ft4cal")))?;
     let array = queue::array_spec(runs, slurm.array_limit);
-    let collect = format!(
-        "ft4cal sweep --study {} --runner {} --out {} --executor slurm",
-        script::shell_quote(&study.to_string_lossy()),
-        s.runner,
-        script::shell_quote(&s.out.to_string_lossy())
-    );
+    let collect = collect_command(&study, s, slurm);
     let text = script::render(&script::ScriptInputs {
         job_name: s.job_name,
         array: &array,
@@ -263,6 +258,31 @@ fn write_array(
     m.ranks = s.ranks;
     m.script = script_path.clone();
     Ok((script_path, submission, m))
+}
+
+/// The command that waits for the array and collects it, with the Slurm
+/// options that would go into a later submission.
+fn collect_command(study: &Path, s: &SlurmSweep, slurm: &SlurmOptions) -> String {
+    let q = |t: &str| script::shell_quote(t);
+    let mut c = format!("ft4cal sweep --study {} --runner {} --out {} --executor slurm", q(&study.to_string_lossy()), s.runner, q(&s.out.to_string_lossy()));
+    if s.ranks > 1 {
+        c.push_str(&format!(" --ranks {}", s.ranks));
+    }
+    for (flag, value) in [("--partition", &slurm.partition), ("--time", &slurm.time)] {
+        if let Some(v) = value {
+            c.push_str(&format!(" {flag} {}", q(v)));
+        }
+    }
+    if let Some(k) = slurm.array_limit {
+        c.push_str(&format!(" --array-limit {k}"));
+    }
+    for line in &slurm.sbatch {
+        c.push_str(&format!(" --sbatch={}", q(line)));
+    }
+    if slurm.launcher == MpiLauncher::Srun {
+        c.push_str(" --mpi-launcher srun");
+    }
+    c
 }
 
 fn now_unix() -> u64 {
