@@ -6,6 +6,9 @@ use ft4cal::engine::Runner;
 use ft4cal::sweep::{PointRunner, SweepOptions, run_sweep};
 
 pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
+    if a.exec.executor == crate::cli::ExecutorArg::Slurm && a.cores.jobs.is_some() {
+        anyhow::bail!("--jobs is the local executor's core budget: with --executor slurm each array task asks Slurm for --ranks cores, and --array-limit bounds the tasks at once");
+    }
     let study = Study::load(&a.study)?;
     let runner = Runner::from(a.runner);
     runner.check()?;
