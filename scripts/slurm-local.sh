@@ -22,7 +22,10 @@ marker="# written by ft4cal scripts/slurm-local.sh"
 state=/var/lib/ft4cal-slurm
 sudo=""; [[ $(id -u) -eq 0 ]] || sudo="sudo"
 
-up() { sinfo -h -n localhost -o %t 2>/dev/null | grep -Eq '^(idle|mix|alloc)'; }
+# The node answers: idle, mixed or allocated, without the `*` of a node
+# whose slurmd does not respond.
+up() { sinfo -h -n localhost -o %t 2>/dev/null | grep -Eqx '(idle|mix|alloc)'; }
+alive() { [[ -s $1 ]] && [[ -d /proc/$(cat "$1") ]]; }
 
 write_conf() {
   if [[ -e $conf ]] && ! grep -qF "$marker" "$conf"; then
@@ -75,9 +78,10 @@ start() {
   $sudo chown munge:munge /run/munge
   if ! munge -n </dev/null >/dev/null 2>&1; then
     $sudo runuser -u munge -- /usr/sbin/munged
+    $sudo touch "$state/munged-started"
   fi
-  [[ -s $state/slurmctld.pid ]] && kill -0 "$(cat $state/slurmctld.pid)" 2>/dev/null || $sudo slurmctld
-  [[ -s $state/slurmd.pid ]] && kill -0 "$(cat $state/slurmd.pid)" 2>/dev/null || $sudo slurmd -N localhost
+  alive "$state/slurmctld.pid" || $sudo slurmctld
+  alive "$state/slurmd.pid" || $sudo slurmd -N localhost
   for _ in $(seq 1 60); do
     if up; then
       echo "slurm-local.sh: the cluster is up" >&2
@@ -100,13 +104,16 @@ stop() {
   fi
   local pid
   for f in slurmd slurmctld; do
-    if [[ -s $state/$f.pid ]] && pid=$(cat "$state/$f.pid") && kill -0 "$pid" 2>/dev/null; then
+    if alive "$state/$f.pid"; then
+      pid=$(cat "$state/$f.pid")
       $sudo kill "$pid"
-      for _ in $(seq 1 20); do kill -0 "$pid" 2>/dev/null || break; sleep 0.5; done
+      for _ in $(seq 1 20); do [[ -d /proc/$pid ]] || break; sleep 0.5; done
     fi
   done
-  if [[ -s /run/munge/munged.pid ]] && pid=$(cat /run/munge/munged.pid) && kill -0 "$pid" 2>/dev/null; then
-    $sudo kill "$pid"
+  # munged only when this script started it (another service may need it).
+  if [[ -e $state/munged-started ]] && alive /run/munge/munged.pid; then
+    $sudo kill "$(cat /run/munge/munged.pid)"
+    $sudo rm -f "$state/munged-started"
   fi
   echo "slurm-local.sh: stopped" >&2
 }

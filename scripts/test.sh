@@ -9,7 +9,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 liggghts/install.sh
 scripts/apt-ensure.sh chromium-headless-shell
 if ! scripts/slurm-local.sh status >/dev/null 2>&1; then
+  trap 'scripts/slurm-local.sh stop || true' EXIT
   scripts/slurm-local.sh start
-  trap 'scripts/slurm-local.sh stop' EXIT
 fi
 cargo test --locked "$@"

@@ -75,8 +75,10 @@ fn executor(a: &ExecutorArgs, study: &ft4cal::config::Study) -> anyhow::Result<f
         return Ok(ft4cal::sweep::Executor::Local);
     }
     let poll = a.poll_interval.unwrap_or(10.0);
-    if !(poll.is_finite() && (0.1..=3600.0).contains(&poll)) {
-        bail!("--poll-interval {poll}: give seconds between 0.1 and 3600");
+    // Slurm forgets an ended job after MinJobAge (300 s by default): a
+    // longer interval would miss how tasks ended.
+    if !(poll.is_finite() && (0.1..=120.0).contains(&poll)) {
+        bail!("--poll-interval {poll}: give seconds between 0.1 and 120 (Slurm keeps an ended job's state for MinJobAge, 300 s by default)");
     }
     let s = &study.slurm;
     Ok(ft4cal::sweep::Executor::Slurm(SlurmOptions {

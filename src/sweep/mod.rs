@@ -177,7 +177,7 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
         Executor::Slurm(so) => {
             std::fs::create_dir_all(out).map_err(|e| SweepError::Io { path: out.to_path_buf(), source: e })?;
             let abs = std::fs::canonicalize(out).map_err(|e| SweepError::Io { path: out.to_path_buf(), source: e })?;
-            let name = slurm::job_name(study, &abs);
+            let name = slurm::job_name(&abs);
             let flying = slurm::in_flight(&name, so.emit_only)?;
             Some((so, abs, name, flying))
         }
@@ -189,6 +189,11 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     let mut todo = Vec::new();
     let mut refused: Vec<String> = Vec::new();
     for (run, scene) in points {
+        // In flight on Slurm: its task decides, the wait reports it.
+        if busy.contains(&run) {
+            todo.push((run, scene));
+            continue;
+        }
         match store.state(run) {
             PointState::Finished(o) => {
                 let now = runner.inputs(&scene).map_err(|e| SweepError::Point { run, message: e.to_string() })?;

@@ -24,8 +24,11 @@ fn slurm_args(out: &Path) -> Vec<String> {
 /// The test cluster answers (scripts/test.sh starts it).
 fn require_slurm() {
     require_program("sbatch");
-    let up = std::process::Command::new("sinfo").args(["-h", "-o", "%t"]).output().is_ok_and(|o| o.status.success() && !o.stdout.is_empty());
-    assert!(up, "no Slurm cluster answers `sinfo`: run scripts/slurm-local.sh start (scripts/test.sh does)");
+    let up = std::process::Command::new("sinfo")
+        .args(["-h", "-o", "%t"])
+        .output()
+        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).lines().any(|l| matches!(l.trim(), "idle" | "mix" | "alloc")));
+    assert!(up, "no Slurm node is up (`sinfo -h -o %t` shows none idle, mix or alloc): run scripts/slurm-local.sh start (scripts/test.sh does)");
 }
 
 /// Start `ft4cal ARGS` in its own process group and kill the group (ft4cal
@@ -132,10 +135,15 @@ fn smoke_study_sweep_survives_a_kill_resumes_and_fits_locally_and_on_slurm() {
     assert_eq!(subs.len(), 1, "{manifest}");
     let id = subs[0]["job_id"].as_str().expect("a job id").to_string();
     assert_eq!(subs[0]["array"], "1-5%2");
-    let queue = std::process::Command::new("squeue").args(["-h", "-r", "-j", &id, "-o", "%i %T"]).output().unwrap();
+    let queue = std::process::Command::new("squeue").args(["-h", "-r", "-j", &id, "-o", "%K %T"]).output().unwrap();
     let queue = String::from_utf8_lossy(&queue.stdout);
     eprintln!("squeue after the kill:\n{queue}");
-    assert!(queue.lines().count() + done.len() >= 5, "the array must still be queued or running after ft4cal was killed:\n{queue}");
+    for r in (1..=5).filter(|r| !done.contains(r)) {
+        // A task may have finished between the kill and squeue: then its point has results.
+        let listed = queue.lines().any(|l| l.split_whitespace().next() == Some(&r.to_string()));
+        let finished = sout.join(format!("runs/run-{r:03}/responses.json")).exists();
+        assert!(listed || finished, "point {r}'s task must still be queued or running after ft4cal was killed:\n{queue}");
+    }
     let o = ft4cal().args(slurm_args(&sout)).timeout(Duration::from_secs(2400)).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");

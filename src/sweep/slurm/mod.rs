@@ -88,19 +88,11 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> SweepError + '_ {
 }
 
 /// The job name of the sweep in `out` (an absolute path):
-/// `ft4cal-STUDY-HASH`, HASH from the path, so two sweeps never share one.
-pub fn job_name(study: &Study, out: &Path) -> String {
-    let stem: String = study
-        .path
-        .file_stem()
-        .unwrap_or_default()
-        .to_string_lossy()
-        .chars()
-        .filter(|c| c.is_ascii_alphanumeric() || *c == '-' || *c == '_')
-        .take(24)
-        .collect();
+/// `ft4cal-sweep-HASH`, HASH from the path alone, so two sweeps never
+/// share one and a renamed study still finds its arrays.
+pub fn job_name(out: &Path) -> String {
     let hash = crate::util::sha256_hex(out.as_os_str().as_encoded_bytes());
-    format!("ft4cal-{stem}-{}", &hash[..10])
+    format!("ft4cal-sweep-{}", &hash[..12])
 }
 
 /// The sweep's tasks that are still queued or running, latest array per
@@ -122,7 +114,8 @@ fn latest_per_run(tasks: Vec<Task>) -> BTreeMap<usize, Task> {
     let mut m: BTreeMap<usize, Task> = BTreeMap::new();
     let id = |t: &Task| t.job_id.parse::<u64>().unwrap_or(0);
     for t in tasks {
-        if m.get(&t.run).is_none_or(|old| id(&t) >= id(old)) {
+        // An active task wins over an ended one; among equals, the newest array.
+        if m.get(&t.run).is_none_or(|old| (t.is_active(), id(&t)) >= (old.is_active(), id(old))) {
             m.insert(t.run, t);
         }
     }
@@ -199,31 +192,18 @@ fn write_array(
     runs: &[usize],
     slurm: &SlurmOptions,
 ) -> Result<(PathBuf, Submission, Manifest), SweepError> {
-    let bad = |m: String| SweepError::Store {
-        path: s.out.to_path_buf(),
-        message: m,
-    };
-    script::check_sbatch_text("the sweep directory", &s.out.to_string_lossy(), true)
-        .map_err(bad)?;
-    for line in &slurm.sbatch {
-        script::check_sbatch_text("the extra #SBATCH argument", line, false).map_err(bad)?;
-    }
+    // Each task sets its point's earlier responses.json aside and removes
+    // its exit file when it starts (the script does), so nothing is moved
+    // before Slurm has the array, and what the task leaves is all that is read.
     for run in runs {
-        let dir = s.store.prepare(*run)?;
-        let responses = dir.join(crate::pipeline::RESPONSES_FILE);
-        if responses.exists() {
-            std::fs::rename(&responses, dir.join(PREVIOUS_RESPONSES)).map_err(io(&responses))?;
-        }
-        let exit = dir.join(EXIT_FILE);
-        if exit.exists() {
-            std::fs::remove_file(&exit).map_err(io(&exit))?;
-        }
+        s.store.prepare(*run)?;
     }
     let dir = slurm_dir(s.out);
     std::fs::create_dir_all(dir.join("logs")).map_err(io(&dir))?;
     let script_path = dir.join("sweep.sbatch");
     let study = std::fs::canonicalize(&s.study.path).map_err(io(&s.study.path))?;
     let ft4cal = std::env::current_exe().map_err(io(Path::new("ft4cal")))?;
+    check_script_inputs(s.out, &study, &ft4cal, slurm).map_err(|m| SweepError::Store { path: s.out.to_path_buf(), message: m })?;
     let array = queue::array_spec(runs, slurm.array_limit);
     let collect = collect_command(&study, s, slurm);
     let text = script::render(&script::ScriptInputs {
@@ -260,14 +240,32 @@ fn write_array(
     Ok((script_path, submission, m))
 }
 
+/// What the script's `#SBATCH` header cannot carry, named with where it
+/// came from: paths and values with line breaks, a sweep directory with
+/// white space or `%`, and extra lines that would take over the directives
+/// the executor relies on (job name, array, output).
+fn check_script_inputs(out: &Path, study: &Path, ft4cal: &Path, slurm: &SlurmOptions) -> Result<(), String> {
+    script::check_sbatch_text("the sweep directory", &out.to_string_lossy(), true)?;
+    script::check_sbatch_text("the study's path", &study.to_string_lossy(), false)?;
+    script::check_sbatch_text("ft4cal's path", &ft4cal.to_string_lossy(), false)?;
+    for (what, v) in [("--partition (or [slurm] partition)", &slurm.partition), ("--time (or [slurm] time)", &slurm.time)] {
+        if let Some(v) = v {
+            script::check_sbatch_text(what, v, false)?;
+        }
+    }
+    for line in &slurm.sbatch {
+        script::check_sbatch_text("the extra #SBATCH argument (--sbatch or [slurm] sbatch)", line, false)?;
+        script::check_not_reserved(line)?;
+    }
+    Ok(())
+}
+
 /// The command that waits for the array and collects it, with the Slurm
 /// options that would go into a later submission.
 fn collect_command(study: &Path, s: &SlurmSweep, slurm: &SlurmOptions) -> String {
     let q = |t: &str| script::shell_quote(t);
     let mut c = format!("ft4cal sweep --study {} --runner {} --out {} --executor slurm", q(&study.to_string_lossy()), s.runner, q(&s.out.to_string_lossy()));
-    if s.ranks > 1 {
-        c.push_str(&format!(" --ranks {}", s.ranks));
-    }
+    c.push_str(&format!(" --ranks {}", s.ranks));
     for (flag, value) in [("--partition", &slurm.partition), ("--time", &slurm.time)] {
         if let Some(v) = value {
             c.push_str(&format!(" {flag} {}", q(v)));
@@ -338,6 +336,11 @@ fn wait(
         slots,
     );
     let mut ended: BTreeSet<usize> = BTreeSet::new();
+    // A point ends when two looks in a row find its task neither queued nor
+    // running: a task requeued (after a node failure or preemption) shows
+    // as active again in between, and a file system shared over the
+    // network gets one poll to show the task's last writes.
+    let mut inactive_once: BTreeSet<usize> = BTreeSet::new();
     let mut seen: BTreeMap<usize, Task> = BTreeMap::new();
     let mut errors_in_a_row = 0;
     let mut last_status = String::new();
@@ -377,9 +380,10 @@ fn wait(
         let mut changed = false;
         let newly: Vec<usize> = watch
             .iter()
-            .filter(|r| !active.contains(r) && !ended.contains(r))
+            .filter(|r| !active.contains(r) && !ended.contains(r) && inactive_once.contains(r))
             .copied()
             .collect();
+        inactive_once = watch.iter().filter(|r| !active.contains(r)).copied().collect();
         for run in &newly {
             ended.insert(*run);
             changed = true;
@@ -416,10 +420,12 @@ fn wait(
         if changed {
             s.store.write_results()?;
         }
-        if active.is_empty() {
+        if ended.len() == watch.len() {
             break;
         }
-        std::thread::sleep(slurm.poll);
+        // The second look at a point that just left the queue comes soon.
+        let quick = !inactive_once.iter().all(|r| ended.contains(r));
+        std::thread::sleep(if quick { slurm.poll.min(Duration::from_secs(2)) } else { slurm.poll });
     }
     bar.finish();
     summary.failed.sort();
@@ -456,10 +462,14 @@ fn how_it_ended(
     accounting: &mut BTreeMap<String, Option<Vec<Task>>>,
 ) -> String {
     let dir = Store::run_dir(out, run);
-    let exit = std::fs::read_to_string(dir.join(EXIT_FILE))
-        .ok()
-        .and_then(|t| t.split_whitespace().next().map(String::from));
-    let mut state = seen.map(|t| t.state.clone());
+    // "CODE JOBID"; an exit file of another array (a task cancelled before
+    // it started leaves the one of an earlier attempt) says nothing here.
+    let exit = std::fs::read_to_string(dir.join(EXIT_FILE)).ok().and_then(|t| {
+        let mut w = t.split_whitespace();
+        let (code, job) = (w.next()?.to_string(), w.next().unwrap_or(""));
+        seen.is_none_or(|s| s.job_id == job).then_some(code)
+    });
+    let mut state = seen.filter(|t| !t.is_active()).map(|t| t.state.clone());
     if let Some(t) = seen {
         let acct = accounting
             .entry(t.job_id.clone())
@@ -469,10 +479,11 @@ fn how_it_ended(
         }
     }
     let mut parts = Vec::new();
-    parts.push(match (&state, &exit) {
-        (Some(s), _) => format!("task ended {s}"),
-        (None, Some(_)) => "task ended".to_string(),
-        (None, None) => "its task is no longer known to Slurm".to_string(),
+    parts.push(match (&state, &exit, seen) {
+        (Some(s), _, _) => format!("task ended {s}"),
+        (None, Some(_), _) => "task ended".to_string(),
+        (None, None, Some(t)) => format!("its task (last seen {}) is no longer known to Slurm", t.state),
+        (None, None, None) => "its task is no longer known to Slurm".to_string(),
     });
     match exit {
         Some(code) => parts.push(format!(
@@ -515,8 +526,10 @@ mod tests {
             task("12", 1, "RUNNING"),
             task("12", 2, "COMPLETED"),
             task("10", 3, "PENDING"),
+            task("14", 3, "CANCELLED"),
         ]);
         assert_eq!(m[&1].job_id, "12");
+        assert_eq!(m[&3].job_id, "10", "a newer array's ended task must not hide an older one still queued");
         let flying: Vec<usize> = m
             .iter()
             .filter(|(_, t)| t.is_active())

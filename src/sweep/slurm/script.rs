@@ -104,6 +104,24 @@ pub fn check_sbatch_text(what: &str, text: &str, is_path: bool) -> Result<(), St
     Ok(())
 }
 
+/// `#SBATCH` options the executor sets itself and finds its tasks by:
+/// an extra line may not set them.
+const RESERVED: &[(&str, &str)] = &[("--job-name", "-J"), ("--array", "-a"), ("--output", "-o"), ("--error", "-e"), ("--ntasks", "-n")];
+
+/// Refuse an extra `#SBATCH` argument that sets a reserved option.
+pub fn check_not_reserved(line: &str) -> Result<(), String> {
+    let word = line.split_whitespace().next().unwrap_or("");
+    let name = word.split('=').next().unwrap_or("");
+    for (long, short) in RESERVED {
+        if name == *long || name == *short || (word.starts_with(short) && word.len() > 2 && !word.starts_with("--")) {
+            return Err(format!(
+                "the extra #SBATCH argument {line:?} sets {long}, which ft4cal sets itself (the job name finds the sweep's tasks, the array maps tasks to points, the output holds their logs, --ranks gives the tasks); accepted: any other sbatch option, e.g. --account=dem"
+            ));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -165,5 +183,11 @@ mod tests {
         assert!(check_sbatch_text("the sweep directory", "/w/sweep", true).is_ok());
         assert!(check_sbatch_text("--sbatch", "--account=a\n--qos=b", false).is_err());
         assert!(check_sbatch_text("--sbatch", "--account=a", false).is_ok());
+        for taken in ["--job-name=x", "-J x", "--array=1-3", "--output=/tmp/o", "-o/tmp/o", "--ntasks=4"] {
+            assert!(check_not_reserved(taken).is_err(), "{taken}");
+        }
+        for free in ["--account=dem", "--qos=short", "--mem=4G", "--exclusive", "--constraint=avx2"] {
+            assert!(check_not_reserved(free).is_ok(), "{free}");
+        }
     }
 }
