@@ -1,6 +1,5 @@
 //! The one integration-test binary: real files, real processes.
 
-mod cluster;
 mod crosscheck;
 mod docs;
 mod doe;
@@ -14,6 +13,7 @@ mod plan;
 mod provenance;
 mod report;
 mod rolling;
+mod slurm;
 mod plugins;
 mod stability;
 mod sweep;

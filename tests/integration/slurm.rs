@@ -2,7 +2,6 @@
 //! scripts/slurm-local.sh (scripts/test.sh starts it): the smoke study as
 //! one job array, ft4cal killed and resumed without resubmitting, the same
 //! responses as a local run; `--emit-only`, a hand submission and `scancel`.
-//! (This module's name sorts early, so its long tests start early.)
 
 use crate::helpers::{ft4cal, read_json, require_program};
 use crate::sweep::{kill_after_first_point, sweep_args};
