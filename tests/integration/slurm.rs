@@ -31,7 +31,7 @@ fn smoke_study_as_a_slurm_array_survives_a_kill_of_ft4cal_and_agrees_with_a_loca
     require_slurm();
     let dir = tempfile::tempdir().unwrap();
     // 1. Slurm, 2 tasks at once. Killing ft4cal leaves the array running;
-    //    the same command finds it by its stored id and waits for it
+    //    the same command finds it by its job name and waits for it
     //    without submitting again.
     let sout = dir.path().join("slurm-sweep");
     let t0 = Instant::now();

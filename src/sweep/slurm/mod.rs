@@ -30,7 +30,8 @@ use std::time::Duration;
 
 /// The exit file an array task leaves in its run directory.
 pub const EXIT_FILE: &str = "slurm-exit";
-/// Where a point's earlier `responses.json` goes when it is submitted again.
+/// Where a point's earlier `responses.json` goes when its task starts again
+/// (the batch script moves it).
 pub const PREVIOUS_RESPONSES: &str = "responses.previous.json";
 
 /// How the sweep talks to Slurm.
@@ -184,9 +185,7 @@ pub fn run(
 }
 
 /// Write the batch script for `runs`; returns it with its submission
-/// (without a job id yet) and the manifest to add it to. Each run's earlier `responses.json` (a
-/// failed or changed point run again) is set aside, and its exit file
-/// removed, so what the new task leaves is all that is read.
+/// (without a job id yet) and the manifest to add it to.
 fn write_array(
     s: &SlurmSweep,
     runs: &[usize],
@@ -377,7 +376,6 @@ fn wait(
             bar.say(&format!("slurm: {status}"));
             last_status = status;
         }
-        let mut changed = false;
         let newly: Vec<usize> = watch
             .iter()
             .filter(|r| !active.contains(r) && !ended.contains(r) && inactive_once.contains(r))
@@ -386,7 +384,6 @@ fn wait(
         inactive_once = watch.iter().filter(|r| !active.contains(r)).copied().collect();
         for run in &newly {
             ended.insert(*run);
-            changed = true;
             let bound = s.bounds.get(run).copied().unwrap_or(1.0);
             match s.store.state(*run) {
                 PointState::Finished(o) => {
@@ -417,7 +414,7 @@ fn wait(
                 }
             }
         }
-        if changed {
+        if !newly.is_empty() {
             s.store.write_results()?;
         }
         if ended.len() == watch.len() {

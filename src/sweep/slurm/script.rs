@@ -79,6 +79,10 @@ pub fn render(i: &ScriptInputs) -> String {
     ctx.insert("extra", i.extra);
     ctx.insert("launcher", i.launcher.as_str());
     ctx.insert("collect", i.collect);
+    // The file names the executor reads back, from one place.
+    ctx.insert("responses", crate::pipeline::RESPONSES_FILE);
+    ctx.insert("previous", super::PREVIOUS_RESPONSES);
+    ctx.insert("exit_file", super::EXIT_FILE);
     ctx.insert("version", env!("CARGO_PKG_VERSION"));
     tera::Tera::one_off(TEMPLATE, &ctx, false).expect("the batch script template renders")
 }
