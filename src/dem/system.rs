@@ -2,12 +2,20 @@
 //! LIGGGHTS' order (`run`: set-up force pass, then per step
 //! `nve/sphere` initial → pair forces → wall forces → gravity → added
 //! forces → `nve/sphere` final).
+//!
+//! Particle pairs come from a Verlet list ([`NeighborList`]). Their forces
+//! are evaluated in parallel, one slot per listed pair, and then summed per
+//! particle in pair order: the result is the same for any thread count, and
+//! the same as a sequential loop over the pairs in (i, j) order.
 
 use std::collections::BTreeMap;
+
+use rayon::prelude::*;
 
 use super::contact::{ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
 use super::integrate::NveSphere;
 use super::model::cohesion::Cohesion;
+use super::neighbor::{NeighborList, Side};
 use super::particles::{ParticleInit, Particles};
 use super::walls::Wall;
 use super::{DemError, Vec3, positive};
@@ -61,6 +69,22 @@ pub struct ContactSample {
     pub force_i: Vec3,
 }
 
+/// What the force pass leaves in a listed pair's slot.
+#[derive(Debug, Clone, Copy, Default)]
+struct PairOutcome {
+    /// The pair touches; the other fields are zero otherwise.
+    touching: bool,
+    force_i: Vec3,
+    torque_i: Vec3,
+    torque_j: Vec3,
+    /// The contact as recorded (only filled when contacts are recorded).
+    sample: Option<ContactSample>,
+}
+
+/// Pairs per parallel task: below this, splitting costs more than it saves.
+const PAIRS_PER_TASK: usize = 512;
+const PARTICLES_PER_TASK: usize = 256;
+
 /// Particles, walls and laws, generic over the cohesion model `C`.
 #[derive(Debug, Clone)]
 pub struct System<C: Cohesion> {
@@ -77,7 +101,13 @@ pub struct System<C: Cohesion> {
     /// Record every contact of each force evaluation in `contacts`.
     pub record_contacts: bool,
     pub contacts: Vec<ContactSample>,
-    pair_history: BTreeMap<(usize, usize), ContactHistory<C::History>>,
+    /// Neighbour skin [m]; `None`: half the largest particle diameter (the
+    /// decks' default `skin_fraction`).
+    pub skin_m: Option<f64>,
+    neighbors: NeighborList,
+    /// History and outcome of each listed pair, aligned with the list.
+    pair_history: Vec<ContactHistory<C::History>>,
+    pair_out: Vec<PairOutcome>,
     set_up: bool,
 }
 
@@ -95,7 +125,10 @@ impl<C: Cohesion> System<C> {
             step: 0,
             record_contacts: false,
             contacts: Vec::new(),
-            pair_history: BTreeMap::new(),
+            skin_m: None,
+            neighbors: NeighborList::new(),
+            pair_history: Vec::new(),
+            pair_out: Vec::new(),
             set_up: false,
         })
     }
@@ -142,26 +175,10 @@ impl<C: Cohesion> System<C> {
         self.particles.clear_forces();
         self.contacts.clear();
         let record = self.record_contacts;
-        // Particle pairs. A contact keeps its history only while it stays
-        // closed: the map is rebuilt every evaluation from the contacts found.
-        let mut old = std::mem::take(&mut self.pair_history);
-        for (i, j) in self.candidate_pairs() {
-            let p = &self.particles;
-            let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j]) else {
-                continue;
-            };
-            let (bi, bj) = (p.body(i), p.body(j));
-            let mut history = old.remove(&(i, j)).unwrap_or_default();
-            let c = self.pair_law.evaluate(&g, &bi, &Partner::Particle(bj), &mut history, dt, update);
-            self.pair_history.insert((i, j), history);
-            let p = &mut self.particles;
-            p.f[i] += c.force_i;
-            p.f[j] -= c.force_i;
-            p.torque[i] += c.torque_i;
-            p.torque[j] += c.torque_j;
-            if record {
-                self.contacts.push(ContactSample::new(i, ContactPartner::Particle(j), &g, &c));
-            }
+        self.pair_forces(update);
+        if record {
+            let samples = self.pair_out.iter().filter_map(|o| o.sample);
+            self.contacts.extend(samples);
         }
         // Walls, each with its own law and history.
         let n = self.particles.len();
@@ -197,11 +214,58 @@ impl<C: Cohesion> System<C> {
         }
     }
 
-    /// Pairs (i, j), i < j, that may touch: all pairs here. The bulk engine
-    /// replaces this by a cell list; everything else stays as it is.
-    fn candidate_pairs(&self) -> Vec<(usize, usize)> {
-        let n = self.particles.len();
-        (0..n).flat_map(|i| ((i + 1)..n).map(move |j| (i, j))).collect()
+    /// Neighbour list rebuilds so far.
+    pub fn neighbor_builds(&self) -> u64 {
+        self.neighbors.builds()
+    }
+
+    /// Forces of the particle pairs, added to `f` and `torque`. A contact
+    /// keeps its history only while it stays closed: a listed pair that does
+    /// not touch starts afresh.
+    fn pair_forces(&mut self, update: bool) {
+        let dt = self.integrator.dt;
+        let record = self.record_contacts;
+        let p = &mut self.particles;
+        let skin = self.skin_m.unwrap_or_else(|| p.radius.iter().fold(0.0f64, |a, &r| a.max(r)));
+        self.neighbors.update(&p.x, &p.radius, skin, &mut self.pair_history);
+        let pairs = self.neighbors.pairs();
+        self.pair_out.resize(pairs.len(), PairOutcome::default());
+        let (law, state) = (&self.pair_law, &*p);
+        pairs
+            .par_iter()
+            .zip(self.pair_history.par_iter_mut())
+            .zip(self.pair_out.par_iter_mut())
+            .with_min_len(PAIRS_PER_TASK)
+            .for_each(|((&(i, j), history), out)| {
+                let (i, j) = (i as usize, j as usize);
+                let Some(g) = sphere_sphere::geometry(state.x[i], state.radius[i], state.x[j], state.radius[j]) else {
+                    *history = ContactHistory::default();
+                    *out = PairOutcome::default();
+                    return;
+                };
+                let c = law.evaluate(&g, &state.body(i), &Partner::Particle(state.body(j)), history, dt, update);
+                let sample = record.then(|| ContactSample::new(i, ContactPartner::Particle(j), &g, &c));
+                *out = PairOutcome { touching: true, force_i: c.force_i, torque_i: c.torque_i, torque_j: c.torque_j, sample };
+            });
+        let (neighbors, outcomes) = (&self.neighbors, &self.pair_out);
+        p.f.par_iter_mut().zip(p.torque.par_iter_mut()).enumerate().with_min_len(PARTICLES_PER_TASK).for_each(|(k, (f, t))| {
+            for &(pair, side) in neighbors.incident(k) {
+                let o = &outcomes[pair as usize];
+                if !o.touching {
+                    continue;
+                }
+                match side {
+                    Side::I => {
+                        *f += o.force_i;
+                        *t += o.torque_i;
+                    }
+                    Side::J => {
+                        *f -= o.force_i;
+                        *t += o.torque_j;
+                    }
+                }
+            }
+        });
     }
 }
 
@@ -218,5 +282,85 @@ impl ContactSample {
             tangential: c.tangential,
             force_i: c.force_i,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::contact::sphere_plane::Plane;
+    use crate::dem::material::{Elastic, PairCoefficients};
+    use crate::dem::model::cohesion::Sjkr2;
+    use crate::dem::particles::ParticleInit;
+    use crate::dem::walls::{Wall, WallShape};
+    use rand::{Rng, SeedableRng};
+
+    const R: f64 = 1e-4;
+
+    /// `n` particles on a jittered lattice of spacing 1.9 r in a box of
+    /// planes, overlapping and moving, with SJKR2 cohesion and gravity: a
+    /// bed that rearranges quickly, so the neighbour list rebuilds often.
+    fn bed(n: usize, skin_m: Option<f64>) -> System<Sjkr2> {
+        let m = Elastic::new(25e6, 0.3).unwrap();
+        let law = ContactLaw::new(PairCoefficients::new(m, m, 0.5, 0.3).unwrap(), Sjkr2::new(2e4).unwrap());
+        let mut sys = System::new(law, 2e-7).unwrap();
+        let side = (n as f64).cbrt().ceil() as usize;
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
+        for k in 0..n {
+            let (a, b, c) = (k % side, (k / side) % side, k / (side * side));
+            let mut centred = || Vec3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5);
+            let x = Vec3::new(2.0 + 1.9 * a as f64, 2.0 + 1.9 * b as f64, 2.0 + 1.9 * c as f64) * R + centred() * (0.1 * R);
+            let v = centred() * 0.05;
+            let radius_m = R * (0.9 + 0.2 * rng.random::<f64>());
+            sys.add_particle(ParticleInit { x, v, omega: Vec3::ZERO, radius_m, density_kg_m3: 1500.0 }).unwrap();
+        }
+        let top = (3.0 + 1.9 * side as f64) * R;
+        for (axis, offset) in [(0, 0.0), (0, top), (1, 0.0), (1, top), (2, 0.0)] {
+            sys.walls.push(Wall::new(WallShape::Plane(Plane::new(axis, offset)), law));
+        }
+        sys.gravity = Vec3::new(0.0, 0.0, -9.81);
+        sys.skin_m = skin_m;
+        sys
+    }
+
+    fn state(sys: &System<Sjkr2>) -> Vec<[Vec3; 4]> {
+        let p = &sys.particles;
+        (0..p.len()).map(|k| [p.x[k], p.v[k], p.omega[k], p.f[k]]).collect()
+    }
+
+    /// The skin changes only how often the list is rebuilt, never a force:
+    /// skin 0 (a list of the touching pairs, rebuilt every step) and a wide
+    /// skin give bitwise the same trajectory, histories carried over included.
+    #[test]
+    fn the_skin_changes_no_force_and_histories_survive_rebuilds() {
+        let (mut tight, mut wide) = (bed(600, Some(0.0)), bed(600, Some(0.3 * R)));
+        for _ in 0..400 {
+            tight.step();
+            wide.step();
+        }
+        assert_eq!(state(&tight), state(&wide));
+        assert!(tight.neighbor_builds() >= 400);
+        let w = wide.neighbor_builds();
+        assert!((2..100).contains(&w), "the wide skin rebuilt {w} times in 400 steps");
+        // The comparison is not empty: contacts carried history through rebuilds.
+        assert!(wide.pair_history.iter().any(|h| h.shear.norm() > 0.0));
+    }
+
+    /// Forces are summed per particle in pair order, so the thread count
+    /// changes nothing.
+    #[test]
+    fn one_and_two_threads_give_the_same_bits() {
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut sys = bed(3000, None);
+                for _ in 0..100 {
+                    sys.step();
+                }
+                assert!(sys.pair_out.len() > 4 * PAIRS_PER_TASK, "the pairs split into tasks");
+                state(&sys)
+            })
+        };
+        assert_eq!(run(1), run(2));
     }
 }
