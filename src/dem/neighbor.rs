@@ -253,12 +253,11 @@ impl NeighborList {
     }
 }
 
-/// Rearrange `slots` (aligned with `old`) to align with `new`: a pair in
-/// both keeps its value, a new pair gets the default. Both lists are sorted.
-fn carry_over<T: Default + Copy>(old: &[(u32, u32)], new: &[(u32, u32)], slots: &mut Vec<T>) {
+/// Rearrange `slots` (aligned with `old`) to align with `new`: a key in
+/// both keeps its value, a new key gets the default. Both lists are sorted.
+pub(crate) fn carry_over<T: Default + Copy>(old: &[(u32, u32)], new: &[(u32, u32)], slots: &mut Vec<T>) {
     let had = slots.len().min(old.len());
-    // Walk backwards is not possible in place for a growing list; merge
-    // forwards into the tail of an extended buffer instead.
+    // Merge forwards into the tail of an extended buffer, then drop the head.
     slots.resize(had + new.len(), T::default());
     let (kept, fresh) = slots.split_at_mut(had);
     let mut o = 0;

@@ -8,8 +8,6 @@
 //! particle in pair order: the result is the same for any thread count, and
 //! the same as a sequential loop over the pairs in (i, j) order.
 
-use std::collections::BTreeMap;
-
 use rayon::prelude::*;
 
 use super::contact::{ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
@@ -180,27 +178,12 @@ impl<C: Cohesion> System<C> {
             let samples = self.pair_out.iter().filter_map(|o| o.sample);
             self.contacts.extend(samples);
         }
-        // Walls, each with its own law and history.
-        let n = self.particles.len();
+        // Walls, each with its own law and history, in wall order.
+        let contacts = &mut self.contacts;
         for (w, wall) in self.walls.iter_mut().enumerate() {
-            let mut old = std::mem::take(&mut wall.history);
-            let mut new = BTreeMap::new();
-            let (law, velocity) = (wall.law, wall.velocity);
-            for i in 0..n {
-                let (x, r, bi) = (self.particles.x[i], self.particles.radius[i], self.particles.body(i));
-                wall.for_each_contact(x, r, |e, g| {
-                    let mut history = old.remove(&(i, e)).unwrap_or_default();
-                    let c = law.evaluate(&g, &bi, &Partner::Wall { velocity }, &mut history, dt, update);
-                    new.insert((i, e), history);
-                    self.particles.f[i] += c.force_i;
-                    self.particles.torque[i] += c.torque_i;
-                    if record {
-                        self.contacts.push(ContactSample::new(i, ContactPartner::Wall(w, e), &g, &c));
-                    }
-                });
-            }
-            wall.history = new;
+            wall.add_forces(&mut self.particles, dt, update, w, record.then_some(&mut *contacts));
         }
+        let n = self.particles.len();
         // Gravity, then added forces (the order of the fixes in the decks).
         let p = &mut self.particles;
         for i in 0..n {
@@ -227,7 +210,10 @@ impl<C: Cohesion> System<C> {
         let record = self.record_contacts;
         let p = &mut self.particles;
         let skin = self.skin_m.unwrap_or_else(|| p.radius.iter().fold(0.0f64, |a, &r| a.max(r)));
-        self.neighbors.update(&p.x, &p.radius, skin, &mut self.pair_history);
+        let rebuilt = self.neighbors.update(&p.x, &p.radius, skin, &mut self.pair_history);
+        for wall in self.walls.iter_mut().filter(|w| rebuilt || !w.is_built_for(p.len())) {
+            wall.rebuild(p, skin);
+        }
         let pairs = self.neighbors.pairs();
         self.pair_out.resize(pairs.len(), PairOutcome::default());
         let (law, state) = (&self.pair_law, &*p);
@@ -270,7 +256,7 @@ impl<C: Cohesion> System<C> {
 }
 
 impl ContactSample {
-    fn new(i: usize, partner: ContactPartner, g: &ContactGeometry, c: &ContactForces) -> ContactSample {
+    pub(crate) fn new(i: usize, partner: ContactPartner, g: &ContactGeometry, c: &ContactForces) -> ContactSample {
         ContactSample {
             i,
             partner,
