@@ -26,6 +26,7 @@ pub mod contact;
 pub mod crosscheck;
 pub mod integrate;
 pub mod material;
+pub mod mesh;
 pub mod model;
 pub mod neighbor;
 pub mod particles;

@@ -350,3 +350,73 @@ mod tests {
         assert_eq!(run(1), run(2));
     }
 }
+
+#[cfg(test)]
+mod mesh_tests {
+    use super::*;
+    use crate::dem::contact::sphere_plane::Plane;
+    use crate::dem::contact::sphere_triangle::Triangle;
+    use crate::dem::material::{Elastic, PairCoefficients};
+    use crate::dem::mesh::Mesh;
+    use crate::dem::model::cohesion::NoCohesion;
+    use crate::dem::particles::ParticleInit;
+    use crate::dem::walls::{Wall, WallShape};
+
+    const R: f64 = 1e-4;
+
+    /// One sphere pressed onto z = 0 by gravity and carried across it by
+    /// the floor moving at `BELT` (a wall's contact velocity), held back by a
+    /// force of half the Coulomb limit: the contact sticks, its tangential
+    /// spring loaded. The floor is given as `floor`.
+    fn ride(floor: WallShape, start: Vec3) -> Vec<(Vec3, Vec3, Vec3)> {
+        let m = Elastic::new(25e6, 0.3).unwrap();
+        let law = ContactLaw::new(PairCoefficients::new(m, m, 0.5, 0.3).unwrap(), NoCohesion);
+        let mut sys = System::new(law, 1e-7).unwrap();
+        let p = ParticleInit { x: start, v: BELT, omega: Vec3::ZERO, radius_m: R, density_kg_m3: 1500.0 };
+        sys.add_particle(p).unwrap();
+        let mut floor = Wall::new(floor, law);
+        floor.velocity = BELT;
+        sys.walls.push(floor);
+        sys.gravity = Vec3::new(0.0, 0.0, -G);
+        let weight = sys.particles.mass[0] * G;
+        let back = BELT * (-0.5 * 0.3 * weight / BELT.norm());
+        sys.add_force(AddedForce { particle: 0, base_n: back, amplitude_n: Vec3::ZERO, angular_per_step: 0.0 }).unwrap();
+        (0..20_000)
+            .map(|_| {
+                sys.step();
+                (sys.particles.x[0], sys.particles.v[0], sys.particles.omega[0])
+            })
+            .collect()
+    }
+
+    /// Gravity ×10 [m/s²] and the floor's velocity [m/s], across the seam.
+    const G: f64 = 98.1;
+    const BELT: Vec3 = Vec3::new(-0.14, 0.14, 0.0);
+
+    /// A flat square of two triangles is the plane: a sphere that rides
+    /// across their seam, its tangential spring carried over to the new
+    /// triangle, follows the plane's trajectory to rounding. Without the seam
+    /// rules it would feel two contacts on the seam, or none; without the
+    /// carried spring it would slip.
+    #[test]
+    fn a_sphere_crosses_a_seam_as_on_a_plane() {
+        let v = |x, y| Vec3::new(x, y, 0.0);
+        let l = 1e-3;
+        let square = vec![Triangle::new(v(0.0, 0.0), v(l, 0.0), v(l, l)).unwrap(), Triangle::new(v(0.0, 0.0), v(l, l), v(0.0, l)).unwrap()];
+        // Starts on triangle 0, 0.028 mm from the seam, at 0.2 m/s across it:
+        // it crosses after ~1 400 of the 20 000 steps and ends inside the
+        // square. It starts near its resting overlap under 10 g,
+        // (3 m g / (4 E* √R))^(2/3) = 23 nm, so it stays in contact.
+        let start = Vec3::new(0.5e-3, 0.46e-3, R - 2.3e-8);
+        let on_mesh = ride(WallShape::Mesh(Mesh::new(square).unwrap()), start);
+        let on_plane = ride(WallShape::Plane(Plane::new(2, 0.0)), start);
+        let crossed = on_mesh.iter().position(|s| s.0.y > s.0.x).expect("the sphere crosses the seam");
+        assert!((500..5_000).contains(&crossed), "crossed at step {crossed}");
+        assert!(on_mesh[crossed - 5..crossed + 5].iter().all(|s| s.0.z < R), "in contact while crossing");
+        let scale = |a: Vec3, b: Vec3| (a - b).norm() / b.norm().max(1e-30);
+        let worst = on_mesh.iter().zip(&on_plane).map(|(a, b)| scale(a.0, b.0).max(scale(a.1, b.1))).fold(0.0, f64::max);
+        // Plane and triangle compute the same overlap by different roundings:
+        // relative differences of order 1e-14 over 20 000 steps.
+        assert!(worst < 1e-9, "largest relative difference {worst:e}");
+    }
+}

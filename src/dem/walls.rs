@@ -6,22 +6,26 @@
 //! system rebuilds it whenever it rebuilds the particle pairs (some
 //! particle moved more than skin/2; the walls are static), and a candidate
 //! listed before keeps its history. Contacts are evaluated in parallel, one
-//! slot per candidate, and summed per particle in element order.
+//! task per particle (a mesh applies its edge and corner rules to the
+//! particle's candidates together, [`Mesh::resolve`]), and summed per
+//! particle in element order.
+
+use std::borrow::{Borrow, BorrowMut};
 
 use rayon::prelude::*;
 
 use super::Vec3;
 use super::contact::sphere_cylinder::{self, Cylinder};
 use super::contact::sphere_plane::{self, Plane};
-use super::contact::sphere_triangle::{self, Triangle};
-use super::contact::{ContactGeometry, ContactHistory, ContactLaw, Partner};
+use super::contact::{ContactHistory, ContactLaw, Partner};
+use super::mesh::{Candidate, Mesh, RawContact};
 use super::model::cohesion::Cohesion;
 use super::neighbor::carry_over;
 use super::particles::Particles;
 use super::system::{ContactPartner, ContactSample};
 
-/// Candidates per parallel task.
-const CANDIDATES_PER_TASK: usize = 512;
+/// Particles per parallel task.
+const PARTICLES_PER_TASK: usize = 128;
 
 /// The shape of a wall.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,28 +34,36 @@ pub enum WallShape {
     Plane(Plane),
     /// A primitive cylinder (`xcylinder`/`ycylinder`/`zcylinder`).
     Cylinder(Cylinder),
-    /// A triangle mesh (`mesh/surface`). Each triangle is its own contact;
-    /// the sharing of edges between neighbouring triangles that LIGGGHTS
-    /// resolves is not handled yet (a single triangle or separate triangles
-    /// are exact).
-    Mesh(Vec<Triangle>),
+    /// A triangle mesh (`mesh/surface`) with LIGGGHTS' rules for shared
+    /// edges and corners.
+    Mesh(Mesh),
 }
 
 impl WallShape {
     /// Number of contact elements: 1 for a primitive, the triangles of a mesh.
     fn elements(&self) -> usize {
         match self {
-            WallShape::Mesh(t) => t.len(),
+            WallShape::Mesh(m) => m.triangles.len(),
             _ => 1,
         }
     }
 
-    /// The contact of a sphere (centre `x`, radius `r`) with element `e`.
-    fn contact(&self, e: usize, x: Vec3, r: f64) -> Option<ContactGeometry> {
+    /// The contact of a sphere (centre `x`, radius `r`) with element `e`,
+    /// before a mesh's per-particle rules (a primitive's is a face contact).
+    fn contact(&self, e: usize, x: Vec3, r: f64) -> Option<RawContact> {
+        let face = |geometry| RawContact { geometry, face: true };
         match self {
-            WallShape::Plane(p) => sphere_plane::geometry(x, r, p),
-            WallShape::Cylinder(c) => sphere_cylinder::geometry(x, r, c),
-            WallShape::Mesh(tris) => sphere_triangle::geometry(x, r, &tris[e]).map(|(g, _)| g),
+            WallShape::Plane(p) => sphere_plane::geometry(x, r, p).map(face),
+            WallShape::Cylinder(c) => sphere_cylinder::geometry(x, r, c).map(face),
+            WallShape::Mesh(m) => m.contact(e, x, r),
+        }
+    }
+
+    /// Whether element `e` is within `r` of a sphere centred at `x`.
+    fn near(&self, e: usize, x: Vec3, r: f64) -> bool {
+        match self {
+            WallShape::Mesh(m) => m.near(e, x, r),
+            _ => self.contact(e, x, r).is_some(),
         }
     }
 }
@@ -65,6 +77,29 @@ struct WallOutcome {
     sample: Option<ContactSample>,
 }
 
+/// One (particle, element) candidate: its state across steps and this
+/// step's outcome.
+#[derive(Debug, Clone, Copy, Default)]
+struct Slot<H> {
+    particle: u32,
+    /// `triangle` is the element (0 for a primitive).
+    rules: Candidate,
+    history: ContactHistory<H>,
+    out: WallOutcome,
+}
+
+impl<H> Borrow<Candidate> for Slot<H> {
+    fn borrow(&self) -> &Candidate {
+        &self.rules
+    }
+}
+
+impl<H> BorrowMut<Candidate> for Slot<H> {
+    fn borrow_mut(&mut self) -> &mut Candidate {
+        &mut self.rules
+    }
+}
+
 /// A wall with its law and the history of its contacts.
 #[derive(Debug, Clone)]
 pub struct Wall<C: Cohesion> {
@@ -76,8 +111,7 @@ pub struct Wall<C: Cohesion> {
     candidates: Vec<(u32, u32)>,
     old_candidates: Vec<(u32, u32)>,
     start: Vec<u32>,
-    history: Vec<ContactHistory<C::History>>,
-    out: Vec<WallOutcome>,
+    slots: Vec<Slot<C::History>>,
 }
 
 impl<C: Cohesion> Wall<C> {
@@ -90,8 +124,7 @@ impl<C: Cohesion> Wall<C> {
             candidates: Vec::new(),
             old_candidates: Vec::new(),
             start: Vec::new(),
-            history: Vec::new(),
-            out: Vec::new(),
+            slots: Vec::new(),
         }
     }
 
@@ -110,13 +143,17 @@ impl<C: Cohesion> Wall<C> {
         self.start.push(0);
         for k in 0..p.len() {
             for e in 0..self.shape.elements() {
-                if self.shape.contact(e, p.x[k], p.radius[k] + skin).is_some() {
+                if self.shape.near(e, p.x[k], p.radius[k] + skin) {
                     self.candidates.push((k as u32, e as u32));
                 }
             }
             self.start.push(self.candidates.len() as u32);
         }
-        carry_over(&self.old_candidates, &self.candidates, &mut self.history);
+        carry_over(&self.old_candidates, &self.candidates, &mut self.slots);
+        for (slot, &(k, e)) in self.slots.iter_mut().zip(&self.candidates) {
+            slot.particle = k;
+            slot.rules.triangle = e;
+        }
     }
 
     /// Add this wall's contact forces and torques to `p` (wall `w` in the
@@ -124,35 +161,47 @@ impl<C: Cohesion> Wall<C> {
     /// advances the histories (false in the set-up pass).
     pub(crate) fn add_forces(&mut self, p: &mut Particles, dt: f64, update: bool, w: usize, contacts: Option<&mut Vec<ContactSample>>) {
         let record = contacts.is_some();
-        self.out.resize(self.candidates.len(), WallOutcome::default());
         let (shape, law, velocity, state) = (&self.shape, &self.law, self.velocity, &*p);
-        self.candidates
-            .par_iter()
-            .zip(self.history.par_iter_mut())
-            .zip(self.out.par_iter_mut())
-            .with_min_len(CANDIDATES_PER_TASK)
-            .for_each(|((&(k, e), history), out)| {
-                let (k, e) = (k as usize, e as usize);
-                let Some(g) = shape.contact(e, state.x[k], state.radius[k]) else {
-                    *history = ContactHistory::default();
-                    *out = WallOutcome::default();
-                    return;
+        self.slots.par_chunk_by_mut(|a, b| a.particle == b.particle).for_each(|slots| {
+            let k = slots[0].particle as usize;
+            let (x, r) = (state.x[k], state.radius[k]);
+            for s in slots.iter_mut() {
+                s.rules.raw = shape.contact(s.rules.triangle as usize, x, r);
+                s.rules.counts = s.rules.raw.is_some();
+            }
+            if let WallShape::Mesh(m) = shape {
+                m.resolve(slots);
+                for i in 0..slots.len() {
+                    if let Some(from) = slots[i].rules.history_from {
+                        slots[i].history = slots[from as usize].history;
+                    }
+                }
+            }
+            let body = state.body(k);
+            for s in slots.iter_mut() {
+                s.rules.partner = s.rules.counts;
+                let raw = s.rules.raw.filter(|_| s.rules.counts);
+                let Some(RawContact { geometry: g, .. }) = raw else {
+                    s.history = ContactHistory::default();
+                    s.out = WallOutcome::default();
+                    continue;
                 };
-                let c = law.evaluate(&g, &state.body(k), &Partner::Wall { velocity }, history, dt, update);
-                let sample = record.then(|| ContactSample::new(k, ContactPartner::Wall(w, e), &g, &c));
-                *out = WallOutcome { touching: true, force: c.force_i, torque: c.torque_i, sample };
-            });
-        let (start, out) = (&self.start, &self.out);
-        p.f.par_iter_mut().zip(p.torque.par_iter_mut()).enumerate().for_each(|(k, (f, t))| {
-            for o in &out[start[k] as usize..start[k + 1] as usize] {
-                if o.touching {
-                    *f += o.force;
-                    *t += o.torque;
+                let c = law.evaluate(&g, &body, &Partner::Wall { velocity }, &mut s.history, dt, update);
+                let sample = record.then(|| ContactSample::new(k, ContactPartner::Wall(w, s.rules.triangle as usize), &g, &c));
+                s.out = WallOutcome { touching: true, force: c.force_i, torque: c.torque_i, sample };
+            }
+        });
+        let (start, slots) = (&self.start, &self.slots);
+        p.f.par_iter_mut().zip(p.torque.par_iter_mut()).enumerate().with_min_len(PARTICLES_PER_TASK).for_each(|(k, (f, t))| {
+            for s in &slots[start[k] as usize..start[k + 1] as usize] {
+                if s.out.touching {
+                    *f += s.out.force;
+                    *t += s.out.torque;
                 }
             }
         });
         if let Some(contacts) = contacts {
-            contacts.extend(self.out.iter().filter_map(|o| o.sample));
+            contacts.extend(self.slots.iter().filter_map(|s| s.out.sample));
         }
     }
 }

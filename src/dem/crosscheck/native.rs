@@ -6,6 +6,7 @@ use super::{CohesionChoice, ContactMaterial, Scenario, WallSpec};
 use crate::dem::DemError;
 use crate::dem::contact::ContactLaw;
 use crate::dem::material::{Elastic, PairCoefficients};
+use crate::dem::mesh::Mesh;
 use crate::dem::model::cohesion::{Cohesion, NoCohesion};
 use crate::dem::system::{ContactSample, System};
 use crate::dem::walls::{Wall, WallShape};
@@ -47,7 +48,7 @@ pub fn build<C: Cohesion>(s: &Scenario, cohesion: C) -> Result<System<C>, DemErr
         let shape = match w {
             WallSpec::Plane(p) => WallShape::Plane(*p),
             WallSpec::Cylinder(c) => WallShape::Cylinder(*c),
-            WallSpec::Triangle(t) => WallShape::Mesh(vec![*t]),
+            WallSpec::Triangle(t) => WallShape::Mesh(Mesh::new(vec![*t])?),
         };
         sys.walls.push(Wall::new(shape, wall_law));
     }

@@ -1,0 +1,318 @@
+//! A triangle mesh wall with LIGGGHTS' rules for contacts that reach a
+//! shared edge or corner (`fix mesh/surface`; surface_mesh_I.h,
+//! fix_contact_history_mesh_I.h), so that a sphere on the seam between two
+//! triangles of a flat face feels one contact, not two.
+//!
+//! Set up once from the triangles:
+//! - Nodes are the same when every coordinate differs by at most
+//!   [`PRECISION_M`]. Triangles sharing two nodes are edge neighbours.
+//! - Two triangles are coplanar when |n_a · n_b| ≥ `curvature`, the cosine
+//!   of LIGGGHTS' curvature angle (default [`DEFAULT_CURVATURE`]).
+//! - An edge shared by coplanar triangles is inactive on both; an edge
+//!   shared at a fold belongs to the triangle with the higher index; a
+//!   boundary edge is active.
+//! - A corner is inactive when two of the edges meeting there are colinear
+//!   or none of them is active; otherwise only the triangle with the
+//!   highest index among those sharing the node keeps it.
+//!
+//! A contact whose closest point lies on an inactive edge or corner does
+//! not count. Per particle and step ([`Mesh::resolve`]):
+//! - a triangle that was in contact the step before keeps its contact while
+//!   it touches;
+//! - a new face contact is refused when a coplanar triangle sharing a node
+//!   with it is in contact already this step, and otherwise takes over the
+//!   history of such a triangle that was in contact the step before (the
+//!   contact slid across the seam);
+//! - new edge and corner contacts are filtered by the active flags only.
+//!
+//! Two details of LIGGGHTS are deliberately not copied: its obtuse-corner
+//! projection flags only corner 2 (here the closest point is exact for
+//! every corner), and a new face contact can be taken alongside an earlier
+//! partner that comes later in the triangle loop (here the partners of the
+//! step before are settled first, so the seam never counts twice).
+
+use std::borrow::BorrowMut;
+
+use super::contact::ContactGeometry;
+use super::contact::sphere_triangle::{self, Feature, Triangle};
+use super::{DemError, Vec3};
+
+/// LIGGGHTS' node-matching tolerance, per coordinate [m].
+pub const PRECISION_M: f64 = 1e-8;
+/// How far outside a face, in its plane, a closest point still makes a
+/// face contact [m]: LIGGGHTS' barycentric tolerance, precision / 2.
+pub const FACE_TOLERANCE_M: f64 = 0.5 * PRECISION_M;
+/// LIGGGHTS' default coplanarity threshold: cos(0.256°) = 1 − 1e-5.
+pub const DEFAULT_CURVATURE: f64 = 1.0 - 1e-5;
+
+/// Triangles with the activity of their edges and corners.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    pub triangles: Vec<Triangle>,
+    /// Edge k runs from corner k to corner (k + 1) mod 3.
+    active_edges: Vec<[bool; 3]>,
+    active_corners: Vec<[bool; 3]>,
+    /// Per triangle, the coplanar triangles sharing at least one node with it
+    /// (sorted).
+    coplanar_neighbours: Vec<Vec<u32>>,
+}
+
+/// One candidate's contact before the per-particle rules are applied.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RawContact {
+    pub geometry: ContactGeometry,
+    pub face: bool,
+}
+
+fn same_node(a: Vec3, b: Vec3) -> bool {
+    (a.x - b.x).abs() <= PRECISION_M && (a.y - b.y).abs() <= PRECISION_M && (a.z - b.z).abs() <= PRECISION_M
+}
+
+fn unit_normal(t: &Triangle) -> Vec3 {
+    let [a, b, c] = t.corners;
+    let n = (b - a).cross(c - a);
+    n * (1.0 / n.norm())
+}
+
+impl Mesh {
+    /// A mesh with LIGGGHTS' default curvature.
+    pub fn new(triangles: Vec<Triangle>) -> Result<Mesh, DemError> {
+        Mesh::with_curvature(triangles, DEFAULT_CURVATURE)
+    }
+
+    /// A mesh whose coplanarity threshold is `curvature`, a cosine in
+    /// [cos 60°, 1] (LIGGGHTS' `curvature` keyword gives the angle).
+    pub fn with_curvature(triangles: Vec<Triangle>, curvature: f64) -> Result<Mesh, DemError> {
+        if !(0.5..=1.0).contains(&curvature) {
+            return Err(DemError::InvalidParameter { what: "mesh curvature (cosine)", value: curvature, accepted: "a cosine in [0.5, 1] (an angle of 0° to 60°)" });
+        }
+        let n = triangles.len();
+        let normals: Vec<Vec3> = triangles.iter().map(unit_normal).collect();
+        let coplanar = |a: usize, b: usize| normals[a].dot(normals[b]).abs() >= curvature;
+        let shares_node = |a: usize, b: usize| triangles[a].corners.iter().any(|p| triangles[b].corners.iter().any(|q| same_node(*p, *q)));
+        let mut active_edges = vec![[true; 3]; n];
+        for a in 0..n {
+            for b in a + 1..n {
+                for ea in 0..3 {
+                    let (p0, p1) = (triangles[a].corners[ea], triangles[a].corners[(ea + 1) % 3]);
+                    for eb in 0..3 {
+                        let (q0, q1) = (triangles[b].corners[eb], triangles[b].corners[(eb + 1) % 3]);
+                        if (same_node(p0, q0) && same_node(p1, q1)) || (same_node(p0, q1) && same_node(p1, q0)) {
+                            // Coplanar: a seam, inactive on both; a fold: the higher index owns it.
+                            active_edges[a][ea] = false;
+                            if coplanar(a, b) {
+                                active_edges[b][eb] = false;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let active_corners = (0..n).map(|t| [0, 1, 2].map(|c| corner_is_active(&triangles, &active_edges, t, c, curvature))).collect();
+        let coplanar_neighbours = (0..n).map(|a| (0..n).filter(|&b| b != a && coplanar(a, b) && shares_node(a, b)).map(|b| b as u32).collect()).collect();
+        Ok(Mesh { triangles, active_edges, active_corners, coplanar_neighbours })
+    }
+
+    /// Whether edge `k` of triangle `t` counts for contacts.
+    pub fn edge_active(&self, t: usize, k: usize) -> bool {
+        self.active_edges[t][k]
+    }
+
+    /// Whether corner `k` of triangle `t` counts for contacts.
+    pub fn corner_active(&self, t: usize, k: usize) -> bool {
+        self.active_corners[t][k]
+    }
+
+    /// Whether triangles `a` and `b` are coplanar and share a node.
+    pub fn coplanar_neighbours(&self, a: usize, b: usize) -> bool {
+        self.coplanar_neighbours[a].binary_search(&(b as u32)).is_ok()
+    }
+
+    /// The contact of a sphere (centre `x`, radius `r` [m]) with triangle
+    /// `t`, if it touches and its closest point is on the face or on an
+    /// active edge or corner.
+    ///
+    /// A closest point within [`FACE_TOLERANCE_M`] of the face, in its plane,
+    /// is a face contact (as LIGGGHTS' barycentric tolerance makes it): a
+    /// sphere exactly on a seam touches the faces on both sides, not two
+    /// inactive edges.
+    pub fn contact(&self, t: usize, x: Vec3, r: f64) -> Option<RawContact> {
+        let tri = &self.triangles[t];
+        let (geometry, feature) = sphere_triangle::geometry(x, r, tri)?;
+        let face = feature == Feature::Face || {
+            let n = unit_normal(tri);
+            let closest = x - geometry.delta;
+            let in_plane = x - n * (x - tri.corners[0]).dot(n);
+            (closest - in_plane).norm() <= FACE_TOLERANCE_M
+        };
+        let counts = face
+            || match feature {
+                Feature::Edge(k) => self.active_edges[t][k],
+                Feature::Vertex(k) => self.active_corners[t][k],
+                Feature::Face => true,
+            };
+        counts.then_some(RawContact { geometry, face })
+    }
+
+    /// Whether a sphere (centre `x`, radius `r` [m]) is within `r` of
+    /// triangle `t`, whatever feature is closest (the candidate test).
+    pub fn near(&self, t: usize, x: Vec3, r: f64) -> bool {
+        sphere_triangle::geometry(x, r, &self.triangles[t]).is_some()
+    }
+
+    /// The per-particle rules over one particle's candidates (in triangle
+    /// order), whose `triangle`, `raw` and `partner` are set: fills `counts`,
+    /// and for a new face contact `history_from`.
+    pub fn resolve<S: BorrowMut<Candidate>>(&self, candidates: &mut [S]) {
+        for c in candidates.iter_mut() {
+            let c = c.borrow_mut();
+            // The partners of the step before are settled first.
+            c.counts = c.raw.is_some() && c.partner;
+            c.history_from = None;
+        }
+        for i in 0..candidates.len() {
+            let Candidate { triangle, raw, partner, .. } = *candidates[i].borrow();
+            let Some(raw) = raw else { continue };
+            if partner {
+                continue;
+            }
+            if !raw.face {
+                candidates[i].borrow_mut().counts = true;
+                continue;
+            }
+            let all = &*candidates;
+            let neighbour = |j: usize| j != i && self.coplanar_neighbours(triangle as usize, all[j].borrow().triangle as usize);
+            if (0..all.len()).any(|j| neighbour(j) && all[j].borrow().counts) {
+                continue;
+            }
+            let from = (0..all.len()).rev().find(|&j| neighbour(j) && all[j].borrow().partner);
+            let c = candidates[i].borrow_mut();
+            c.counts = true;
+            c.history_from = from.map(|j| j as u32);
+        }
+    }
+}
+
+/// Corner `c` of triangle `t` counts when no two of the edges meeting at
+/// its node are colinear, one of them is active, and `t` has the highest
+/// index of the triangles sharing the node.
+fn corner_is_active(triangles: &[Triangle], active_edges: &[[bool; 3]], t: usize, c: usize, curvature: f64) -> bool {
+    let node = triangles[t].corners[c];
+    // Every (triangle, corner) at this node, and the edges meeting there.
+    let sharing = || (0..triangles.len()).flat_map(|u| (0..3).map(move |k| (u, k))).filter(|&(u, k)| same_node(triangles[u].corners[k], node));
+    let edges: Vec<(Vec3, bool)> = sharing()
+        .flat_map(|(u, k)| {
+            let tri = &triangles[u].corners;
+            [(tri[(k + 1) % 3] - tri[k], active_edges[u][k]), (tri[(k + 2) % 3] - tri[k], active_edges[u][(k + 2) % 3])]
+        })
+        .map(|(d, active)| (d * (1.0 / d.norm()), active))
+        .collect();
+    let colinear = edges.iter().enumerate().any(|(i, a)| {
+        edges[i + 1..].iter().any(|b| {
+            let dot = a.0.dot(b.0);
+            // The same edge seen from two triangles is not a pair of colinear edges.
+            dot.abs() > curvature && dot < curvature
+        })
+    });
+    let owner = sharing().map(|(u, _)| u).max() == Some(t);
+    owner && !colinear && edges.iter().any(|e| e.1)
+}
+
+/// One (particle, triangle) candidate as [`Mesh::resolve`] sees it.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Candidate {
+    pub triangle: u32,
+    /// The contact before the rules ([`Mesh::contact`]).
+    pub raw: Option<RawContact>,
+    /// It counted the step before.
+    pub partner: bool,
+    /// It counts this step.
+    pub counts: bool,
+    /// The candidate (index among the particle's) whose history a new face
+    /// contact takes over.
+    pub history_from: Option<u32>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Triangle {
+        let v = |p: [f64; 3]| Vec3::new(p[0], p[1], p[2]);
+        Triangle::new(v(a), v(b), v(c)).unwrap()
+    }
+
+    /// The unit square z = 0 as two triangles sharing the diagonal (0,0)–(1,1).
+    fn square() -> Mesh {
+        Mesh::new(vec![tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]), tri([0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0])]).unwrap()
+    }
+
+    #[test]
+    fn a_seam_is_inactive_the_boundary_active_and_only_real_corners_count() {
+        let m = square();
+        // Triangle 0: edges (0,0)-(1,0), (1,0)-(1,1), (1,1)-(0,0) = the seam.
+        assert_eq!([m.edge_active(0, 0), m.edge_active(0, 1), m.edge_active(0, 2)], [true, true, false]);
+        assert_eq!([m.edge_active(1, 0), m.edge_active(1, 1), m.edge_active(1, 2)], [false, true, true]);
+        // Corner (1,0) belongs to triangle 0 alone: active. The corners on the
+        // seam are shared; the higher index, triangle 1, keeps them.
+        assert!(m.corner_active(0, 1));
+        assert!(!m.corner_active(0, 0) && m.corner_active(1, 0));
+        assert!(!m.corner_active(0, 2) && m.corner_active(1, 1));
+        assert!(m.coplanar_neighbours(0, 1) && m.coplanar_neighbours(1, 0));
+    }
+
+    #[test]
+    fn a_corner_on_a_straight_boundary_is_inactive() {
+        // Two triangles side by side along y = 0: the shared node (1,0,0) lies
+        // on a straight boundary run (0,0)-(1,0)-(2,0).
+        let m = Mesh::new(vec![tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]), tri([1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 1.0, 0.0])]).unwrap();
+        assert!(!m.corner_active(0, 1) && !m.corner_active(1, 0));
+    }
+
+    #[test]
+    fn a_fold_belongs_to_the_higher_index() {
+        // Two faces at 90° sharing the edge x = 0..1, y = z = 0.
+        let m = Mesh::new(vec![tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]), tri([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])]).unwrap();
+        assert!(!m.edge_active(0, 0));
+        assert!(m.edge_active(1, 2));
+        assert!(!m.coplanar_neighbours(0, 1));
+    }
+
+    /// A sphere centred on the seam touches both triangles' faces within
+    /// rounding, or their inactive edge: one contact counts, never two.
+    #[test]
+    fn a_sphere_on_the_seam_counts_once_and_slides_across_with_its_history() {
+        let m = square();
+        let r = 0.1;
+        let at = |x: Vec3, partners: [bool; 2]| {
+            let mut c: Vec<Candidate> = (0..2).map(|t| Candidate { triangle: t as u32, raw: m.contact(t, x, r), partner: partners[t], ..Default::default() }).collect();
+            m.resolve(&mut c);
+            c
+        };
+        let counted = |c: &[Candidate]| c.iter().filter(|c| c.counts).count();
+        for x in [Vec3::new(0.5, 0.5, 0.09), Vec3::new(0.5, 0.5 + 1e-12, 0.09), Vec3::new(0.5, 0.5 - 1e-12, 0.09), Vec3::new(0.4, 0.42, 0.09)] {
+            let c = at(x, [false, false]);
+            assert_eq!(counted(&c), 1, "at {x:?}: {c:?}");
+        }
+        // Exactly on the seam both faces touch (the tolerance), so a partner
+        // on either side keeps the contact and the other is refused.
+        for partners in [[true, false], [false, true]] {
+            let c = at(Vec3::new(0.5, 0.5, 0.09), partners);
+            assert!(c.iter().all(|c| c.raw.is_some_and(|r| r.face)), "{c:?}");
+            assert_eq!(c.iter().map(|c| c.counts).collect::<Vec<_>>(), partners, "{c:?}");
+        }
+        // Sliding from triangle 0 onto triangle 1: the new face contact takes
+        // over the old partner's history once the old one no longer counts.
+        let c = at(Vec3::new(0.3, 0.6, 0.09), [true, false]);
+        assert!(c[0].raw.is_none(), "triangle 0's closest point is its inactive seam");
+        assert!(c[1].counts && c[1].history_from == Some(0), "{c:?}");
+    }
+
+    #[test]
+    fn an_edge_of_a_lone_triangle_and_a_bad_curvature() {
+        let m = Mesh::new(vec![tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])]).unwrap();
+        let c = m.contact(0, Vec3::new(0.5, -0.05, 0.0), 0.1).expect("a boundary edge counts");
+        assert!(!c.face);
+        assert!(Mesh::with_curvature(vec![], 0.2).is_err());
+    }
+}
