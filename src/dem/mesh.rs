@@ -113,6 +113,23 @@ impl Mesh {
         Ok(Mesh { triangles, active_edges, active_corners, coplanar_neighbours })
     }
 
+    /// Move the mesh rigidly about the vessel axis (z through the origin):
+    /// rotate by `angle` [rad] about it, then shift by `dz` [m] along it. The
+    /// activity flags do not change (they are frame-invariant).
+    pub fn move_axially(&mut self, dz: f64, angle: f64) {
+        let (sin, cos) = angle.sin_cos();
+        for t in &mut self.triangles {
+            for p in &mut t.corners {
+                *p = Vec3::new(cos * p.x - sin * p.y, sin * p.x + cos * p.y, p.z + dz);
+            }
+        }
+    }
+
+    /// The largest distance of a node from the z axis [m].
+    pub fn axis_reach(&self) -> f64 {
+        self.triangles.iter().flat_map(|t| t.corners).map(|p| p.x.hypot(p.y)).fold(0.0, f64::max)
+    }
+
     /// Whether edge `k` of triangle `t` counts for contacts.
     pub fn edge_active(&self, t: usize, k: usize) -> bool {
         self.active_edges[t][k]

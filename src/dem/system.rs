@@ -162,6 +162,9 @@ impl<C: Cohesion> System<C> {
             self.setup();
         }
         self.integrator.initial(&mut self.particles);
+        for wall in &mut self.walls {
+            wall.advance(self.integrator.dt);
+        }
         self.step += 1;
         self.compute_forces(true);
         self.integrator.finish(&mut self.particles);
@@ -211,7 +214,7 @@ impl<C: Cohesion> System<C> {
         let p = &mut self.particles;
         let skin = self.skin_m.unwrap_or_else(|| p.radius.iter().fold(0.0f64, |a, &r| a.max(r)));
         let rebuilt = self.neighbors.update(&p.x, &p.radius, skin, &mut self.pair_history);
-        for wall in self.walls.iter_mut().filter(|w| rebuilt || !w.is_built_for(p.len())) {
+        for wall in self.walls.iter_mut().filter(|w| rebuilt || w.needs_rebuild(p.len(), skin)) {
             wall.rebuild(p, skin);
         }
         let pairs = self.neighbors.pairs();
@@ -360,7 +363,7 @@ mod mesh_tests {
     use crate::dem::mesh::Mesh;
     use crate::dem::model::cohesion::NoCohesion;
     use crate::dem::particles::ParticleInit;
-    use crate::dem::walls::{Wall, WallShape};
+    use crate::dem::walls::{AxialMotion, Wall, WallShape};
 
     const R: f64 = 1e-4;
 
@@ -418,5 +421,75 @@ mod mesh_tests {
         // Plane and triangle compute the same overlap by different roundings:
         // relative differences of order 1e-14 over 20 000 steps.
         assert!(worst < 1e-9, "largest relative difference {worst:e}");
+    }
+
+    fn square_mesh(half: f64, z: f64) -> Mesh {
+        let v = |x, y| Vec3::new(x, y, z);
+        let h = half;
+        Mesh::new(vec![Triangle::new(v(-h, -h), v(h, -h), v(h, h)).unwrap(), Triangle::new(v(-h, -h), v(h, h), v(-h, h)).unwrap()]).unwrap()
+    }
+
+    fn one_sphere_on(floor: Mesh, motion: AxialMotion, x: Vec3, gravity: f64) -> System<NoCohesion> {
+        let m = Elastic::new(25e6, 0.3).unwrap();
+        let law = ContactLaw::new(PairCoefficients::new(m, m, 0.5, 0.4).unwrap(), NoCohesion);
+        let mut sys = System::new(law, 1e-7).unwrap();
+        sys.add_particle(ParticleInit { x, v: Vec3::ZERO, omega: Vec3::ZERO, radius_m: R, density_kg_m3: 1500.0 }).unwrap();
+        let mut wall = Wall::new(WallShape::Mesh(floor), law);
+        wall.set_motion(motion).unwrap();
+        sys.walls.push(wall);
+        sys.gravity = Vec3::new(0.0, 0.0, -gravity);
+        sys
+    }
+
+    /// A disc spinning at ω under a sphere at rest at radius a slides under
+    /// it: the friction on the sphere is μ m g along the disc's motion (+y at
+    /// (a, 0)), so the disc feels F_z = −m g and the torque T_z = −a μ m g.
+    #[test]
+    fn a_spinning_mesh_drags_a_resting_sphere_and_feels_the_torque() {
+        let (a, omega) = (3e-3, 20.0);
+        let mut sys = one_sphere_on(square_mesh(5e-3, 0.0), AxialMotion::default(), Vec3::new(a, 0.0, R - 2.3e-8), G);
+        let weight = sys.particles.mass[0] * G;
+        // Settle on the disc at rest (the bounce of the start damps out), then spin it.
+        for _ in 0..5000 {
+            sys.step();
+        }
+        sys.walls[0].set_motion(AxialMotion { vz_m_s: 0.0, omega_rad_s: omega }).unwrap();
+        for _ in 0..100 {
+            sys.step();
+        }
+        let load = sys.walls[0].load();
+        assert_eq!(load.contacts, 1);
+        // Sliding at ω a = 0.06 m/s: Coulomb's limit μ F_n, F_n = m g once
+        // settled (0.1 %).
+        assert!((load.force_n.z / -weight - 1.0).abs() < 1e-3, "F_z {} vs −m g {}", load.force_n.z, -weight);
+        let t_expected = -a * 0.4 * load.force_n.z.abs();
+        assert!((load.torque_n_m.z / t_expected - 1.0).abs() < 1e-3, "T_z {} vs {}", load.torque_n_m.z, t_expected);
+        assert!(sys.particles.v[0].y > 0.0 && sys.particles.v[0].x.abs() < 1e-3 * sys.particles.v[0].y, "dragged along +y: {:?}", sys.particles.v[0]);
+    }
+
+    /// A mesh moving at v_z and ω is where its motion puts it after n steps,
+    /// and a mesh that comes from beyond the skin still hits a particle: its
+    /// candidates are rebuilt once it has moved skin/2.
+    #[test]
+    fn a_moving_mesh_goes_where_its_motion_takes_it_and_finds_new_contacts() {
+        let (vz, omega, dt, n) = (-1.5, 3.0, 1e-7, 4000);
+        // A piston starting 5 skins (5 r) above a free sphere's top, moving
+        // down 0.6 mm: it reaches the sphere after 3 333 steps.
+        let z0 = R + 5.0 * R;
+        let mut sys = one_sphere_on(square_mesh(1e-3, z0), AxialMotion { vz_m_s: vz, omega_rad_s: omega }, Vec3::ZERO, 0.0);
+        sys.skin_m = Some(R);
+        let corner0 = Vec3::new(-1e-3, -1e-3, z0);
+        for _ in 0..n {
+            sys.step();
+        }
+        let WallShape::Mesh(m) = &sys.walls[0].shape else { unreachable!() };
+        let (t, angle) = (n as f64 * dt, omega * n as f64 * dt);
+        let expected = Vec3::new(corner0.x * angle.cos() - corner0.y * angle.sin(), corner0.x * angle.sin() + corner0.y * angle.cos(), z0 + vz * t);
+        assert!((m.triangles[0].corners[0] - expected).norm() < 1e-15, "{:?} vs {expected:?}", m.triangles[0].corners[0]);
+        // Built at the start, its candidate list was empty (5 r > r + skin).
+        assert!(sys.particles.v[0].z < 0.0, "the sphere was hit: {:?}", sys.particles.v[0]);
+        assert!(sys.walls[0].set_motion(AxialMotion::default()).is_ok());
+        let mut plane = Wall::new(WallShape::Plane(crate::dem::contact::sphere_plane::Plane::new(2, 0.0)), sys.pair_law);
+        assert!(plane.set_motion(AxialMotion { vz_m_s: 1.0, omega_rad_s: 0.0 }).is_err());
     }
 }

@@ -72,9 +72,41 @@ impl WallShape {
 #[derive(Debug, Clone, Copy, Default)]
 struct WallOutcome {
     touching: bool,
+    /// Force and torque on the particle [N], [N m].
     force: Vec3,
     torque: Vec3,
+    /// The contact point on the wall [m].
+    point: Vec3,
     sample: Option<ContactSample>,
+}
+
+/// The motion of a mesh wall about the vessel's axis (z through the
+/// origin), as the decks move their tools: `move/mesh linear/variable 0 0
+/// v_z` and `rotate/variable origin 0 0 0 axis 0 0 1 omega ω`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AxialMotion {
+    /// Speed along z [m/s].
+    pub vz_m_s: f64,
+    /// Spin about z [rad/s], counter-clockwise seen from above.
+    pub omega_rad_s: f64,
+}
+
+impl AxialMotion {
+    /// The velocity of the wall's material point at `p` [m/s]: v_z ẑ + ω ẑ × p.
+    pub fn velocity_at(&self, p: Vec3) -> Vec3 {
+        Vec3::new(-self.omega_rad_s * p.y, self.omega_rad_s * p.x, self.vz_m_s)
+    }
+}
+
+/// What the particles exert on a wall in the last force pass.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WallLoad {
+    /// Force [N] (−Σ of the contact forces on the particles).
+    pub force_n: Vec3,
+    /// Torque about the origin [N m], Σ c × F over the contact points c.
+    pub torque_n_m: Vec3,
+    /// Contacts that counted.
+    pub contacts: usize,
 }
 
 /// One (particle, element) candidate: its state across steps and this
@@ -107,6 +139,10 @@ pub struct Wall<C: Cohesion> {
     pub law: ContactLaw<C>,
     /// Wall velocity [m/s] (a translating wall; primitives in LIGGGHTS are static).
     pub velocity: Vec3,
+    motion: AxialMotion,
+    /// A bound on how far any node has moved since the candidates were built [m].
+    moved_m: f64,
+    load: WallLoad,
     /// (particle, element), sorted; `start[k]..start[k + 1]` are particle k's.
     candidates: Vec<(u32, u32)>,
     old_candidates: Vec<(u32, u32)>,
@@ -121,6 +157,9 @@ impl<C: Cohesion> Wall<C> {
             shape,
             law,
             velocity: Vec3::ZERO,
+            motion: AxialMotion::default(),
+            moved_m: 0.0,
+            load: WallLoad::default(),
             candidates: Vec::new(),
             old_candidates: Vec::new(),
             start: Vec::new(),
@@ -128,15 +167,53 @@ impl<C: Cohesion> Wall<C> {
         }
     }
 
-    /// Whether the candidate list covers `n` particles (a wall added after
-    /// the last rebuild, or particles added, need a rebuild).
-    pub(crate) fn is_built_for(&self, n: usize) -> bool {
-        self.start.len() == n + 1
+    /// Move this mesh wall about the vessel axis (effective from the next
+    /// step); primitives cannot move, as in LIGGGHTS.
+    pub fn set_motion(&mut self, motion: AxialMotion) -> Result<(), super::DemError> {
+        if !matches!(self.shape, WallShape::Mesh(_)) && motion != AxialMotion::default() {
+            return Err(super::DemError::InvalidParameter {
+                what: "wall motion (primitive wall)",
+                value: motion.vz_m_s.abs().max(motion.omega_rad_s.abs()),
+                accepted: "no motion: only mesh walls move",
+            });
+        }
+        self.motion = motion;
+        Ok(())
+    }
+
+    pub fn motion(&self) -> AxialMotion {
+        self.motion
+    }
+
+    /// What the particles exerted on this wall in the last force pass.
+    pub fn load(&self) -> WallLoad {
+        self.load
+    }
+
+    /// Move a mesh by its motion over one step of `dt` [s] (after the
+    /// particles' drift, as `fix move/mesh` follows `fix nve/sphere`).
+    pub(crate) fn advance(&mut self, dt: f64) {
+        let m = self.motion;
+        if let WallShape::Mesh(mesh) = &mut self.shape
+            && m != AxialMotion::default()
+        {
+            mesh.move_axially(m.vz_m_s * dt, m.omega_rad_s * dt);
+            self.moved_m += (m.vz_m_s.abs() + m.omega_rad_s.abs() * mesh.axis_reach()) * dt;
+        }
+    }
+
+    /// Whether the candidate list must be rebuilt for `n` particles and
+    /// skin `skin` [m]: never built, particles added, or the mesh moved more
+    /// than skin/2 since (a particle within skin/2 of its place then cannot
+    /// have come within reach unseen).
+    pub(crate) fn needs_rebuild(&self, n: usize, skin: f64) -> bool {
+        self.start.len() != n + 1 || self.moved_m > 0.5 * skin
     }
 
     /// List the elements within r + `skin` [m] of each particle; a
     /// candidate listed before keeps its history.
     pub(crate) fn rebuild(&mut self, p: &Particles, skin: f64) {
+        self.moved_m = 0.0;
         std::mem::swap(&mut self.candidates, &mut self.old_candidates);
         self.candidates.clear();
         self.start.clear();
@@ -161,7 +238,7 @@ impl<C: Cohesion> Wall<C> {
     /// advances the histories (false in the set-up pass).
     pub(crate) fn add_forces(&mut self, p: &mut Particles, dt: f64, update: bool, w: usize, contacts: Option<&mut Vec<ContactSample>>) {
         let record = contacts.is_some();
-        let (shape, law, velocity, state) = (&self.shape, &self.law, self.velocity, &*p);
+        let (shape, law, velocity, motion, state) = (&self.shape, &self.law, self.velocity, self.motion, &*p);
         self.slots.par_chunk_by_mut(|a, b| a.particle == b.particle).for_each(|slots| {
             let k = slots[0].particle as usize;
             let (x, r) = (state.x[k], state.radius[k]);
@@ -186,9 +263,11 @@ impl<C: Cohesion> Wall<C> {
                     s.out = WallOutcome::default();
                     continue;
                 };
-                let c = law.evaluate(&g, &body, &Partner::Wall { velocity }, &mut s.history, dt, update);
+                let point = x - g.delta;
+                let partner = Partner::Wall { velocity: velocity + motion.velocity_at(point) };
+                let c = law.evaluate(&g, &body, &partner, &mut s.history, dt, update);
                 let sample = record.then(|| ContactSample::new(k, ContactPartner::Wall(w, s.rules.triangle as usize), &g, &c));
-                s.out = WallOutcome { touching: true, force: c.force_i, torque: c.torque_i, sample };
+                s.out = WallOutcome { touching: true, force: c.force_i, torque: c.torque_i, point, sample };
             }
         });
         let (start, slots) = (&self.start, &self.slots);
@@ -199,6 +278,11 @@ impl<C: Cohesion> Wall<C> {
                     *t += s.out.torque;
                 }
             }
+        });
+        self.load = self.slots.iter().filter(|s| s.out.touching).fold(WallLoad::default(), |l, s| WallLoad {
+            force_n: l.force_n - s.out.force,
+            torque_n_m: l.torque_n_m + s.out.point.cross(-s.out.force),
+            contacts: l.contacts + 1,
         });
         if let Some(contacts) = contacts {
             contacts.extend(self.slots.iter().filter_map(|s| s.out.sample));
