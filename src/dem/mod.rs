@@ -32,6 +32,7 @@ pub mod neighbor;
 pub mod particles;
 #[cfg(test)]
 mod physics_tests;
+pub mod scene;
 pub mod system;
 pub mod vec3;
 pub mod walls;
