@@ -75,6 +75,7 @@ impl Particles {
     }
 
     /// The state of particle `k` a contact needs.
+    #[inline]
     pub fn body(&self, k: usize) -> BodyState {
         BodyState {
             v: self.v[k],

@@ -37,6 +37,7 @@ impl Cylinder {
 /// `None`. Inside: δn = r - (R - ρ) with ρ the distance from the axis,
 /// e_n points inwards (towards the axis). A centre on the axis has no
 /// defined normal and gives no contact.
+#[inline]
 pub fn geometry(x: Vec3, radius: f64, cyl: &Cylinder) -> Option<ContactGeometry> {
     let (ay, az) = ((cyl.axis + 1) % 3, (cyl.axis + 2) % 3);
     let dy = x.get(ay) - cyl.centre_m[0];

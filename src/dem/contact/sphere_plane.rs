@@ -34,6 +34,7 @@ impl Plane {
 /// Contact of a sphere (centre `x`, radius `radius` [m]) with `plane`, or
 /// `None` when the distance exceeds the radius. δn = r - |x_a - offset|;
 /// e_n points from the plane to the centre.
+#[inline]
 pub fn geometry(x: Vec3, radius: f64, plane: &Plane) -> Option<ContactGeometry> {
     let pos = x.get(plane.axis);
     let gap = if pos > plane.offset_m {

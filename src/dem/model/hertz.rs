@@ -53,6 +53,7 @@ pub struct NormalForce {
 
 impl HertzNormal {
     /// The normal force of one contact.
+    #[inline]
     pub fn force(
         &self,
         p: &PairCoefficients,
