@@ -6,9 +6,10 @@
 //! `id radius x y z vx vy vz omegax omegay omegaz`, builds the scene's
 //! vessel with its contact physics for one stage kind (the decks' physics
 //! include: the floor, the cylinder, gravity, the stage's time step and
-//! skin), runs `--steps` steps and prints one JSON line: particles, steps,
-//! threads, loop seconds, atom-steps per second, neighbour-list builds and
-//! the final kinetic energy.
+//! skin), sorts the particles in space as LIGGGHTS does, runs `--steps`
+//! steps and prints one JSON line: particles, steps,
+//! threads, loop seconds, atom-steps per second, neighbour-list builds, listed
+//! and touching pairs, and the final kinetic energy.
 //!
 //! ```text
 //! ft4cal-native-bench --scene SCENE --bed bed.dump [--stage-kind compress] [--steps 20000] [--threads N]
@@ -102,6 +103,8 @@ fn read_bed(path: &std::path::Path, density_kg_m3: f64) -> Result<Vec<ParticleIn
 
 fn time<C: Cohesion>(physics: &ScenePhysics, cohesion: C, bed: &[ParticleInit], steps: u64) -> Result<String, String> {
     let mut sys = physics.vessel_system(cohesion, bed).map_err(|e| e.to_string())?;
+    // As LIGGGHTS sorts its atoms in space (`atom_modify sort`, on by default).
+    sys.sort_spatially();
     sys.setup();
     let start = Instant::now();
     for _ in 0..steps {
@@ -117,6 +120,8 @@ fn time<C: Cohesion>(physics: &ScenePhysics, cohesion: C, bed: &[ParticleInit], 
         "loop_s": loop_s,
         "atom_steps_per_s": n as f64 * steps as f64 / loop_s,
         "neighbor_builds": sys.neighbor_builds(),
+        "pairs_listed": sys.pair_counts().0,
+        "pairs_touching": sys.pair_counts().1,
         "ke_j": sys.particles.kinetic_energy(),
         "dt_s": physics.dt_s,
     })

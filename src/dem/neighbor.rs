@@ -160,6 +160,52 @@ impl NeighborList {
         true
     }
 
+    /// The order that sorts particles at positions `x` by cell of a grid
+    /// with cells of 2 r_max + skin (ties by index): neighbours then sit
+    /// near each other in memory.
+    pub fn spatial_order(&self, x: &[Vec3], radius: &[f64], skin: f64) -> Vec<usize> {
+        if x.is_empty() {
+            return Vec::new();
+        }
+        let r_max = radius.iter().fold(0.0f64, |a, &r| a.max(r));
+        let grid = Grid::over(x, (2.0 * r_max + skin).max(f64::MIN_POSITIVE));
+        let mut order: Vec<usize> = (0..x.len()).collect();
+        order.sort_by_key(|&k| (grid.index(grid.coords(x[k])), k));
+        order
+    }
+
+    /// Renumber the particles after [`crate::dem::particles::Particles::permute`]
+    /// with `order` (new index k = old index `order[k]`): the listed pairs
+    /// and their `slots` follow, and the next [`NeighborList::update`]
+    /// rebuilds. A pair whose two particles swap places (i < j no longer)
+    /// gets `flip` on its slot: a contact's tangential spring, seen from the
+    /// other particle, changes sign.
+    pub fn renumber<T: Copy>(&mut self, order: &[usize], slots: &mut [T], flip: impl Fn(&mut T)) {
+        let mut new_of = vec![0u32; order.len()];
+        for (k, &old) in order.iter().enumerate() {
+            new_of[old] = k as u32;
+        }
+        let mut keyed: Vec<((u32, u32), T)> = self
+            .pairs
+            .iter()
+            .zip(slots.iter())
+            .map(|(&(i, j), &s)| {
+                let (a, b) = (new_of[i as usize], new_of[j as usize]);
+                let mut s = s;
+                if a > b {
+                    flip(&mut s);
+                }
+                ((a.min(b), a.max(b)), s)
+            })
+            .collect();
+        keyed.sort_unstable_by_key(|e| e.0);
+        for (k, (key, slot)) in keyed.into_iter().enumerate() {
+            self.pairs[k] = key;
+            slots[k] = slot;
+        }
+        self.x_built.clear();
+    }
+
     /// Build the pair list for positions `x` and radii `radius` [m].
     fn build(&mut self, x: &[Vec3], radius: &[f64]) {
         let n = x.len();

@@ -86,6 +86,23 @@ impl Particles {
         }
     }
 
+    /// Reorder the particles: particle `order[k]` becomes particle `k`
+    /// (`order` is a permutation of 0..len).
+    pub fn permute(&mut self, order: &[usize]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[usize]) {
+            let old = std::mem::take(v);
+            v.extend(order.iter().map(|&k| old[k]));
+        }
+        apply(&mut self.x, order);
+        apply(&mut self.v, order);
+        apply(&mut self.omega, order);
+        apply(&mut self.f, order);
+        apply(&mut self.torque, order);
+        apply(&mut self.radius, order);
+        apply(&mut self.density, order);
+        apply(&mut self.mass, order);
+    }
+
     /// Set every force and torque to zero.
     pub fn clear_forces(&mut self) {
         self.f.iter_mut().for_each(|f| *f = Vec3::ZERO);

@@ -67,11 +67,10 @@ pub struct ContactSample {
     pub force_i: Vec3,
 }
 
-/// What the force pass leaves in a listed pair's slot.
+/// What the force pass leaves in a listed pair's slot (meaningful when
+/// the pair touches: see `System::pair_touching`).
 #[derive(Debug, Clone, Copy, Default)]
 struct PairOutcome {
-    /// The pair touches; the other fields are zero otherwise.
-    touching: bool,
     force_i: Vec3,
     torque_i: Vec3,
     torque_j: Vec3,
@@ -106,6 +105,9 @@ pub struct System<C: Cohesion> {
     /// History and outcome of each listed pair, aligned with the list.
     pair_history: Vec<ContactHistory<C::History>>,
     pair_out: Vec<PairOutcome>,
+    /// Which listed pairs touched in the last force pass: a compact array,
+    /// so the sum per particle reads the slots of touching pairs only.
+    pair_touching: Vec<bool>,
     set_up: bool,
 }
 
@@ -127,6 +129,7 @@ impl<C: Cohesion> System<C> {
             neighbors: NeighborList::new(),
             pair_history: Vec::new(),
             pair_out: Vec::new(),
+            pair_touching: Vec::new(),
             set_up: false,
         })
     }
@@ -200,6 +203,36 @@ impl<C: Cohesion> System<C> {
         }
     }
 
+    /// Sort the particles in space (by cell of the neighbour grid), as
+    /// LIGGGHTS' `atom_modify sort` does, so that a particle's neighbours sit
+    /// near it in memory. **Particle indices change**: particle `order[k]`
+    /// becomes particle `k` (the returned order); contact histories and
+    /// added forces follow their particles.
+    pub fn sort_spatially(&mut self) -> Vec<usize> {
+        let p = &mut self.particles;
+        let skin = self.skin_m.unwrap_or_else(|| p.radius.iter().fold(0.0f64, |a, &r| a.max(r)));
+        let order = self.neighbors.spatial_order(&p.x, &p.radius, skin);
+        p.permute(&order);
+        self.neighbors.renumber(&order, &mut self.pair_history, |h| h.shear = -h.shear);
+        for wall in &mut self.walls {
+            wall.renumber(&order);
+        }
+        let mut new_of = vec![0usize; order.len()];
+        for (k, &old) in order.iter().enumerate() {
+            new_of[old] = k;
+        }
+        for a in &mut self.added_forces {
+            a.particle = new_of[a.particle];
+        }
+        order
+    }
+
+    /// Pairs in the neighbour list, and of them those that touched in the
+    /// last force pass.
+    pub fn pair_counts(&self) -> (usize, usize) {
+        (self.neighbors.pairs().len(), self.pair_touching.iter().filter(|&&t| t).count())
+    }
+
     /// Neighbour list rebuilds so far.
     pub fn neighbor_builds(&self) -> u64 {
         self.neighbors.builds()
@@ -219,30 +252,34 @@ impl<C: Cohesion> System<C> {
         }
         let pairs = self.neighbors.pairs();
         self.pair_out.resize(pairs.len(), PairOutcome::default());
+        self.pair_touching.resize(pairs.len(), false);
         let (law, state) = (&self.pair_law, &*p);
         pairs
             .par_iter()
             .zip(self.pair_history.par_iter_mut())
             .zip(self.pair_out.par_iter_mut())
+            .zip(self.pair_touching.par_iter_mut())
             .with_min_len(PAIRS_PER_TASK)
-            .for_each(|((&(i, j), history), out)| {
+            .for_each(|(((&(i, j), history), out), touching)| {
                 let (i, j) = (i as usize, j as usize);
                 let Some(g) = sphere_sphere::geometry(state.x[i], state.radius[i], state.x[j], state.radius[j]) else {
                     *history = ContactHistory::default();
-                    *out = PairOutcome::default();
+                    *touching = false;
+                    out.sample = None;
                     return;
                 };
+                *touching = true;
                 let c = law.evaluate(&g, &state.body(i), &Partner::Particle(state.body(j)), history, dt, update);
                 let sample = record.then(|| ContactSample::new(i, ContactPartner::Particle(j), &g, &c));
-                *out = PairOutcome { touching: true, force_i: c.force_i, torque_i: c.torque_i, torque_j: c.torque_j, sample };
+                *out = PairOutcome { force_i: c.force_i, torque_i: c.torque_i, torque_j: c.torque_j, sample };
             });
-        let (neighbors, outcomes) = (&self.neighbors, &self.pair_out);
+        let (neighbors, outcomes, touching) = (&self.neighbors, &self.pair_out, &self.pair_touching);
         p.f.par_iter_mut().zip(p.torque.par_iter_mut()).enumerate().with_min_len(PARTICLES_PER_TASK).for_each(|(k, (f, t))| {
             for &(pair, side) in neighbors.incident(k) {
-                let o = &outcomes[pair as usize];
-                if !o.touching {
+                if !touching[pair as usize] {
                     continue;
                 }
+                let o = &outcomes[pair as usize];
                 match side {
                     Side::I => {
                         *f += o.force_i;
@@ -333,6 +370,30 @@ mod tests {
         assert!((2..100).contains(&w), "the wide skin rebuilt {w} times in 400 steps");
         // The comparison is not empty: contacts carried history through rebuilds.
         assert!(wide.pair_history.iter().any(|h| h.shear.norm() > 0.0));
+    }
+
+    /// Sorting the particles in space renumbers them and changes nothing
+    /// else: histories and added forces follow their particles. Only the
+    /// order of the force sums changes, so states agree to rounding.
+    #[test]
+    fn sorting_in_space_keeps_every_particle_and_contact() {
+        let (mut plain, mut sorted) = (bed(800, None), bed(800, None));
+        for sys in [&mut plain, &mut sorted] {
+            sys.add_force(AddedForce { particle: 5, base_n: Vec3::new(1e-7, 0.0, 0.0), amplitude_n: Vec3::ZERO, angular_per_step: 0.0 }).unwrap();
+        }
+        for _ in 0..150 {
+            plain.step();
+            sorted.step();
+        }
+        let order = sorted.sort_spatially();
+        assert_ne!(order, (0..800).collect::<Vec<_>>(), "the lattice order is not the cell order");
+        for _ in 0..150 {
+            plain.step();
+            sorted.step();
+        }
+        let worst = order.iter().enumerate().map(|(k, &old)| (sorted.particles.x[k] - plain.particles.x[old]).norm() / R + (sorted.particles.v[k] - plain.particles.v[old]).norm() / 0.05).fold(0.0, f64::max);
+        assert!(worst < 1e-9, "largest difference {worst:e}");
+        assert_eq!(sorted.added_forces[0].particle, order.iter().position(|&o| o == 5).unwrap());
     }
 
     /// Forces are summed per particle in pair order, so the thread count

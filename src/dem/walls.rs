@@ -210,6 +210,24 @@ impl<C: Cohesion> Wall<C> {
         self.start.len() != n + 1 || self.moved_m > 0.5 * skin
     }
 
+    /// Renumber the particles (new index k = old index `order[k]`): the
+    /// candidates and their histories follow, and the wall rebuilds its
+    /// list at the next force pass.
+    pub(crate) fn renumber(&mut self, order: &[usize]) {
+        let mut new_of = vec![0u32; order.len()];
+        for (k, &old) in order.iter().enumerate() {
+            new_of[old] = k as u32;
+        }
+        for (key, slot) in self.candidates.iter_mut().zip(self.slots.iter_mut()) {
+            key.0 = new_of[key.0 as usize];
+            slot.particle = key.0;
+        }
+        let mut keyed: Vec<_> = self.candidates.iter().copied().zip(self.slots.iter().copied()).collect();
+        keyed.sort_unstable_by_key(|e: &((u32, u32), Slot<C::History>)| e.0);
+        (self.candidates, self.slots) = keyed.into_iter().unzip();
+        self.start.clear();
+    }
+
     /// List the elements within r + `skin` [m] of each particle; a
     /// candidate listed before keeps its history.
     pub(crate) fn rebuild(&mut self, p: &Particles, skin: f64) {
