@@ -577,6 +577,21 @@ mod tests {
         }
     }
 
+    /// A design read back from its file is the same design: the centre of
+    /// 100–300 µm is 0.00019999999999999998 m, which serde_json's default
+    /// float parser does not read back exactly (a resumed thesis-none sweep
+    /// refused its own directory until `float_roundtrip` was enabled).
+    #[test]
+    fn a_design_file_reads_back_as_the_same_design() {
+        let factors = vec![Factor::new("diameter_m", 100e-6, 300e-6).unwrap(), Factor::new("restitution", 0.4, 0.8).unwrap()];
+        let doc = crate::doe::design_file::DesignDoc::new(&Design::new(factors, &[], 3).unwrap());
+        let centre = &doc.runs.last().unwrap().physical;
+        assert_eq!(centre["diameter_m"], serde_json::json!(0.00019999999999999998));
+        let back: crate::doe::design_file::DesignDoc = serde_json::from_str(&serde_json::to_string_pretty(&doc).unwrap()).unwrap();
+        assert_eq!(back, doc);
+        assert!(back.is_prefix_of(&doc, 1));
+    }
+
     #[test]
     fn full_factorial_is_in_standard_order() {
         let d = Design::new(factors(3), &[], 1).unwrap();
