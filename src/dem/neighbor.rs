@@ -181,10 +181,7 @@ impl NeighborList {
     /// gets `flip` on its slot: a contact's tangential spring, seen from the
     /// other particle, changes sign.
     pub fn renumber<T: Copy>(&mut self, order: &[usize], slots: &mut [T], flip: impl Fn(&mut T)) {
-        let mut new_of = vec![0u32; order.len()];
-        for (k, &old) in order.iter().enumerate() {
-            new_of[old] = k as u32;
-        }
+        let new_of = new_indices(order);
         let mut keyed: Vec<((u32, u32), T)> = self
             .pairs
             .iter()
@@ -297,6 +294,15 @@ impl NeighborList {
             }
         }
     }
+}
+
+/// The inverse of a renumbering: `new_of[old] = k` where `order[k] = old`.
+pub(crate) fn new_indices(order: &[usize]) -> Vec<u32> {
+    let mut new_of = vec![0u32; order.len()];
+    for (k, &old) in order.iter().enumerate() {
+        new_of[old] = k as u32;
+    }
+    new_of
 }
 
 /// Rearrange `slots` (aligned with `old`) to align with `new`: a key in

@@ -217,12 +217,9 @@ impl<C: Cohesion> System<C> {
         for wall in &mut self.walls {
             wall.renumber(&order);
         }
-        let mut new_of = vec![0usize; order.len()];
-        for (k, &old) in order.iter().enumerate() {
-            new_of[old] = k;
-        }
+        let new_of = super::neighbor::new_indices(&order);
         for a in &mut self.added_forces {
-            a.particle = new_of[a.particle];
+            a.particle = new_of[a.particle] as usize;
         }
         order
     }

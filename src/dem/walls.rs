@@ -20,7 +20,7 @@ use super::contact::sphere_plane::{self, Plane};
 use super::contact::{ContactHistory, ContactLaw, Partner};
 use super::mesh::{Candidate, Mesh, RawContact};
 use super::model::cohesion::Cohesion;
-use super::neighbor::carry_over;
+use super::neighbor::{carry_over, new_indices};
 use super::particles::Particles;
 use super::system::{ContactPartner, ContactSample};
 
@@ -214,10 +214,7 @@ impl<C: Cohesion> Wall<C> {
     /// candidates and their histories follow, and the wall rebuilds its
     /// list at the next force pass.
     pub(crate) fn renumber(&mut self, order: &[usize]) {
-        let mut new_of = vec![0u32; order.len()];
-        for (k, &old) in order.iter().enumerate() {
-            new_of[old] = k as u32;
-        }
+        let new_of = new_indices(order);
         for (key, slot) in self.candidates.iter_mut().zip(self.slots.iter_mut()) {
             key.0 = new_of[key.0 as usize];
             slot.particle = key.0;
