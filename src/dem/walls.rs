@@ -142,6 +142,9 @@ pub struct Wall<C: Cohesion> {
     motion: AxialMotion,
     /// A bound on how far any node has moved since the candidates were built [m].
     moved_m: f64,
+    /// The largest distance of a node from the z axis [m], which the axial
+    /// motion does not change (computed at the first step of motion).
+    reach_m: Option<f64>,
     load: WallLoad,
     /// (particle, element), sorted; `start[k]..start[k + 1]` are particle k's.
     candidates: Vec<(u32, u32)>,
@@ -159,6 +162,7 @@ impl<C: Cohesion> Wall<C> {
             velocity: Vec3::ZERO,
             motion: AxialMotion::default(),
             moved_m: 0.0,
+            reach_m: None,
             load: WallLoad::default(),
             candidates: Vec::new(),
             old_candidates: Vec::new(),
@@ -197,8 +201,9 @@ impl<C: Cohesion> Wall<C> {
         if let WallShape::Mesh(mesh) = &mut self.shape
             && m != AxialMotion::default()
         {
+            let reach = *self.reach_m.get_or_insert_with(|| mesh.axis_reach());
             mesh.move_axially(m.vz_m_s * dt, m.omega_rad_s * dt);
-            self.moved_m += (m.vz_m_s.abs() + m.omega_rad_s.abs() * mesh.axis_reach()) * dt;
+            self.moved_m += (m.vz_m_s.abs() + m.omega_rad_s.abs() * reach) * dt;
         }
     }
 
@@ -229,6 +234,7 @@ impl<C: Cohesion> Wall<C> {
     /// candidate listed before keeps its history.
     pub(crate) fn rebuild(&mut self, p: &Particles, skin: f64) {
         self.moved_m = 0.0;
+        self.reach_m = None;
         std::mem::swap(&mut self.candidates, &mut self.old_candidates);
         self.candidates.clear();
         self.start.clear();
