@@ -5,7 +5,7 @@
 //! any work starts. Each command's work is in `commands/<name>.rs`.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use ft4cal::config::scene::TestKind;
+use ft4cal::config::scene::{Ranks, TestKind};
 use ft4cal::doe::Factor;
 use ft4cal::doe::inversion::Weight;
 use ft4cal::plan::CvTarget;
@@ -198,18 +198,24 @@ pub struct GenDeckArgs {
     /// Output directory for decks, meshes and manifest.json.
     #[arg(long)]
     pub out: PathBuf,
-    /// MPI ranks the decks' processor grid is fitted to (default: the
-    /// scene's `numerics.ranks`).
+    /// MPI ranks the decks' processor grids are fitted to: a count for
+    /// every stage, or `auto`, planned per stage within --jobs (default:
+    /// the scene's `numerics.ranks`).
+    #[arg(long, value_name = "N|auto")]
+    pub ranks: Option<Ranks>,
+    /// The core budget the `auto` ranks are planned for (default 1).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
-    pub ranks: Option<u32>,
+    pub jobs: Option<u32>,
 }
 
 /// MPI ranks and the core budget, shared by every command that runs scenes.
 #[derive(Debug, Args)]
 pub struct CoreArgs {
-    /// MPI ranks per LIGGGHTS stage (default: the scene's `numerics.ranks`).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
-    pub ranks: Option<u32>,
+    /// MPI ranks per LIGGGHTS stage: a count, or `auto`: planned per stage
+    /// on the run's critical path, more than one only where cores would
+    /// idle (default: the scene's `numerics.ranks`, `auto` unless set).
+    #[arg(long, value_name = "N|auto")]
+    pub ranks: Option<Ranks>,
     /// CPU cores ft4cal may keep busy: stages (or sweep points) run side by
     /// side, jobs/ranks at a time (default: the ranks of one stage, i.e. one
     /// at a time).

@@ -47,9 +47,8 @@ pub const RESPONSES_FILE: &str = "responses.json";
 /// write `out_dir/responses.json`.
 pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Path) -> Result<RunOutput, EngineError> {
     let started = Instant::now();
-    let ranks = opts.ranks_for(scene);
-    let plan = ft4::plan(scene, opts.tests.as_deref(), ranks)?;
-    let engine = runner.engine(scene, &plan, ranks)?;
+    let plan = opts.plan(scene)?;
+    let engine = runner.engine(scene, &plan)?;
     let inputs = inputs_of(scene, &plan.manifest, opts, engine.as_ref())?;
     engine.prepare(&plan, out_dir)?;
     let timeout = Duration::from_secs_f64(opts.stage_timeout_s.unwrap_or(scene.numerics.stage_timeout_s));
@@ -62,13 +61,22 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
     let mut warnings: Vec<String> = stages.iter().flat_map(|o| o.warnings.iter().cloned()).collect();
     warnings.extend(eval.warnings);
     let complete = failures.is_empty() && stages.iter().all(|o| o.is_ok());
-    let mut provenance = provenance(scene, &plan.manifest, engine.as_ref(), &outcomes, eval.details.bed.as_ref(), started.elapsed().as_secs_f64());
+    let mut details = eval.details;
+    let mut provenance = provenance(scene, &plan.manifest, engine.as_ref(), &outcomes, details.bed.as_ref(), started.elapsed().as_secs_f64());
+    let cores = opts.cores.as_ref().map_or(opts.jobs, |b| b.total()).max(plan.manifest.ranks);
+    provenance.cores = Some(cores);
+    provenance.utilisation = utilisation(&outcomes, provenance.wall_time_s, cores);
+    match schedule_figure(out_dir, &stages, cores, provenance.utilisation) {
+        Some(Ok(file)) => details.figures.push(file),
+        Some(Err(e)) => warnings.push(format!("figure not drawn: {e}")),
+        None => {}
+    }
     provenance.key = Some(inputs.key());
     provenance.inputs = Some(inputs);
     let output = RunOutput {
         status: if complete { RunStatus::Ok } else { RunStatus::Failed },
         responses: eval.responses,
-        details: eval.details,
+        details,
         provenance,
         stages: stages.iter().map(|o| o.report.clone()).collect(),
         failures,
@@ -84,9 +92,8 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
 /// without running it: the provenance key a finished run must carry to be
 /// reused (docs/cli-and-files.md#provenance-keys).
 pub fn run_inputs(scene: &Scene, runner: Runner, opts: &RunOptions) -> Result<RunInputs, EngineError> {
-    let ranks = opts.ranks_for(scene);
-    let plan = ft4::plan(scene, opts.tests.as_deref(), ranks)?;
-    let engine = runner.engine(scene, &plan, ranks)?;
+    let plan = opts.plan(scene)?;
+    let engine = runner.engine(scene, &plan)?;
     inputs_of(scene, &plan.manifest, opts, engine.as_ref())
 }
 
@@ -94,12 +101,44 @@ pub fn run_inputs(scene: &Scene, runner: Runner, opts: &RunOptions) -> Result<Ru
 /// times the scene's target particle count (a run stops most stages
 /// earlier, when they are steady).
 pub fn cost_bound(scene: &Scene, opts: &RunOptions) -> Result<f64, EngineError> {
-    let plan = ft4::plan(scene, opts.tests.as_deref(), opts.ranks_for(scene))?;
+    let plan = opts.plan(scene)?;
     Ok(plan.manifest.stages.iter().map(|s| s.max_steps as f64).sum::<f64>() * scene.numerics.target_particles() as f64)
 }
 
+/// `figures/schedule.svg`: when each stage that ran here started and
+/// ended, on how many ranks; `None` when every stage was reused or skipped.
+fn schedule_figure(out_dir: &Path, stages: &[&StageOutcome], cores: usize, utilisation: Option<f64>) -> Option<Result<String, crate::report::figures::FigureError>> {
+    use crate::report::run_figures::{ScheduledStage, schedule};
+    let ran: Vec<ScheduledStage> = stages
+        .iter()
+        .filter_map(|o| {
+            let r = &o.report;
+            Some(ScheduledStage { name: r.name.clone(), started_at_s: r.started_at_s?, wall_time_s: r.wall_time_s, ranks: r.ranks })
+        })
+        .collect();
+    const FILE: &str = "figures/schedule.svg";
+    (!ran.is_empty()).then(|| schedule(&out_dir.join(FILE), &ran, cores, utilisation).map(|()| FILE.to_string()))
+}
+
+/// The busy core-seconds of the stages this run ran (reused ones not
+/// counted) over `wall_s` × `cores`; `None` without wall time.
+pub fn utilisation(outcomes: &BTreeMap<String, StageOutcome>, wall_s: f64, cores: usize) -> Option<f64> {
+    let busy: f64 = outcomes.values().filter(|o| !o.report.reused).map(|o| o.report.wall_time_s * o.report.ranks as f64).sum();
+    (wall_s > 0.0).then(|| busy / (wall_s * cores.max(1) as f64))
+}
+
+/// The scene as its provenance key hashes it: with `numerics.ranks` set to
+/// 1, because the ranks each stage runs on are in its deck (the processor
+/// grid) and in [`RunInputs::ranks`], whatever the scene or the command
+/// line asked for.
+fn scene_as_hashed(scene: &Scene) -> Scene {
+    let mut s = scene.clone();
+    s.numerics.ranks = crate::config::scene::Ranks::Fixed(1);
+    s
+}
+
 fn inputs_of(scene: &Scene, manifest: &Manifest, opts: &RunOptions, engine: &dyn Engine) -> Result<RunInputs, EngineError> {
-    let scene_json = serde_json::to_string(scene).expect("scene serializes");
+    let scene_json = serde_json::to_string(&scene_as_hashed(scene)).expect("scene serializes");
     let (version, sha) = identity::ft4cal_identity();
     let tests = match &opts.tests {
         Some(t) => t.iter().map(|t| t.as_str().to_string()).collect(),
@@ -148,6 +187,8 @@ fn provenance(
         particle_count,
         atom_steps_per_s: if loop_wall > 0.0 { atom_steps / loop_wall } else { 0.0 },
         ranks: engine.ranks(),
+        cores: None,
+        utilisation: None,
         scene: scene.source.display().to_string(),
         ft4cal_version: env!("CARGO_PKG_VERSION").into(),
         inputs: None,

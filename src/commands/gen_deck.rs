@@ -6,8 +6,9 @@ use ft4cal::config::scene::Scene;
 
 pub fn run(args: &GenDeckArgs) -> anyhow::Result<()> {
     let scene = Scene::load(&args.scene)?;
-    let ranks = args.ranks.map_or(scene.numerics.ranks, |r| r as usize);
-    let plan = ft4cal::ft4::plan(&scene, None, ranks).with_context(|| format!("generating decks for {}", args.scene.display()))?;
+    let ranks = args.ranks.unwrap_or(scene.numerics.ranks);
+    let jobs = args.jobs.map_or(ranks.least(), |j| j as usize);
+    let plan = ft4cal::ft4::plan(&scene, None, ranks, jobs).with_context(|| format!("generating decks for {}", args.scene.display()))?;
     ft4cal::deck::write_plan(&plan, &args.out).with_context(|| format!("writing decks into {}", args.out.display()))?;
     let manifest = &plan.manifest;
     let g = &manifest.geometry;

@@ -40,8 +40,8 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
 /// The run options of `--ranks` and `--jobs` (`None`: decided from the
 /// scene: its ranks, and as many cores as one stage uses).
 fn run_options(cores: &CoreArgs) -> RunOptions {
-    let ranks = cores.ranks.map(|r| r as usize);
-    RunOptions { ranks, jobs: cores.jobs.map(|j| j as usize).or(ranks).unwrap_or(1), ..RunOptions::default() }
+    let ranks = cores.ranks;
+    RunOptions { ranks, jobs: cores.jobs.map(|j| j as usize).or(ranks.map(|r| r.least())).unwrap_or(1), ..RunOptions::default() }
 }
 
 /// The run options of one scene's `--tests`, `--ranks`, `--jobs`; jobs
@@ -50,7 +50,7 @@ fn stage_options(a: &StageArgs, scene: &ft4cal::config::scene::Scene) -> RunOpti
     let mut o = run_options(&a.cores);
     o.tests = a.tests.clone();
     if a.cores.jobs.is_none() {
-        o.jobs = o.ranks_for(scene);
+        o.jobs = o.ranks_for(scene).least();
     }
     o
 }

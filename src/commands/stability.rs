@@ -12,7 +12,7 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
     runner.check()?;
     let mut opts = super::run_options(&args.cores);
     if args.cores.jobs.is_none() {
-        opts.jobs = opts.ranks_for(&scene);
+        opts.jobs = opts.ranks_for(&scene).least();
     }
     opts.progress = ft4cal::progress::ProgressMode::from_quiet(args.quiet);
     let o = StabilityOptions { stages: args.stages.clone(), fractions: args.fractions.clone(), reference_seeds: args.reference_seeds, tolerance: args.tolerance };

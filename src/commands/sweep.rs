@@ -17,6 +17,9 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
     let s = run_sweep(&study, &points, &a.out, &opts)?;
     let failed = if s.failed.is_empty() { String::new() } else { format!(" (runs {:?}; see DIR/results.csv `message`)", s.failed) };
     eprintln!("sweep: {} points, {} already finished, {} run now, {} failed{failed}", s.total, s.already_done, s.ran, s.failed.len());
+    if let Some(u) = s.utilisation {
+        eprintln!("sweep: the cores were busy {:.0} % of the time (DIR/sweep.json)", 100.0 * u);
+    }
     if !s.changed.is_empty() {
         let what = if a.changed.keep_changed { "kept on purpose" } else { "run again" };
         eprintln!("sweep: runs {:?} had been computed from other inputs: {what}", s.changed);

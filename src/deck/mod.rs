@@ -29,7 +29,7 @@ pub mod render;
 pub mod timestep;
 
 pub use geometry::ScaledGeometry;
-pub use render::{FIGURES_FILE, FigureScales, Manifest, MeshFile, Plan, Planner, SERIES_FILE, Stage, StageKind, StageSpec, StartPoint, prime_seed, tool_torque_factor, write_plan};
+pub use render::{FIGURES_FILE, FigureScales, Manifest, MeshFile, Plan, Planner, SERIES_FILE, Stage, StageKind, StageRanks, StageSpec, StartPoint, prime_seed, tool_torque_factor, write_plan};
 pub use timestep::TimeStep;
 
 /// Why decks could not be generated for a scene.

@@ -12,6 +12,7 @@ use crate::responses::YieldRule;
 use serde::Serialize;
 use serde_json::json;
 use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The templates, compiled into the binary so decks do not depend on the
@@ -95,6 +96,11 @@ pub struct Stage {
     pub dt_fraction: f64,
     /// The mesh files its deck reads (`../meshes/<file>`), in order of first mention.
     pub meshes: Vec<String>,
+    /// MPI ranks it runs on (its deck's processor grid is fitted to them).
+    pub ranks: usize,
+    /// Its priority on the run's critical path (higher starts first among
+    /// ready stages), in step caps ([`crate::engine::critical_path`]).
+    pub priority: f64,
 }
 
 /// The mesh files a deck reads: every `../meshes/<file>` it names.
@@ -186,7 +192,9 @@ pub struct Manifest {
     pub contact: String,
     /// Does any stage need the plugin driver (`liggghts-ft4`)?
     pub needs_plugin: bool,
+    /// The most MPI ranks any stage runs on (each stage has its own).
     pub ranks: usize,
+    /// The processor grid of those ranks.
     pub processors: [usize; 3],
     pub stages: Vec<Stage>,
     /// The rule the yield decks stop on and the extraction applies
@@ -260,6 +268,26 @@ fn error_chain(e: &dyn std::error::Error) -> String {
     s
 }
 
+/// The MPI ranks of each stage of a plan: `default`, unless `per_stage`
+/// names the stage.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct StageRanks {
+    pub default: usize,
+    pub per_stage: BTreeMap<String, usize>,
+}
+
+impl StageRanks {
+    /// Every stage on `ranks` ranks.
+    pub fn all(ranks: usize) -> StageRanks {
+        StageRanks { default: ranks.max(1), per_stage: BTreeMap::new() }
+    }
+
+    /// The ranks of stage `name`.
+    pub fn of(&self, name: &str) -> usize {
+        self.per_stage.get(name).copied().unwrap_or(self.default).max(1)
+    }
+}
+
 /// Builds a [`Plan`]: the geometry, time step and the context every deck
 /// shares, then one stage at a time from its template, then the meshes.
 pub struct Planner<'a> {
@@ -271,8 +299,7 @@ pub struct Planner<'a> {
     pub yield_rule: Option<YieldRule>,
     /// Set by the preparation (fill, conditioning): where the tests start.
     pub start: Option<StartPoint>,
-    ranks: usize,
-    grid: [usize; 3],
+    ranks: StageRanks,
     contact: String,
     base: tera::Context,
     tera: tera::Tera,
@@ -282,18 +309,17 @@ pub struct Planner<'a> {
 
 impl<'a> Planner<'a> {
     /// Geometry, time step and the shared deck context of `scene`, for
-    /// `tests` (sorted, without repeats) on `ranks` MPI ranks.
-    pub fn new(scene: &'a Scene, tests: Vec<TestKind>, ranks: usize) -> Result<Planner<'a>, DeckError> {
+    /// `tests` (sorted, without repeats), each stage on the MPI ranks
+    /// `ranks` gives it.
+    pub fn new(scene: &'a Scene, tests: Vec<TestKind>, ranks: StageRanks) -> Result<Planner<'a>, DeckError> {
         let n = &scene.numerics;
         let g = ScaledGeometry::new(scene);
         let ts = TimeStep::of_scene(scene)?;
         let props = properties(scene).map_err(DeckError::Scene)?;
         let contact = contact_keywords(scene);
-        let grid = processor_grid(ranks);
         let window = n.window_steps;
         let mut base = tera::Context::new();
         base.insert("scene_name", &scene.name);
-        base.insert("grid", &grid);
         base.insert("dt", &ts.dt_s);
         base.insert("dt_fraction", &ts.fraction);
         base.insert("rayleigh", &ts.rayleigh_s);
@@ -332,7 +358,6 @@ impl<'a> Planner<'a> {
             yield_rule: None,
             start: None,
             ranks,
-            grid,
             contact,
             base,
             tera: tera()?,
@@ -426,6 +451,8 @@ impl<'a> Planner<'a> {
         let n = &self.scene.numerics;
         let fraction = n.dt_fraction_of(spec.kind.as_str());
         let mut ctx = ctx.clone();
+        let ranks = self.ranks.of(&spec.name);
+        ctx.insert("grid", &processor_grid(ranks));
         if fraction != n.dt_fraction {
             let ts = TimeStep::new(self.geometry.d_min_m / 2.0, self.scene.material.density_kg_m3, self.scene.material.young_pa, self.scene.material.poisson, fraction, n.max_dt_fraction)?;
             ctx.insert("dt", &ts.dt_s);
@@ -471,6 +498,8 @@ impl<'a> Planner<'a> {
             figures,
             dt_fraction: fraction,
             meshes: meshes_read_by(&text),
+            ranks,
+            priority: 0.0,
         };
         self.stages.push((stage, text));
         Ok(())
@@ -494,6 +523,7 @@ impl<'a> Planner<'a> {
             hasher.update(text.as_bytes());
         }
         let deck_hash: String = hasher.finalize().iter().map(|b| format!("{b:02x}")).collect();
+        let widest = self.stages.iter().map(|(s, _)| s.ranks).max().unwrap_or(self.ranks.default);
         let manifest = Manifest {
             scene: self.scene.name.clone(),
             seed: self.scene.seed,
@@ -502,8 +532,8 @@ impl<'a> Planner<'a> {
             timestep: self.timestep,
             contact: self.contact,
             needs_plugin: self.scene.cohesion.model.is_plugin(),
-            ranks: self.ranks,
-            processors: self.grid,
+            ranks: widest,
+            processors: processor_grid(widest),
             stages: self.stages.iter().map(|(s, _)| s.clone()).collect(),
             yield_rule: self.yield_rule,
             meshes: self

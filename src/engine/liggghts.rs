@@ -72,7 +72,8 @@ pub struct Liggghts {
 
 impl Liggghts {
     /// The engine for `scene`: finds the program (plugin driver when
-    /// `needs_plugin`) and, for more than one rank, the MPI launcher.
+    /// `needs_plugin`) and, when a stage runs on more than one rank
+    /// (`ranks` is the most any stage uses), the MPI launcher.
     pub fn new(scene: &Scene, needs_plugin: bool, ranks: usize) -> Result<Liggghts, EngineError> {
         let program = executable(scene, needs_plugin)?;
         // $FT4CAL_MPIRUN (the Slurm executor's `--mpi-launcher srun`) wins
@@ -107,7 +108,7 @@ impl Engine for Liggghts {
     }
 
     fn start(&self, stage: &Stage, dir: &Path, timeout: Duration) -> Result<Box<dyn RunningStage>, EngineError> {
-        let launch = Launch::deck(self.program.clone(), self.mpirun.clone(), self.ranks, dir.to_path_buf(), &stage.deck, timeout);
+        let launch = Launch::deck(self.program.clone(), self.mpirun.clone(), stage.ranks, dir.to_path_buf(), &stage.deck, timeout);
         let running = process::spawn(&launch).map_err(|e| EngineError::io(dir, e))?;
         Ok(Box::new(LiggghtsStage { running, stage: stage.clone(), dir: dir.to_path_buf() }))
     }
@@ -279,6 +280,8 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &Outcome) -> StageOutcome {
         atom_steps_per_s: thr.map(|t| t.atom_steps_per_s()).unwrap_or(0.0),
         dir: stage.name.clone(),
         reused: false,
+        ranks: stage.ranks,
+        started_at_s: None,
         figures,
     };
     StageOutcome {
@@ -365,6 +368,8 @@ mod tests {
             figures: crate::deck::FigureScales { d_min_m: 1e-4, reference_speed_m_s: 0.1, overlap_warning_d: 0.01, stress_pa: 3e3, static_overlap_d: 0.0043 },
             dt_fraction: 0.2,
             meshes: Vec::new(),
+            ranks: 1,
+            priority: 0.0,
         };
         for garble in [&b""[..], &b" r\xfe,W (./src/modify.cpp:850)\n"[..]] {
             let dir = tempfile::tempdir().unwrap();

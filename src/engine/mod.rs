@@ -8,8 +8,9 @@
 //! responses; [`crate::pipeline::run_scene`] ties the two together.
 //!
 //! [`schedule::run_stages`] runs a plan's stages in dependency order on
-//! any [`Engine`], side by side within a core budget, and reuses a stage
-//! that finished earlier with the same inputs ([`reuse`]).
+//! any [`Engine`], side by side within a core budget, critical path first,
+//! each on the ranks the plan gave it ([`critical_path`]), and reuses a
+//! stage that finished earlier with the same inputs ([`reuse`]).
 //!
 //! Adding an engine: one file implementing [`Engine`] and one line in
 //! [`Runner::engine`].
@@ -19,6 +20,7 @@ pub mod identity;
 pub mod liggghts;
 pub mod output;
 pub mod process;
+pub mod critical_path;
 pub mod reuse;
 pub mod schedule;
 
@@ -27,7 +29,7 @@ pub use output::{
     Details, Failure, FailureKind, Provenance, RunOutput, RunRecord, RunStatus, SetPointSummary, StageReport, StageStatus,
 };
 
-use crate::config::scene::{Scene, TestKind};
+use crate::config::scene::{Ranks, Scene, TestKind};
 use crate::deck::{Plan, Stage};
 use crate::parse::Table;
 use std::path::{Path, PathBuf};
@@ -46,10 +48,11 @@ pub enum Runner {
 const NATIVE_NOT_YET: &str = "--runner native: the native engine cannot run whole FT4 scenes yet (it mirrors the contact laws only; see `ft4cal crosscheck`); use --runner liggghts";
 
 impl Runner {
-    /// The engine that runs `plan` (a scene's decks) on `ranks` MPI ranks.
-    pub fn engine(self, scene: &Scene, plan: &Plan, ranks: usize) -> Result<Box<dyn Engine>, EngineError> {
+    /// The engine that runs `plan` (a scene's decks), each stage on its
+    /// own MPI ranks.
+    pub fn engine(self, scene: &Scene, plan: &Plan) -> Result<Box<dyn Engine>, EngineError> {
         match self {
-            Runner::Liggghts => Ok(Box::new(liggghts::Liggghts::new(scene, plan.manifest.needs_plugin, ranks)?)),
+            Runner::Liggghts => Ok(Box::new(liggghts::Liggghts::new(scene, plan.manifest.needs_plugin, plan.manifest.ranks)?)),
             Runner::Native => Err(EngineError::NotYet(NATIVE_NOT_YET.into())),
         }
     }
@@ -77,7 +80,7 @@ pub trait Engine: Sync {
     fn name(&self) -> &'static str;
     /// The program that runs the stages (provenance; part of the reuse key).
     fn program(&self) -> &Path;
-    /// MPI ranks per stage.
+    /// The most MPI ranks a stage runs on (each [`Stage`] has its own).
     fn ranks(&self) -> usize;
     /// Write what the engine reads for the plan (decks, meshes, manifest).
     fn prepare(&self, plan: &Plan, out_dir: &Path) -> Result<(), EngineError>;
@@ -140,9 +143,10 @@ pub struct RunOptions {
     /// Tests to run; `None` = the scene's `tests`.
     pub tests: Option<Vec<TestKind>>,
     /// MPI ranks per stage; `None` = the scene's `numerics.ranks`.
-    pub ranks: Option<usize>,
+    pub ranks: Option<Ranks>,
     /// CPU cores the run may keep busy: stages whose inputs are ready run
-    /// side by side, `jobs / ranks` at a time. Default: 1.
+    /// side by side, as many as their ranks fit in, on the plan's critical
+    /// path first ([`critical_path`]). Default: 1.
     pub jobs: usize,
     /// Wall-clock limit per stage [s]; `None` = the scene's `numerics.stage_timeout_s`.
     pub stage_timeout_s: Option<f64>,
@@ -153,18 +157,28 @@ pub struct RunOptions {
     /// Show the stages' progress on stderr (a bar on a terminal, lines
     /// without one); `Quiet` inside a sweep, which shows its points.
     pub progress: crate::progress::ProgressMode,
+    /// Cores shared with other runs side by side (a sweep's points); `None`:
+    /// the run has `jobs` cores of its own. The plan's ranks come from
+    /// `jobs` either way, never from this.
+    pub cores: Option<std::sync::Arc<schedule::CoreBudget>>,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { tests: None, ranks: None, jobs: 1, stage_timeout_s: None, reuse_stages: true, progress: crate::progress::ProgressMode::Quiet }
+        RunOptions { tests: None, ranks: None, jobs: 1, stage_timeout_s: None, reuse_stages: true, progress: crate::progress::ProgressMode::Quiet, cores: None }
     }
 }
 
 impl RunOptions {
-    /// The ranks per stage for `scene` (at least 1).
-    pub fn ranks_for(&self, scene: &Scene) -> usize {
-        self.ranks.unwrap_or(scene.numerics.ranks).max(1)
+    /// How `scene`'s stages choose their ranks: the options', else the scene's.
+    pub fn ranks_for(&self, scene: &Scene) -> Ranks {
+        self.ranks.unwrap_or(scene.numerics.ranks)
+    }
+
+    /// The plan of `scene` under these options: its tests, each stage on
+    /// the ranks planned within `jobs`.
+    pub fn plan(&self, scene: &Scene) -> Result<Plan, crate::deck::DeckError> {
+        crate::ft4::plan(scene, self.tests.as_deref(), self.ranks_for(scene), self.jobs)
     }
 }
 

@@ -159,7 +159,15 @@ pub struct Provenance {
     pub particle_count: u64,
     /// Σ atoms × steps over all stages / Σ stage loop time [1/s].
     pub atom_steps_per_s: f64,
+    /// The most MPI ranks a stage ran on (each stage's are in `stages`).
     pub ranks: usize,
+    /// The core budget the run had (`--jobs`, at least the widest stage).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cores: Option<usize>,
+    /// Busy core-seconds of the stages it ran / (wall time × cores)
+    /// (reused stages not counted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub utilisation: Option<f64>,
     pub scene: String,
     pub ft4cal_version: String,
     /// What the run was computed from (absent in runs written before
@@ -208,6 +216,14 @@ pub struct StageReport {
     /// the wall time and throughput are that run's.
     #[serde(default)]
     pub reused: bool,
+    /// MPI ranks it ran on, as the plan gave them (absent in runs written
+    /// before stages had their own: read as 1).
+    #[serde(default = "one_rank")]
+    pub ranks: usize,
+    /// When it started, in seconds from the start of the run (absent for
+    /// a stage reused or skipped, and in older runs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub started_at_s: Option<f64>,
     /// Overlaps, speeds, kinetic energy and lost particles
     /// (`docs/ft4-procedures.md#numerical-figures`); absent when the stage
     /// did not run or wrote no figures.
@@ -227,9 +243,15 @@ impl StageReport {
             atom_steps_per_s: 0.0,
             dir: name.to_string(),
             reused: false,
+            ranks: 1,
+            started_at_s: None,
             figures: None,
         }
     }
+}
+
+fn one_rank() -> usize {
+    1
 }
 
 /// Why a stage failed.

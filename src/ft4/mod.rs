@@ -15,8 +15,9 @@ pub mod series;
 pub mod shear;
 pub mod wallfric;
 
-use crate::config::scene::{Scene, TestKind};
-use crate::deck::{DeckError, Manifest, Plan, Planner, Stage, StageKind};
+use crate::config::scene::{Ranks, Scene, TestKind};
+use crate::deck::{DeckError, Manifest, Plan, Planner, Stage, StageKind, StageRanks};
+use crate::engine::critical_path;
 use crate::engine::{Details, Failure, SetPointSummary, StageOutcome};
 use crate::report::figures::FigureError;
 use crate::responses::{
@@ -46,18 +47,49 @@ pub fn test(kind: TestKind) -> &'static dyn Ft4Test {
 }
 
 /// Stages, decks and meshes of `scene` for `tests` (default: the scene's):
-/// the fill, then each test's stages.
-pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: usize) -> Result<Plan, DeckError> {
+/// the fill, then each test's stages, each stage on the MPI ranks and with
+/// the priority its place on the critical path gives it within `jobs`
+/// cores ([`crate::engine::critical_path`]).
+pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: Ranks, jobs: usize) -> Result<Plan, DeckError> {
     let mut tests = tests.map(<[TestKind]>::to_vec).unwrap_or_else(|| scene.tests.clone());
     tests.sort();
     tests.dedup();
     if tests.is_empty() {
         return Err(DeckError::Scene("no test requested".into()));
     }
-    let mut p = Planner::new(scene, tests.clone(), ranks)?;
+    let first = plan_on(scene, &tests, StageRanks::all(ranks.least()))?;
+    let tasks = tasks_of(&first.manifest);
+    let schedule = match ranks {
+        Ranks::Fixed(n) => critical_path::fixed(&tasks, jobs, n),
+        Ranks::Auto => critical_path::plan(&tasks, jobs),
+    };
+    let mut plan = if schedule.ranks.iter().all(|&r| r == ranks.least()) {
+        first
+    } else {
+        let per_stage = first.manifest.stages.iter().zip(&schedule.ranks).map(|(s, &r)| (s.name.clone(), r)).collect();
+        plan_on(scene, &tests, StageRanks { default: ranks.least(), per_stage })?
+    };
+    for (st, p) in plan.manifest.stages.iter_mut().zip(&schedule.priority) {
+        st.priority = *p;
+    }
+    Ok(plan)
+}
+
+/// The stages of a plan as [`critical_path`] tasks: each costs its step cap.
+pub fn tasks_of(m: &Manifest) -> Vec<critical_path::Task> {
+    let index = |name: &str| m.stages.iter().position(|s| s.name == name);
+    m.stages
+        .iter()
+        .map(|s| critical_path::Task { depends_on: s.depends_on.as_deref().and_then(index), cost: s.max_steps as f64 })
+        .collect()
+}
+
+/// The plan of `tests` with each stage on the ranks `ranks` gives it.
+fn plan_on(scene: &Scene, tests: &[TestKind], ranks: StageRanks) -> Result<Plan, DeckError> {
+    let mut p = Planner::new(scene, tests.to_vec(), ranks)?;
     fill::plan(&mut p)?;
     condition::plan(&mut p)?;
-    for kind in tests {
+    for &kind in tests {
         test(kind).plan(&mut p)?;
     }
     Ok(p.finish())
@@ -263,6 +295,33 @@ mod tests {
         Scene::parse(Path::new("s.toml"), text).unwrap()
     }
 
+    /// `auto` on 2 cores: the fill and conditioning run alone, so the plan
+    /// widens them to both cores (their decks' processor grids say so);
+    /// the tests' stages run side by side on one rank each, pre-shear
+    /// first (it unlocks the yield stages). On one core `auto` is every
+    /// stage on one rank, the decks of `ranks = 1` exactly, so sweeps that
+    /// give each point one core keep their decks. And the plan is the
+    /// same every time.
+    #[test]
+    fn auto_ranks_widen_only_the_stages_that_run_alone() {
+        let s = scene("");
+        let p = plan(&s, None, Ranks::Auto, 2).unwrap();
+        for (st, deck) in p.manifest.stages.iter().zip(&p.decks) {
+            let wide = st.name == "fill" || st.name == "condition";
+            assert_eq!(st.ranks, if wide { 2 } else { 1 }, "{}", st.name);
+            assert!(deck.contains(if wide { "processors 2 1 1" } else { "processors 1 1 1" }), "{}", st.name);
+        }
+        assert_eq!(p.manifest.ranks, 2);
+        let prio = |n: &str| p.manifest.stage(n).unwrap().priority;
+        assert!(prio("shear_pre") > prio("wallfric") && prio("shear_pre") > prio("compress"));
+        assert_eq!(plan(&s, None, Ranks::Auto, 2).unwrap().manifest, p.manifest);
+        let one = plan(&s, None, Ranks::Auto, 1).unwrap();
+        assert_eq!(one.manifest.deck_hash, plan(&s, None, Ranks::Fixed(1), 1).unwrap().manifest.deck_hash);
+        assert!(one.manifest.stages.iter().all(|st| st.ranks == 1));
+        // Fixed ranks stay fixed whatever the budget.
+        assert!(plan(&s, None, Ranks::Fixed(2), 4).unwrap().manifest.stages.iter().all(|st| st.ranks == 2));
+    }
+
     #[test]
     fn every_test_kind_has_one_test() {
         for kind in TestKind::ALL {
@@ -274,12 +333,12 @@ mod tests {
     #[test]
     fn a_scene_renders_only_the_stages_it_needs() {
         let s = scene("tests = [\"compress\"]\n");
-        let p = plan(&s, None, 1).unwrap();
+        let p = plan(&s, None, Ranks::Fixed(1), 1).unwrap();
         let names: Vec<_> = p.manifest.stages.iter().map(|s| s.name.as_str()).collect();
         assert_eq!(names, ["fill", "condition", "compress"]);
         assert_eq!(p.manifest.meshes.len(), 2, "blade and piston");
         assert!(!p.decks.iter().any(|d| d.contains("dump ")), "no dumps unless asked");
-        let all = plan(&scene(""), None, 2).unwrap();
+        let all = plan(&scene(""), None, Ranks::Fixed(2), 1).unwrap();
         let n_yield = all.manifest.stages.iter().filter(|s| s.name.starts_with("shear_yield_")).count();
         assert_eq!(n_yield, 5);
         assert!(all.decks[0].contains("processors 2 1 1"));
@@ -299,7 +358,7 @@ mod tests {
     /// off: the fill splits and the tests start from it.
     #[test]
     fn tests_start_from_the_conditioned_vessel_or_the_split_fill() {
-        let on = plan(&scene("[conditioning]\ncycles = 2\n"), None, 1).unwrap();
+        let on = plan(&scene("[conditioning]\ncycles = 2\n"), None, Ranks::Fixed(1), 1).unwrap();
         let names: Vec<_> = on.manifest.stages.iter().map(|s| s.name.as_str()).collect();
         assert_eq!(&names[..3], ["fill", "condition", "shear_pre"]);
         for (st, deck) in on.manifest.stages.iter().zip(&on.decks) {
@@ -317,7 +376,7 @@ mod tests {
             }
         }
         assert!(on.manifest.meshes.iter().any(|m| m.file == "blade.stl"));
-        let off = plan(&scene("[conditioning]\ncycles = 0\nsplit = \"centre\"\n"), None, 1).unwrap();
+        let off = plan(&scene("[conditioning]\ncycles = 0\nsplit = \"centre\"\n"), None, Ranks::Fixed(1), 1).unwrap();
         assert!(off.manifest.stages.iter().all(|s| s.name != "condition"));
         assert!(off.decks[0].contains("delete_atoms region above"), "the fill splits (centre rule)");
         assert!(off.decks[1].contains("read_restart ../fill/fill.restart"));
@@ -330,18 +389,18 @@ mod tests {
     #[test]
     fn tools_load_the_bed_quasi_statically() {
         let s = scene("");
-        let p = crate::deck::Planner::new(&s, vec![TestKind::Compress], 1).unwrap();
+        let p = crate::deck::Planner::new(&s, vec![TestKind::Compress], StageRanks::all(1)).unwrap();
         let h = p.geometry.vessel_height_m;
         let v = 1e-3 * h * (500.0f64 / 1540.0).sqrt() / 200e-6;
         assert!((p.tool_speed_m_s(500.0) / v - 1.0).abs() < 1e-12, "{} vs {v}", p.tool_speed_m_s(500.0));
         assert_eq!(p.tool_speed_m_s(1e12), 0.05);
-        let deck = &plan(&s, Some(&[TestKind::Compress]), 1).unwrap().decks[2];
+        let deck = &plan(&s, Some(&[TestKind::Compress]), Ranks::Fixed(1), 1).unwrap().decks[2];
         assert!(deck.contains(&format!("variable vmax equal {v}")), "{deck}");
     }
 
     #[test]
     fn cohesion_lines_come_from_the_model_table() {
-        let p = plan(&scene("[cohesion]\nmodel = \"hsf\"\nbond_number = 100\nmax_bond_number = 400\n"), None, 1).unwrap();
+        let p = plan(&scene("[cohesion]\nmodel = \"hsf\"\nbond_number = 100\nmax_bond_number = 400\n"), None, Ranks::Fixed(1), 1).unwrap();
         let fill = &p.decks[0];
         assert!(fill.contains("pair_style gran model hertz tangential history cohesion hsf"));
         assert!(fill.contains("property/global initialBondNumber peratomtypepair 3 1e2"));
@@ -351,7 +410,7 @@ mod tests {
 
     #[test]
     fn unrendered_tera_syntax_never_reaches_a_deck() {
-        let p = plan(&scene("[numerics]\ndumps = true\n"), None, 1).unwrap();
+        let p = plan(&scene("[numerics]\ndumps = true\n"), None, Ranks::Fixed(1), 1).unwrap();
         for d in &p.decks {
             assert!(!d.contains("{{") && !d.contains("{%"), "{d}");
             assert!(d.contains("dump d all custom"));

@@ -151,7 +151,7 @@ mod tests {
              [compress]\ncreep_windows = 2\ncreep_tolerance = 3e-3\n",
         )
         .unwrap();
-        let plan = crate::ft4::plan(&scene, None, 1).unwrap();
+        let plan = crate::ft4::plan(&scene, None, crate::config::scene::Ranks::Fixed(1), 1).unwrap();
         let o = options(&plan.manifest, &scene);
         let dt = plan.manifest.timestep.dt_s;
         let SteadyWindow::LastSeconds(tau_s) = o.steady.window else { panic!("{:?}", o.steady.window) };

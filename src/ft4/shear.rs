@@ -241,7 +241,7 @@ mod tests {
     #[test]
     fn the_decks_steady_drift_is_the_least_squares_drift() {
         for n in [3usize, 4, 5] {
-            let p = super::super::plan(&scene(&format!("tests = [\"shear\"]\n[numerics]\nsteady_windows = {n}\n")), None, 1).unwrap();
+            let p = super::super::plan(&scene(&format!("tests = [\"shear\"]\n[numerics]\nsteady_windows = {n}\n")), None, crate::config::scene::Ranks::Fixed(1), 1).unwrap();
             let pre = &p.decks[p.manifest.stages.iter().position(|s| s.name == "shear_pre").unwrap()];
             let line = pre.lines().find(|l| l.starts_with("variable tauw_drift equal ")).unwrap();
             let expr = line.trim_start_matches("variable tauw_drift equal ").replace('-', "+-");
@@ -263,7 +263,7 @@ mod tests {
     /// default (`YieldRule::default()`): the two tables cannot drift apart.
     #[test]
     fn the_default_scene_stops_on_the_default_yield_rule() {
-        let p = super::super::plan(&scene("tests = [\"shear\"]\n"), None, 1).unwrap();
+        let p = super::super::plan(&scene("tests = [\"shear\"]\n"), None, crate::config::scene::Ranks::Fixed(1), 1).unwrap();
         assert_eq!(p.manifest.yield_rule, Some(crate::responses::YieldRule::default()));
     }
 
@@ -283,7 +283,7 @@ mod tests {
         };
         for scale in [true, false] {
             let text = format!("[shear]\nscale_tip_speed = {scale}\n[wallfric]\nscale_tip_speed = {scale}\n");
-            let p = super::super::plan(&scene(&text), None, 1).unwrap();
+            let p = super::super::plan(&scene(&text), None, crate::config::scene::Ranks::Fixed(1), 1).unwrap();
             let i_of = |omega: f64, r: f64, sigma: f64| {
                 inertial_number(shear_rate_from_tip_speed(omega, r, 2e-3).unwrap(), 200e-6, sigma, 1500.0).unwrap()
             };

@@ -214,7 +214,7 @@ pub fn run(
     use rayon::prelude::*;
     req.check()?;
     let todo = run_scenes(scene, req)?;
-    let ranks = opts.ranks_for(scene);
+    let ranks = opts.ranks_for(scene).least();
     let opts = RunOptions { jobs: ranks, ..opts.clone() };
     let threads = (jobs / ranks).max(1).min(todo.len());
     let bounds: Vec<f64> = todo.iter().map(|(_, s, _)| crate::pipeline::cost_bound(s, &opts).unwrap_or(1.0)).collect();

@@ -280,3 +280,55 @@ pub fn stability(path: &Path, stage: &str, rows: &[StabilityPoint], band: Option
         Ok(())
     })
 }
+
+/// One stage in a run's schedule figure.
+pub struct ScheduledStage {
+    pub name: String,
+    /// Start and wall time, from the start of the run [s].
+    pub started_at_s: f64,
+    pub wall_time_s: f64,
+    pub ranks: usize,
+}
+
+/// The run's schedule: one bar per stage that ran, from its start to its
+/// end, darker for more ranks, with the run's core utilisation in the title.
+pub fn schedule(path: &Path, stages: &[ScheduledStage], cores: usize, utilisation: Option<f64>) -> Result<(), FigureError> {
+    if stages.is_empty() {
+        return Err(FigureError { path: path.to_path_buf(), message: "no stage ran".into() });
+    }
+    let end = stages.iter().map(|s| s.started_at_s + s.wall_time_s).fold(0.0, f64::max).max(1.0);
+    let rows = stages.len() as f64;
+    write_svg(path, (760, 80 + 28 * stages.len() as u32), |root| {
+        let busy = utilisation.map_or(String::new(), |u| format!(", cores busy {:.0} %", 100.0 * u));
+        let title = format!("Stages on {cores} core(s){busy}");
+        let mut c = ChartBuilder::on(&root)
+            .margin(12)
+            .caption(title, ("sans-serif", 18))
+            .x_label_area_size(36)
+            .y_label_area_size(110)
+            .build_cartesian_2d(0f64..end * 1.02, 0f64..rows)
+            .map_err(|e| e.to_string())?;
+        let names: Vec<String> = stages.iter().map(|s| s.name.clone()).collect();
+        c.configure_mesh()
+            .x_desc("wall time since the run started [s]")
+            .y_labels(stages.len() + 1)
+            .y_label_formatter(&|y| {
+                let k = (rows - y - 0.5).round();
+                if (rows - y - 0.5 - k).abs() < 0.25 && k >= 0.0 && (k as usize) < names.len() { names[k as usize].clone() } else { String::new() }
+            })
+            .disable_y_mesh()
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (k, s) in stages.iter().enumerate() {
+            let top = rows - k as f64 - 0.15;
+            let shade = if s.ranks > 1 { BLUE.mix(0.9) } else { BLUE.mix(0.45) };
+            let bar = Rectangle::new([(s.started_at_s, top - 0.7), (s.started_at_s + s.wall_time_s, top)], shade.filled());
+            c.draw_series(std::iter::once(bar)).map_err(|e| e.to_string())?;
+            if s.ranks > 1 {
+                let label = Text::new(format!("{} ranks", s.ranks), (s.started_at_s + 0.01 * end, top - 0.45), ("sans-serif", 12).into_font().color(&WHITE));
+                c.draw_series(std::iter::once(label)).map_err(|e| e.to_string())?;
+            }
+        }
+        Ok(())
+    })
+}

@@ -5,6 +5,7 @@
 //! ```text
 //! DIR/design.json          the design (as `ft4cal design --format json`)
 //! DIR/results.csv          run, factors (physical), responses, status, …
+//! DIR/sweep.json           each local session: wall time, cores, points run, utilisation
 //! DIR/runs/run-001/        one engine output directory per point;
 //!     responses.json       written atomically last: its presence = finished
 //! ```
@@ -98,8 +99,8 @@ pub enum ChangedPoints {
 #[derive(Debug, Clone)]
 pub struct SweepOptions {
     /// CPU cores the sweep may keep busy: `jobs / ranks` points run at
-    /// once, each one stage at a time on `ranks` MPI ranks; `None`: the
-    /// ranks of one stage (one point at a time).
+    /// once on shared cores (a point takes freed cores for its ready
+    /// stages); `None`: the ranks of one stage (one point at a time).
     pub jobs: Option<usize>,
     /// Run points whose previous attempt failed again (default: keep them).
     pub retry_failed: bool,
@@ -128,6 +129,9 @@ pub struct SweepSummary {
     /// Slurm: points whose task ended without a `responses.json` (cancelled,
     /// timed out, killed, or `ft4cal run` could not start), with how.
     pub unfinished: Vec<(usize, String)>,
+    /// Local: busy core-seconds of the points run now / (wall time × cores)
+    /// (also in `DIR/sweep.json`).
+    pub utilisation: Option<f64>,
 }
 
 /// The study's scene before any factor is set: the base scene with the
@@ -171,6 +175,11 @@ pub fn point_scenes(study: &Study, base: &Scene) -> Result<Vec<(usize, Scene)>, 
 pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOptions) -> Result<SweepSummary, SweepError> {
     let base = Scene::load(&study.scene)?;
     let points = point_scenes(study, &base)?;
+    // Each point runs on the ranks of its smallest stage (one core each
+    // under `auto`), `jobs / ranks` points at a time; a point's inputs,
+    // decks included, are those of that run.
+    let ranks = runner.options.ranks_for(&base).least();
+    let runner = &PointRunner { options: crate::engine::RunOptions { jobs: ranks, progress: ProgressMode::Quiet, ..runner.options.clone() }, ..runner.clone() };
     // Slurm: the tasks still queued or running write into their run
     // directories; the store leaves those alone.
     let slurm = match &opts.executor {
@@ -229,7 +238,6 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
         });
     }
     store.write_results()?;
-    let ranks = runner.options.ranks_for(&base);
     if let Some((so, abs, name, flying)) = &slurm {
         let bounds = todo.iter().map(|(r, s)| (*r, runner.cost_bound(s))).collect();
         let runs: Vec<usize> = todo.iter().map(|(r, _)| *r).collect();
@@ -240,13 +248,19 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     if todo.is_empty() {
         return Ok(summary);
     }
-    let jobs = (opts.jobs.unwrap_or(ranks).max(1) / ranks).max(1).min(todo.len());
+    // The points share the cores: `jobs / ranks` of them at a time, and
+    // a point whose neighbours have finished (the sweep's tail) runs its
+    // ready stages side by side on the freed cores.
+    let cores = opts.jobs.unwrap_or(ranks).max(1);
+    let budget = std::sync::Arc::new(crate::engine::schedule::CoreBudget::new(cores));
+    let jobs = (cores / ranks).max(1).min(todo.len());
     let bounds: Vec<f64> = todo.iter().map(|(_, s)| runner.cost_bound(s)).collect();
     let bar = Progress::new(opts.progress, &format!("sweep ({})", runner.name()), "points", summary.total - todo.len(), &bounds, jobs);
+    let runner = &PointRunner { options: crate::engine::RunOptions { cores: Some(budget.clone()), ..runner.options.clone() }, ..runner.clone() };
     let next = AtomicUsize::new(0);
     let outcome: Mutex<(Vec<usize>, Option<SweepError>, usize)> = Mutex::new((Vec::new(), None, 0));
-    let runner = PointRunner { options: crate::engine::RunOptions { jobs: ranks, progress: ProgressMode::Quiet, ..runner.options.clone() }, ..runner.clone() };
-    let runner = &runner;
+    let busy_core_s = Mutex::new(0.0_f64);
+    let started = std::time::Instant::now();
     std::thread::scope(|s| {
         for _ in 0..jobs {
             s.spawn(|| loop {
@@ -265,6 +279,7 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
                 let mut o = outcome.lock().unwrap_or_else(|p| p.into_inner());
                 match result {
                     Ok(r) => {
+                        *busy_core_s.lock().unwrap_or_else(|p| p.into_inner()) += r.stages.iter().filter(|x| !x.reused).map(|x| x.wall_time_s * x.ranks as f64).sum::<f64>();
                         o.2 += 1;
                         if !r.is_complete() {
                             o.0.push(*run);
@@ -288,6 +303,9 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     bar.finish();
     let (failed, err, ran) = outcome.into_inner().unwrap_or_else(|p| p.into_inner());
     store.write_results()?;
+    let session = store::Session::new(started.elapsed().as_secs_f64(), cores, ran, busy_core_s.into_inner().unwrap_or_else(|p| p.into_inner()));
+    summary.utilisation = session.utilisation;
+    store.record_session(session)?;
     if let Some(e) = err {
         return Err(e);
     }

@@ -268,7 +268,7 @@ pub fn run(scene: &Scene, o: &StabilityOptions, runner: Runner, opts: &RunOption
             }
             let label = format!("{}/dt={f}", st.as_str());
             let dir = out_dir.join(&label);
-            let plan = crate::ft4::plan(&s, run_opts.tests.as_deref(), run_opts.ranks_for(&s))
+            let plan = run_opts.plan(&s)
                 .map_err(|e| StabilityError::Engine { label: label.clone(), source: e.into() })?;
             seed_reused_stages(&first_ref, &dir, kinds, &plan)?;
             let t0 = std::time::Instant::now();

@@ -146,4 +146,57 @@ impl Store {
         }
         write_atomic(&path, &bytes).map_err(|e| SweepError::Io { path: path.clone(), source: e })
     }
+
+    /// Append `session` to `DIR/sweep.json` (atomically; an unreadable
+    /// file is kept aside as `sweep.json.unreadable`, not overwritten).
+    pub fn record_session(&self, session: Session) -> Result<(), SweepError> {
+        let path = self.dir.join(SESSIONS_FILE);
+        let io = |e| SweepError::Io { path: path.clone(), source: e };
+        let mut log: SessionLog = match std::fs::read_to_string(&path) {
+            Ok(text) => match serde_json::from_str(&text) {
+                Ok(log) => log,
+                Err(_) => {
+                    std::fs::rename(&path, path.with_extension("json.unreadable")).map_err(io)?;
+                    SessionLog::default()
+                }
+            },
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => SessionLog::default(),
+            Err(e) => return Err(io(e)),
+        };
+        log.sessions.push(session);
+        let json = serde_json::to_string_pretty(&log).expect("sessions serialize");
+        write_atomic(&path, json.as_bytes()).map_err(io)
+    }
+}
+
+/// The file of a sweep's local sessions.
+pub const SESSIONS_FILE: &str = "sweep.json";
+
+/// `DIR/sweep.json`: every local session of the sweep, oldest first.
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+pub struct SessionLog {
+    pub sessions: Vec<Session>,
+}
+
+/// One local session of a sweep (one `ft4cal sweep` that ran points).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Session {
+    /// When it ended [s since the Unix epoch].
+    pub ended_unix_s: u64,
+    pub wall_time_s: f64,
+    /// The core budget (`--jobs`).
+    pub cores: usize,
+    pub points_run: usize,
+    /// Σ wall time × ranks over the stages the points ran (reused ones not counted) [core-s].
+    pub busy_core_s: f64,
+    /// busy_core_s / (wall_time_s × cores); `None` without wall time.
+    pub utilisation: Option<f64>,
+}
+
+impl Session {
+    pub fn new(wall_time_s: f64, cores: usize, points_run: usize, busy_core_s: f64) -> Session {
+        let ended_unix_s = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+        let utilisation = (wall_time_s > 0.0).then(|| busy_core_s / (wall_time_s * cores.max(1) as f64));
+        Session { ended_unix_s, wall_time_s, cores, points_run, busy_core_s, utilisation }
+    }
 }

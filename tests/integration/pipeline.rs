@@ -222,6 +222,31 @@ fn a_liggghts_error_is_reported_with_the_deck_line() {
     assert!(r["responses"].as_object().unwrap().is_empty());
 }
 
+/// The same command gives the same responses: with `--jobs 2` the plan
+/// puts this chain (fill, compress) on 2 ranks each, decided from the cost
+/// bounds alone, so two fresh runs get the same decks and LIGGGHTS the
+/// same numbers, to the last digit.
+#[test]
+fn the_same_command_plans_the_same_ranks_and_gives_the_same_responses() {
+    require_program("liggghts");
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[material]\ndiameter_m = 100e-6\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, 4000.0]\n");
+    let run = |name: &str, args: &[&str]| {
+        let out = dir.path().join(name);
+        let o = run_liggghts(&scene, &out).args(args).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        read_json(&out.join("responses.json"))
+    };
+    let (a, b) = (run("a", &["--jobs", "2"]), run("b", &["--jobs", "2"]));
+    assert_eq!(a["responses"], b["responses"]);
+    assert_eq!(a["provenance"]["deck_hash"], b["provenance"]["deck_hash"]);
+    let ranks = |r: &serde_json::Value| r["stages"].as_array().unwrap().iter().map(|s| s["ranks"].as_u64().unwrap()).collect::<Vec<_>>();
+    assert_eq!(ranks(&a), [2, 2]);
+    assert_eq!(ranks(&b), [2, 2]);
+    assert_eq!(a["provenance"]["ranks"], 2);
+    assert_eq!(a["provenance"]["cores"], 2);
+}
+
 /// The smoke scene end to end with real LIGGGHTS: fill, conditioning and
 /// split, shear cell (pre-shear and three yield points), compressibility
 /// and wall friction. Physical sense, not exact numbers: a conditioned bulk
@@ -250,6 +275,24 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     let solid = resp["bulk_density"].as_f64().unwrap() / 1540.0;
     assert!((0.45..=0.65).contains(&solid), "bulk density / particle density = {solid}");
     assert_eq!(r["details"]["bed"]["stage"], "condition");
+    // --jobs 2 with the default `ranks = "auto"`: the fill and conditioning
+    // run alone, so the plan gives them both cores; every stage after them
+    // reads their 2-rank restart on one rank, side by side.
+    let ranks: Vec<(String, u64)> = r["stages"].as_array().unwrap().iter().map(|s| (s["name"].as_str().unwrap().to_string(), s["ranks"].as_u64().unwrap())).collect();
+    for (name, n) in &ranks {
+        let planned = if name == "fill" || name == "condition" { 2 } else { 1 };
+        assert_eq!(*n, planned, "{name}: {ranks:?}");
+        let deck = std::fs::read_to_string(out.join(name).join("in.deck")).unwrap();
+        assert!(deck.contains(&format!("processors {planned} 1 1")), "{name}'s deck is not fitted to {planned} ranks");
+    }
+    let utilisation = r["provenance"]["utilisation"].as_f64().unwrap();
+    assert!(utilisation > 0.0 && utilisation <= 1.0 + 1e-9, "utilisation {utilisation}");
+    // Each stage after the fill started once its input had ended.
+    let at = |name: &str| r["stages"].as_array().unwrap().iter().find(|s| s["name"] == name).unwrap()["started_at_s"].as_f64().unwrap();
+    let end = |name: &str| at(name) + r["stages"].as_array().unwrap().iter().find(|s| s["name"] == name).unwrap()["wall_time_s"].as_f64().unwrap();
+    assert!(at("condition") >= end("fill") - 0.5 && at("shear_pre") >= end("condition") - 0.5, "{}", r["stages"]);
+    assert!(r["details"]["figures"].as_array().unwrap().iter().any(|f| f == "figures/schedule.svg"));
+    assert!(std::fs::read_to_string(out.join("figures/schedule.svg")).unwrap().contains("2 ranks"));
     // No plateau passes as a yield point without a warning, unless τ fell
     // after its maximum by more than the rule's significance (softened).
     let warnings: Vec<&str> = r["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();

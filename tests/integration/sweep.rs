@@ -2,7 +2,7 @@
 //! resumed, rerun when finished, then fitted. The Slurm executor's tests
 //! are in `cluster.rs`.
 
-use crate::helpers::{ft4cal, mtime, repo, require_program};
+use crate::helpers::{ft4cal, mtime, read_json, repo, require_program};
 use std::os::unix::process::CommandExt;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -63,6 +63,16 @@ fn smoke_study_sweep_survives_a_kill_resumes_and_fits() {
     let expect = format!("5 points, {} already finished, {} run now", done.len(), 5 - done.len());
     assert!(err.contains(&expect), "expected `{expect}` in:\n{err}");
     assert_eq!(mtime(&first), first_written, "the finished point was redone");
+    // The session that ran them is logged with its utilisation (the
+    // killed one ended before it could be).
+    let log = read_json(&out.join("sweep.json"));
+    let sessions = log["sessions"].as_array().unwrap();
+    assert_eq!(sessions.len(), 1, "{log}");
+    assert_eq!(sessions[0]["points_run"], 5 - done.len() as u64);
+    assert_eq!(sessions[0]["cores"], 2);
+    let u = sessions[0]["utilisation"].as_f64().unwrap();
+    assert!(u > 0.0 && u <= 1.0 + 1e-9, "utilisation {u}");
+    assert!(err.contains("the cores were busy"), "{err}");
 
     // 3. Physical sense: all ok, the wall friction angle rises with the
     //    particle-wall friction (runs 2, 4 at 0.30 vs 1, 3 at 0.02).

@@ -34,7 +34,7 @@ mod validate;
 
 pub use cohesion::{Cohesion, CohesionModel, PropertyKind};
 pub use material::{GRAVITY_M_S2, Material, RollingModel, Wall};
-pub use numerics::{EnginePaths, Geometry, Numerics, Preset};
+pub use numerics::{EnginePaths, Geometry, Numerics, Preset, Ranks};
 pub use parameters::{PARAMETERS, Parameter, parameter_unit};
 pub use procedures::{
     CompressTest, Conditioning, InitialHeight, ShearTest, SplitRule, TestKind, TorqueConvention, WallfricTest, YieldRuleKind,
@@ -225,6 +225,24 @@ mod tests {
         assert_eq!(s.cohesion.model, CohesionModel::None);
         assert_eq!(s.numerics.target_particles(), 1200);
         assert_eq!(s.wall_friction(), s.material.friction);
+    }
+
+    /// `numerics.ranks`: a count or "auto" (the default), written back as
+    /// read; anything else refused with what is accepted.
+    #[test]
+    fn ranks_are_a_count_or_auto() {
+        assert_eq!(scene("").unwrap().numerics.ranks, Ranks::Auto);
+        assert_eq!(scene("[numerics]\nranks = \"auto\"\n").unwrap().numerics.ranks, Ranks::Auto);
+        assert_eq!(scene("[numerics]\nranks = 2\n").unwrap().numerics.ranks, Ranks::Fixed(2));
+        for bad in ["0", "\"many\"", "2000"] {
+            let e = scene(&format!("[numerics]\nranks = {bad}\n")).unwrap_err().to_string();
+            assert!(e.contains("ranks") && e.contains("auto"), "{bad}: {e}");
+        }
+        assert_eq!(serde_json::to_string(&Ranks::Fixed(3)).unwrap(), "3");
+        assert_eq!(serde_json::to_string(&Ranks::Auto).unwrap(), "\"auto\"");
+        assert_eq!("auto".parse::<Ranks>(), Ok(Ranks::Auto));
+        assert_eq!("4".parse::<Ranks>(), Ok(Ranks::Fixed(4)));
+        assert!("0".parse::<Ranks>().unwrap_err().contains("1 to 1024"));
     }
 
     #[test]

@@ -7,6 +7,92 @@
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
+/// MPI ranks per stage (`numerics.ranks`, `--ranks`).
+///
+/// `Fixed(n)`: every stage on n ranks. `Auto`: each stage's ranks are
+/// planned from the run's stage graph and cost bounds within the core
+/// budget (`--jobs`): a stage gets more than one rank only where cores would
+/// otherwise idle and the plan's makespan gets shorter
+/// ([`crate::engine::critical_path`]). Either way the ranks come from the
+/// plan alone, never from timing, so the same command gives the same decks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(try_from = "RanksRepr", into = "RanksRepr")]
+pub enum Ranks {
+    Fixed(usize),
+    #[default]
+    Auto,
+}
+
+/// How [`Ranks`] reads and writes: a count or `"auto"`.
+#[derive(Serialize, Deserialize)]
+#[serde(untagged)]
+enum RanksRepr {
+    Count(usize),
+    Name(String),
+}
+
+impl TryFrom<RanksRepr> for Ranks {
+    type Error = String;
+    fn try_from(r: RanksRepr) -> Result<Ranks, String> {
+        match r {
+            RanksRepr::Count(n) => Ok(Ranks::Fixed(n)),
+            RanksRepr::Name(s) => s.parse().map_err(|e| format!("numerics.ranks: {e}")),
+        }
+    }
+}
+
+impl From<Ranks> for RanksRepr {
+    fn from(r: Ranks) -> RanksRepr {
+        match r {
+            Ranks::Fixed(n) => RanksRepr::Count(n),
+            Ranks::Auto => RanksRepr::Name("auto".into()),
+        }
+    }
+}
+
+impl std::str::FromStr for Ranks {
+    type Err = String;
+    /// `auto` or a count from 1 to 1024.
+    fn from_str(s: &str) -> Result<Ranks, String> {
+        match s.trim() {
+            "auto" => Ok(Ranks::Auto),
+            t => match t.parse::<usize>() {
+                Ok(n) if (1..=1024).contains(&n) => Ok(Ranks::Fixed(n)),
+                _ => Err(format!("`{s}`: accepted are a rank count from 1 to 1024, or `auto`")),
+            },
+        }
+    }
+}
+
+impl std::fmt::Display for Ranks {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Ranks::Fixed(n) => write!(f, "{n}"),
+            Ranks::Auto => f.write_str("auto"),
+        }
+    }
+}
+
+impl Ranks {
+    /// The ranks one stage may use within `jobs` cores: n for `Fixed(n)`,
+    /// at most `jobs` for `Auto`.
+    pub fn most(self, jobs: usize) -> usize {
+        match self {
+            Ranks::Fixed(n) => n.max(1),
+            Ranks::Auto => jobs.max(1),
+        }
+    }
+
+    /// The ranks of the smallest stage: n for `Fixed(n)`, 1 for `Auto`
+    /// (what `--jobs` defaults to).
+    pub fn least(self) -> usize {
+        match self {
+            Ranks::Fixed(n) => n.max(1),
+            Ranks::Auto => 1,
+        }
+    }
+}
+
 /// Named particle-count presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -83,8 +169,10 @@ pub struct Numerics {
     pub approach_speed_m_s: f64,
     /// Wall-clock limit of one LIGGGHTS stage [s].
     pub stage_timeout_s: f64,
-    /// MPI ranks per stage (the command line may override).
-    pub ranks: usize,
+    /// MPI ranks per stage: a count, or `"auto"` (the default): planned per
+    /// stage from the run's cost bounds within `--jobs`
+    /// ([`crate::engine::critical_path`]). The command line may override.
+    pub ranks: Ranks,
     /// Write dump files of every stage (off by default).
     pub dumps: bool,
     /// Warn when a stage's deepest overlap exceeds this fraction of the
@@ -129,7 +217,7 @@ impl Default for Numerics {
             controller_integral_windows: 0.5,
             approach_speed_m_s: 0.05,
             stage_timeout_s: 1800.0,
-            ranks: 1,
+            ranks: Ranks::Auto,
             dumps: false,
             overlap_warning_d: 0.01,
             stage_dt_fraction: Default::default(),
