@@ -63,10 +63,14 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
     let complete = failures.is_empty() && stages.iter().all(|o| o.is_ok());
     let mut details = eval.details;
     let mut provenance = provenance(scene, &plan.manifest, engine.as_ref(), &outcomes, details.bed.as_ref(), started.elapsed().as_secs_f64());
-    let cores = opts.cores.as_ref().map_or(opts.jobs, |b| b.total()).max(plan.manifest.ranks);
-    provenance.cores = Some(cores);
-    provenance.utilisation = utilisation(&outcomes, provenance.wall_time_s, cores);
-    match schedule_figure(out_dir, &stages, cores, provenance.utilisation) {
+    // A run with cores of its own; a sweep's point shares them, and the
+    // sweep reports their use (`sweep.json`).
+    let cores = opts.jobs.max(plan.manifest.ranks);
+    if opts.cores.is_none() {
+        provenance.cores = Some(cores);
+        provenance.utilisation = utilisation(&outcomes, provenance.wall_time_s, cores);
+    }
+    match schedule_figure(out_dir, &stages, provenance.cores, provenance.utilisation) {
         Some(Ok(file)) => details.figures.push(file),
         Some(Err(e)) => warnings.push(format!("figure not drawn: {e}")),
         None => {}
@@ -107,7 +111,7 @@ pub fn cost_bound(scene: &Scene, opts: &RunOptions) -> Result<f64, EngineError> 
 
 /// `figures/schedule.svg`: when each stage that ran here started and
 /// ended, on how many ranks; `None` when every stage was reused or skipped.
-fn schedule_figure(out_dir: &Path, stages: &[&StageOutcome], cores: usize, utilisation: Option<f64>) -> Option<Result<String, crate::report::figures::FigureError>> {
+fn schedule_figure(out_dir: &Path, stages: &[&StageOutcome], cores: Option<usize>, utilisation: Option<f64>) -> Option<Result<String, crate::report::figures::FigureError>> {
     use crate::report::run_figures::{ScheduledStage, schedule};
     let ran: Vec<ScheduledStage> = stages
         .iter()

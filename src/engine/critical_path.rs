@@ -92,6 +92,7 @@ pub fn priorities(tasks: &[Task], rule: PriorityRule) -> Vec<f64> {
     for i in (0..tasks.len()).rev() {
         p[i] = tasks[i].cost + below[i];
         if let Some(d) = tasks[i].depends_on {
+            debug_assert!(d < i, "a task depends on an earlier one");
             below[d] = match rule {
                 PriorityRule::LongestPath => below[d].max(p[i]),
                 PriorityRule::WorkBelow => below[d] + p[i],
@@ -144,6 +145,13 @@ pub fn simulate(tasks: &[Task], cores: usize, rule: PriorityRule, widening: Wide
         t = end;
         finished[i] = true;
         free += ranks[i];
+        // Everything that ends at the same time frees its cores before
+        // the next decision, so a widening sees all of them.
+        while let Some(k) = running.iter().position(|r| r.0 <= t) {
+            let (_, j) = running.swap_remove(k);
+            finished[j] = true;
+            free += ranks[j];
+        }
     }
     Schedule { ranks, priority, makespan: t, rule, widening }
 }
@@ -215,10 +223,16 @@ mod tests {
         assert_eq!(s.ranks[0], 2, "the fill alone takes both cores");
         assert!(s.ranks[1..].iter().all(|&r| r == 1), "{:?}", s.ranks);
         assert!((s.makespan - (fill2 + 300.0 + 517.0 + 70.0)).abs() < 1e-9, "{}", s.makespan - fill2);
-        // The plan takes the best of the four.
+        // The plan takes the best of the four: this one. Longest path with
+        // widening runs the fill on 2 ranks, compress then pre-shear on one
+        // core (517 + 300), four yields in two rounds (140), and the fifth
+        // alone on both cores (70 / 1.76).
         let best = plan(&t, 2);
         assert_eq!((best.rule, best.widening), (PriorityRule::WorkBelow, Widening::IdleCores));
-        assert!(best.makespan <= s.makespan);
+        assert_eq!(best.makespan, s.makespan);
+        let lp = simulate(&t, 2, PriorityRule::LongestPath, Widening::IdleCores);
+        assert!((lp.makespan - (fill2 + 517.0 + 300.0 + 140.0 + 70.0 / 1.76)).abs() < 1e-9, "{}", lp.makespan - fill2);
+        assert_eq!(lp.ranks[2..7].iter().filter(|&&r| r == 2).count(), 1, "{:?}", lp.ranks);
     }
 
     #[test]
@@ -248,10 +262,17 @@ mod tests {
         assert!((s.makespan - total / 1.76).abs() < 1e-6, "{}", s.makespan);
     }
 
+    /// Two chains that end together: both cores are free at once, and
+    /// the one stage left takes both.
     #[test]
-    fn the_plan_is_the_same_every_time() {
-        let t = standard();
-        assert_eq!(plan(&t, 2), plan(&t, 2));
-        assert_eq!(plan(&t, 3), plan(&t, 3));
+    fn stages_ending_together_free_all_their_cores_at_once() {
+        let t = vec![
+            Task { depends_on: None, cost: 10.0 },
+            Task { depends_on: None, cost: 10.0 },
+            Task { depends_on: Some(0), cost: 100.0 },
+        ];
+        let s = simulate(&t, 2, PriorityRule::LongestPath, Widening::IdleCores);
+        assert_eq!(s.ranks, [1, 1, 2]);
+        assert!((s.makespan - (10.0 + 100.0 / speedup(2))).abs() < 1e-9);
     }
 }

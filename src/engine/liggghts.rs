@@ -63,6 +63,22 @@ pub fn executable(scene: &Scene, needs_plugin: bool) -> Result<PathBuf, EngineEr
     })
 }
 
+/// The MPI launcher of `scene`. $FT4CAL_MPIRUN (the Slurm executor's
+/// `--mpi-launcher srun`) wins over the scene's: how ranks start is the
+/// machine's business, not the scene's, and stays out of its provenance key.
+fn mpi_launcher(scene: &Scene) -> PathBuf {
+    match std::env::var_os("FT4CAL_MPIRUN").filter(|v| !v.is_empty()) {
+        Some(v) => PathBuf::from(v),
+        None => scene.resolve(&scene.engine.mpirun),
+    }
+}
+
+/// Can stages of `scene` run on more than one rank here (is its MPI
+/// launcher found)? `ranks = "auto"` plans one rank per stage otherwise.
+pub fn can_run_ranks(scene: &Scene) -> bool {
+    find_program(&mpi_launcher(scene)).is_some()
+}
+
 /// Debian's LIGGGHTS (or the ft4cal plugin driver) as an [`Engine`].
 pub struct Liggghts {
     program: PathBuf,
@@ -76,13 +92,7 @@ impl Liggghts {
     /// (`ranks` is the most any stage uses), the MPI launcher.
     pub fn new(scene: &Scene, needs_plugin: bool, ranks: usize) -> Result<Liggghts, EngineError> {
         let program = executable(scene, needs_plugin)?;
-        // $FT4CAL_MPIRUN (the Slurm executor's `--mpi-launcher srun`) wins
-        // over the scene's: how ranks start is the machine's business, not
-        // the scene's, and stays out of its provenance key.
-        let mpirun = match std::env::var_os("FT4CAL_MPIRUN").filter(|v| !v.is_empty()) {
-            Some(v) => PathBuf::from(v),
-            None => scene.resolve(&scene.engine.mpirun),
-        };
+        let mpirun = mpi_launcher(scene);
         if ranks > 1 && find_program(&mpirun).is_none() {
             return Err(EngineError::MissingProgram { what: "MPI launcher".into(), path: mpirun, hint: "install OpenMPI or use 1 rank".into() });
         }

@@ -176,9 +176,14 @@ impl RunOptions {
     }
 
     /// The plan of `scene` under these options: its tests, each stage on
-    /// the ranks planned within `jobs`.
+    /// the ranks planned within `jobs` (under `auto`, one rank each when no
+    /// MPI launcher is found: the plan may widen only what can start).
     pub fn plan(&self, scene: &Scene) -> Result<Plan, crate::deck::DeckError> {
-        crate::ft4::plan(scene, self.tests.as_deref(), self.ranks_for(scene), self.jobs)
+        let ranks = match self.ranks_for(scene) {
+            Ranks::Auto if self.jobs > 1 && !liggghts::can_run_ranks(scene) => Ranks::Fixed(1),
+            r => r,
+        };
+        crate::ft4::plan(scene, self.tests.as_deref(), ranks, self.jobs)
     }
 }
 
@@ -206,5 +211,23 @@ pub enum EngineError {
 impl EngineError {
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> EngineError {
         EngineError::Io { path: path.into(), source }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `auto` widens a stage only where its ranks can start: with no MPI
+    /// launcher every stage stays on one rank (a fixed count is the
+    /// user's to ask for, and fails at the launch with its reason).
+    #[test]
+    fn auto_ranks_stay_at_one_without_an_mpi_launcher() {
+        let scene = |launcher: &str| Scene::parse(Path::new("s.toml"), &format!("[engine]\nmpirun = \"{launcher}\"\n")).unwrap();
+        let opts = RunOptions { jobs: 2, ..RunOptions::default() };
+        let without = opts.plan(&scene("/nonexistent/mpirun")).unwrap();
+        assert!(without.manifest.stages.iter().all(|s| s.ranks == 1));
+        let fixed = RunOptions { ranks: Some(Ranks::Fixed(2)), ..opts.clone() }.plan(&scene("/nonexistent/mpirun")).unwrap();
+        assert!(fixed.manifest.stages.iter().all(|s| s.ranks == 2));
     }
 }

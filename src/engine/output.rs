@@ -61,6 +61,12 @@ impl<D> RunOutput<D> {
         !self.is_complete() && self.failures.iter().any(|f| f.kind == FailureKind::Interrupted)
     }
 
+    /// The MPI ranks `stage` ran on (a run written before stages had their
+    /// own ran them all on `provenance.ranks`).
+    pub fn stage_ranks(&self, stage: &StageReport) -> usize {
+        if stage.ranks == 0 { self.provenance.ranks.max(1) } else { stage.ranks }
+    }
+
     /// The deepest overlap of any stage relative to d_min, and its stage
     /// (`None`: no stage wrote figures).
     pub fn worst_overlap_d(&self) -> Option<(f64, &str)> {
@@ -161,11 +167,13 @@ pub struct Provenance {
     pub atom_steps_per_s: f64,
     /// The most MPI ranks a stage ran on (each stage's are in `stages`).
     pub ranks: usize,
-    /// The core budget the run had (`--jobs`, at least the widest stage).
+    /// The core budget the run had (`--jobs`, at least the widest stage);
+    /// absent for a sweep's point, which shares the sweep's cores
+    /// (`DIR/sweep.json` has their use).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cores: Option<usize>,
     /// Busy core-seconds of the stages it ran / (wall time × cores)
-    /// (reused stages not counted).
+    /// (reused stages not counted); absent with `cores`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub utilisation: Option<f64>,
     pub scene: String,
@@ -216,9 +224,10 @@ pub struct StageReport {
     /// the wall time and throughput are that run's.
     #[serde(default)]
     pub reused: bool,
-    /// MPI ranks it ran on, as the plan gave them (absent in runs written
-    /// before stages had their own: read as 1).
-    #[serde(default = "one_rank")]
+    /// MPI ranks it ran on, as the plan gave them; 0 when read from a run
+    /// written before stages had their own (all its stages ran on
+    /// `provenance.ranks`: [`RunOutput::stage_ranks`]).
+    #[serde(default)]
     pub ranks: usize,
     /// When it started, in seconds from the start of the run (absent for
     /// a stage reused or skipped, and in older runs).
@@ -250,9 +259,6 @@ impl StageReport {
     }
 }
 
-fn one_rank() -> usize {
-    1
-}
 
 /// Why a stage failed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

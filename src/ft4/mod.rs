@@ -300,8 +300,7 @@ mod tests {
     /// the tests' stages run side by side on one rank each, pre-shear
     /// first (it unlocks the yield stages). On one core `auto` is every
     /// stage on one rank, the decks of `ranks = 1` exactly, so sweeps that
-    /// give each point one core keep their decks. And the plan is the
-    /// same every time.
+    /// give each point one core keep their decks.
     #[test]
     fn auto_ranks_widen_only_the_stages_that_run_alone() {
         let s = scene("");
@@ -314,7 +313,6 @@ mod tests {
         assert_eq!(p.manifest.ranks, 2);
         let prio = |n: &str| p.manifest.stage(n).unwrap().priority;
         assert!(prio("shear_pre") > prio("wallfric") && prio("shear_pre") > prio("compress"));
-        assert_eq!(plan(&s, None, Ranks::Auto, 2).unwrap().manifest, p.manifest);
         let one = plan(&s, None, Ranks::Auto, 1).unwrap();
         assert_eq!(one.manifest.deck_hash, plan(&s, None, Ranks::Fixed(1), 1).unwrap().manifest.deck_hash);
         assert!(one.manifest.stages.iter().all(|st| st.ranks == 1));

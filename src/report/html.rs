@@ -393,7 +393,7 @@ fn provenance(v: Option<&RunRecord>, sweep_core_s: f64, inv: &InversionReport) -
         let p = &v.provenance;
         row("engine", format!("{} ({})", p.engine, p.version));
         row("executable", p.executable.clone());
-        row("validation run: wall time", format!("{:.0} s on {} rank(s)", p.wall_time_s, p.ranks));
+        row("validation run: wall time", format!("{:.0} s, stages on up to {} rank(s)", p.wall_time_s, p.ranks));
         row("validation run: particles", p.particle_count.to_string());
         row("validation run: speed", format!("{:.2} M atom-steps/s", p.atom_steps_per_s / 1e6));
         row("validation run: seed", p.seed.to_string());

@@ -291,8 +291,9 @@ pub struct ScheduledStage {
 }
 
 /// The run's schedule: one bar per stage that ran, from its start to its
-/// end, darker for more ranks, with the run's core utilisation in the title.
-pub fn schedule(path: &Path, stages: &[ScheduledStage], cores: usize, utilisation: Option<f64>) -> Result<(), FigureError> {
+/// end, darker for more ranks, with the run's cores and their utilisation
+/// in the title (`cores` = `None`: cores shared with a sweep's other points).
+pub fn schedule(path: &Path, stages: &[ScheduledStage], cores: Option<usize>, utilisation: Option<f64>) -> Result<(), FigureError> {
     if stages.is_empty() {
         return Err(FigureError { path: path.to_path_buf(), message: "no stage ran".into() });
     }
@@ -300,7 +301,10 @@ pub fn schedule(path: &Path, stages: &[ScheduledStage], cores: usize, utilisatio
     let rows = stages.len() as f64;
     write_svg(path, (760, 80 + 28 * stages.len() as u32), |root| {
         let busy = utilisation.map_or(String::new(), |u| format!(", cores busy {:.0} %", 100.0 * u));
-        let title = format!("Stages on {cores} core(s){busy}");
+        let title = match cores {
+            Some(n) => format!("Stages on {n} core(s){busy}"),
+            None => "Stages on cores shared with the sweep's other points".to_string(),
+        };
         let mut c = ChartBuilder::on(&root)
             .margin(12)
             .caption(title, ("sans-serif", 18))

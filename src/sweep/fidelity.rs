@@ -110,7 +110,7 @@ pub struct FidelityRow {
 
 /// Σ stage wall time × ranks \[core-s\] and Σ atoms × steps of a run.
 pub fn cost(out: &RunOutput) -> (f64, f64) {
-    let core_s = out.stages.iter().map(|s| s.wall_time_s * s.ranks.max(1) as f64).sum();
+    let core_s = out.stages.iter().map(|s| s.wall_time_s * out.stage_ranks(s) as f64).sum();
     let atom_steps = out.stages.iter().map(|s| s.atoms as f64 * s.steps as f64).sum();
     (core_s, atom_steps)
 }

@@ -305,10 +305,11 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     store.write_results()?;
     let session = store::Session::new(started.elapsed().as_secs_f64(), cores, ran, busy_core_s.into_inner().unwrap_or_else(|p| p.into_inner()));
     summary.utilisation = session.utilisation;
-    store.record_session(session)?;
+    let logged = store.record_session(session);
     if let Some(e) = err {
-        return Err(e);
+        return Err(e); // the points' error first: it says what went wrong
     }
+    logged?;
     summary.ran = ran;
     summary.failed = failed;
     summary.failed.sort();

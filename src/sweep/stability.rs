@@ -221,6 +221,10 @@ pub fn run(scene: &Scene, o: &StabilityOptions, runner: Runner, opts: &RunOption
     let mut tests: Vec<TestKind> = o.stages.iter().map(|s| s.test()).collect();
     tests.sort();
     tests.dedup();
+    // The reference runs every swept test, each fraction's run one test:
+    // other stage graphs, which `auto` would give other ranks. Fixed ranks
+    // keep the reference's stages reusable and the errors those of dt alone.
+    let opts = &RunOptions { ranks: Some(crate::config::scene::Ranks::Fixed(opts.ranks_for(scene).least())), ..opts.clone() };
     let ref_opts = RunOptions { tests: Some(tests), ..opts.clone() };
     let seeds: Vec<u64> = (0..o.reference_seeds as u64).map(|k| scene.seed + k).collect();
     let progress = crate::progress::Progress::new(opts.progress, "stability", "runs", 0, &vec![1.0; seeds.len() + o.stages.len() * o.fractions.len()], 1);

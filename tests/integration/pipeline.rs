@@ -229,6 +229,7 @@ fn a_liggghts_error_is_reported_with_the_deck_line() {
 #[test]
 fn the_same_command_plans_the_same_ranks_and_gives_the_same_responses() {
     require_program("liggghts");
+    require_program("mpirun"); // the plan widens only where ranks can start
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_file(dir.path(), "tests = [\"compress\"]\n[material]\ndiameter_m = 100e-6\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[compress]\nsteps_pa = [1000.0, 4000.0]\n");
     let run = |name: &str, args: &[&str]| {
@@ -260,6 +261,7 @@ fn the_same_command_plans_the_same_ranks_and_gives_the_same_responses() {
 #[test]
 fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     require_program("liggghts");
+    require_program("mpirun");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("smoke");
     let a = run_liggghts(&repo("examples/scenes/smoke.toml"), &out).args(["--jobs", "2"]).assert();
@@ -363,7 +365,7 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     // Figures of this run's numbers: each listed one is an SVG beside
     // responses.json, and the titles carry the responses.
     let figs: Vec<&str> = r["details"]["figures"].as_array().unwrap().iter().map(|f| f.as_str().unwrap()).collect();
-    assert_eq!(figs, ["figures/yield-locus.svg", "figures/yield-windows.svg", "figures/compressibility.svg", "figures/wall-locus.svg"]);
+    assert_eq!(figs, ["figures/yield-locus.svg", "figures/yield-windows.svg", "figures/compressibility.svg", "figures/wall-locus.svg", "figures/schedule.svg"]);
     let svg = |f: &str| std::fs::read_to_string(out.join(f)).unwrap();
     assert!(figs.iter().all(|f| svg(f).starts_with("<svg")));
     let slope = resp["yield_slope"].as_f64().unwrap();

@@ -128,7 +128,9 @@ fn calibrate_reuses_its_validation_run_only_on_equal_inputs() {
     // Without a terminal, progress is plain lines with the time left (the
     // validation run's stages, here); --quiet silences them.
     assert!(first.contains("(3/3 points; ") && first.contains("stages; ") && first.contains(" elapsed, ~"), "{first}");
-    let changed = calibrate(&["--ranks", "2", "--keep-changed", "--quiet"]);
+    // With --jobs 2 the validation run's plan put its stages on 2 ranks
+    // (`auto`); --ranks 1 is another plan.
+    let changed = calibrate(&["--ranks", "1", "--keep-changed", "--quiet"]);
     assert!(!changed.contains(" elapsed"), "--quiet: {changed}");
     assert!(changed.contains("was computed from other inputs") && changed.contains("the MPI ranks") && changed.contains("running it again"), "{changed}");
     assert_ne!(key("validation/responses.json"), k1, "the rerun carries the new key");

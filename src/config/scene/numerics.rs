@@ -74,15 +74,6 @@ impl std::fmt::Display for Ranks {
 }
 
 impl Ranks {
-    /// The ranks one stage may use within `jobs` cores: n for `Fixed(n)`,
-    /// at most `jobs` for `Auto`.
-    pub fn most(self, jobs: usize) -> usize {
-        match self {
-            Ranks::Fixed(n) => n.max(1),
-            Ranks::Auto => jobs.max(1),
-        }
-    }
-
     /// The ranks of the smallest stage: n for `Fixed(n)`, 1 for `Auto`
     /// (what `--jobs` defaults to).
     pub fn least(self) -> usize {
