@@ -33,7 +33,8 @@
 use crate::config::scene::Scene;
 use crate::deck::Manifest;
 use crate::engine::identity::{self, RunInputs};
-use crate::engine::{Engine, EngineError, Provenance, RunOptions, RunOutput, RunStatus, Runner, StageOutcome, schedule};
+use crate::engine::output::utilisation;
+use crate::engine::{Engine, EngineError, Provenance, RunOptions, RunOutput, RunStatus, Runner, StageOutcome, StageReport, schedule};
 use crate::ft4::{self, FinishedRun};
 use crate::responses::Bed;
 use std::collections::BTreeMap;
@@ -61,31 +62,30 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
     let mut warnings: Vec<String> = stages.iter().flat_map(|o| o.warnings.iter().cloned()).collect();
     warnings.extend(eval.warnings);
     let complete = failures.is_empty() && stages.iter().all(|o| o.is_ok());
-    let mut details = eval.details;
-    let mut provenance = provenance(scene, &plan.manifest, engine.as_ref(), &outcomes, details.bed.as_ref(), started.elapsed().as_secs_f64());
-    // A run with cores of its own; a sweep's point shares them, and the
-    // sweep reports their use (`sweep.json`).
-    let cores = opts.jobs.max(plan.manifest.ranks);
-    if opts.cores.is_none() {
-        provenance.cores = Some(cores);
-        provenance.utilisation = utilisation(&outcomes, provenance.wall_time_s, cores);
-    }
-    match schedule_figure(out_dir, &stages, provenance.cores, provenance.utilisation) {
-        Some(Ok(file)) => details.figures.push(file),
-        Some(Err(e)) => warnings.push(format!("figure not drawn: {e}")),
-        None => {}
-    }
+    let mut provenance = provenance(scene, &plan.manifest, engine.as_ref(), &outcomes, eval.details.bed.as_ref(), started.elapsed().as_secs_f64());
     provenance.key = Some(inputs.key());
     provenance.inputs = Some(inputs);
-    let output = RunOutput {
+    let mut output = RunOutput {
         status: if complete { RunStatus::Ok } else { RunStatus::Failed },
         responses: eval.responses,
-        details,
+        details: eval.details,
         provenance,
         stages: stages.iter().map(|o| o.report.clone()).collect(),
         failures,
         warnings,
     };
+    // A run with cores of its own; a sweep's point shares them, and the
+    // sweep reports their use (`sweep.json`).
+    if opts.cores.is_none() {
+        let cores = opts.jobs.max(plan.manifest.ranks);
+        output.provenance.cores = Some(cores);
+        output.provenance.utilisation = utilisation(output.busy_core_s(), output.provenance.wall_time_s, cores);
+    }
+    match schedule_figure(out_dir, &output.stages, output.provenance.cores, output.provenance.utilisation) {
+        Some(Ok(file)) => output.details.figures.push(file),
+        Some(Err(e)) => output.warnings.push(format!("figure not drawn: {e}")),
+        None => {}
+    }
     let json = serde_json::to_string_pretty(&output).expect("responses serialize");
     let p = out_dir.join(RESPONSES_FILE);
     crate::util::write_atomic(&p, json.as_bytes()).map_err(|e| EngineError::io(&p, e))?;
@@ -111,24 +111,14 @@ pub fn cost_bound(scene: &Scene, opts: &RunOptions) -> Result<f64, EngineError> 
 
 /// `figures/schedule.svg`: when each stage that ran here started and
 /// ended, on how many ranks; `None` when every stage was reused or skipped.
-fn schedule_figure(out_dir: &Path, stages: &[&StageOutcome], cores: Option<usize>, utilisation: Option<f64>) -> Option<Result<String, crate::report::figures::FigureError>> {
+fn schedule_figure(out_dir: &Path, stages: &[StageReport], cores: Option<usize>, utilisation: Option<f64>) -> Option<Result<String, crate::report::figures::FigureError>> {
     use crate::report::run_figures::{ScheduledStage, schedule};
     let ran: Vec<ScheduledStage> = stages
         .iter()
-        .filter_map(|o| {
-            let r = &o.report;
-            Some(ScheduledStage { name: r.name.clone(), started_at_s: r.started_at_s?, wall_time_s: r.wall_time_s, ranks: r.ranks })
-        })
+        .filter_map(|r| Some(ScheduledStage { name: r.name.clone(), started_at_s: r.started_at_s?, wall_time_s: r.wall_time_s, ranks: r.ranks }))
         .collect();
     const FILE: &str = "figures/schedule.svg";
     (!ran.is_empty()).then(|| schedule(&out_dir.join(FILE), &ran, cores, utilisation).map(|()| FILE.to_string()))
-}
-
-/// The busy core-seconds of the stages this run ran (reused ones not
-/// counted) over `wall_s` × `cores`; `None` without wall time.
-pub fn utilisation(outcomes: &BTreeMap<String, StageOutcome>, wall_s: f64, cores: usize) -> Option<f64> {
-    let busy: f64 = outcomes.values().filter(|o| !o.report.reused).map(|o| o.report.wall_time_s * o.report.ranks as f64).sum();
-    (wall_s > 0.0).then(|| busy / (wall_s * cores.max(1) as f64))
 }
 
 /// The scene as its provenance key hashes it: with `numerics.ranks` set to

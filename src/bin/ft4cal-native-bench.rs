@@ -112,6 +112,7 @@ fn time<C: Cohesion>(physics: &ScenePhysics, cohesion: C, bed: &[ParticleInit], 
     }
     let loop_s = start.elapsed().as_secs_f64();
     let n = bed.len();
+    let (listed, touching) = sys.pair_counts();
     Ok(serde_json::json!({
         "engine": "native",
         "particles": n,
@@ -120,8 +121,8 @@ fn time<C: Cohesion>(physics: &ScenePhysics, cohesion: C, bed: &[ParticleInit], 
         "loop_s": loop_s,
         "atom_steps_per_s": n as f64 * steps as f64 / loop_s,
         "neighbor_builds": sys.neighbor_builds(),
-        "pairs_listed": sys.pair_counts().0,
-        "pairs_touching": sys.pair_counts().1,
+        "pairs_listed": listed,
+        "pairs_touching": touching,
         "ke_j": sys.particles.kinetic_energy(),
         "dt_s": physics.dt_s,
     })

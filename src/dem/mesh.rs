@@ -48,7 +48,10 @@ pub const DEFAULT_CURVATURE: f64 = 1.0 - 1e-5;
 /// Triangles with the activity of their edges and corners.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
-    pub triangles: Vec<Triangle>,
+    triangles: Vec<Triangle>,
+    /// The largest distance of a node from the z axis [m]: the axial
+    /// motion keeps it, so it is computed once.
+    axis_reach_m: f64,
     /// Edge k runs from corner k to corner (k + 1) mod 3.
     active_edges: Vec<[bool; 3]>,
     active_corners: Vec<[bool; 3]>,
@@ -110,7 +113,8 @@ impl Mesh {
         }
         let active_corners = (0..n).map(|t| [0, 1, 2].map(|c| corner_is_active(&triangles, &active_edges, t, c, curvature))).collect();
         let coplanar_neighbours = (0..n).map(|a| (0..n).filter(|&b| b != a && coplanar(a, b) && shares_node(a, b)).map(|b| b as u32).collect()).collect();
-        Ok(Mesh { triangles, active_edges, active_corners, coplanar_neighbours })
+        let axis_reach_m = triangles.iter().flat_map(|t| t.corners).map(|p| p.x.hypot(p.y)).fold(0.0, f64::max);
+        Ok(Mesh { triangles, axis_reach_m, active_edges, active_corners, coplanar_neighbours })
     }
 
     /// Move the mesh rigidly about the vessel axis (z through the origin):
@@ -125,9 +129,15 @@ impl Mesh {
         }
     }
 
-    /// The largest distance of a node from the z axis [m].
+    /// The triangles, in their current position.
+    pub fn triangles(&self) -> &[Triangle] {
+        &self.triangles
+    }
+
+    /// The largest distance of a node from the z axis [m] (unchanged by
+    /// [`Mesh::move_axially`]).
     pub fn axis_reach(&self) -> f64 {
-        self.triangles.iter().flat_map(|t| t.corners).map(|p| p.x.hypot(p.y)).fold(0.0, f64::max)
+        self.axis_reach_m
     }
 
     /// Whether edge `k` of triangle `t` counts for contacts.

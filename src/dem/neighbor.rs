@@ -182,24 +182,14 @@ impl NeighborList {
     /// other particle, changes sign.
     pub fn renumber<T: Copy>(&mut self, order: &[usize], slots: &mut [T], flip: impl Fn(&mut T)) {
         let new_of = new_indices(order);
-        let mut keyed: Vec<((u32, u32), T)> = self
-            .pairs
-            .iter()
-            .zip(slots.iter())
-            .map(|(&(i, j), &s)| {
-                let (a, b) = (new_of[i as usize], new_of[j as usize]);
-                let mut s = s;
-                if a > b {
-                    flip(&mut s);
-                }
-                ((a.min(b), a.max(b)), s)
-            })
-            .collect();
-        keyed.sort_unstable_by_key(|e| e.0);
-        for (k, (key, slot)) in keyed.into_iter().enumerate() {
-            self.pairs[k] = key;
-            slots[k] = slot;
+        for (pair, slot) in self.pairs.iter_mut().zip(slots.iter_mut()) {
+            let (a, b) = (new_of[pair.0 as usize], new_of[pair.1 as usize]);
+            if a > b {
+                flip(slot);
+            }
+            *pair = (a.min(b), a.max(b));
         }
+        sort_keyed(&mut self.pairs, slots);
         self.x_built.clear();
     }
 
@@ -303,6 +293,16 @@ pub(crate) fn new_indices(order: &[usize]) -> Vec<u32> {
         new_of[old] = k as u32;
     }
     new_of
+}
+
+/// Sort `keys` and the `slots` aligned with them by key.
+pub(crate) fn sort_keyed<T: Copy>(keys: &mut [(u32, u32)], slots: &mut [T]) {
+    let mut keyed: Vec<((u32, u32), T)> = keys.iter().copied().zip(slots.iter().copied()).collect();
+    keyed.sort_unstable_by_key(|e| e.0);
+    for (k, (key, slot)) in keyed.into_iter().enumerate() {
+        keys[k] = key;
+        slots[k] = slot;
+    }
 }
 
 /// Rearrange `slots` (aligned with `old`) to align with `new`: a key in

@@ -543,7 +543,7 @@ mod mesh_tests {
         let WallShape::Mesh(m) = &sys.walls[0].shape else { unreachable!() };
         let (t, angle) = (n as f64 * dt, omega * n as f64 * dt);
         let expected = Vec3::new(corner0.x * angle.cos() - corner0.y * angle.sin(), corner0.x * angle.sin() + corner0.y * angle.cos(), z0 + vz * t);
-        assert!((m.triangles[0].corners[0] - expected).norm() < 1e-15, "{:?} vs {expected:?}", m.triangles[0].corners[0]);
+        assert!((m.triangles()[0].corners[0] - expected).norm() < 1e-15, "{:?} vs {expected:?}", m.triangles()[0].corners[0]);
         // Built at the start, its candidate list was empty (5 r > r + skin).
         assert!(sys.particles.v[0].z < 0.0, "the sphere was hit: {:?}", sys.particles.v[0]);
         assert!(sys.walls[0].set_motion(AxialMotion::default()).is_ok());

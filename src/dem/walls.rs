@@ -20,7 +20,7 @@ use super::contact::sphere_plane::{self, Plane};
 use super::contact::{ContactHistory, ContactLaw, Partner};
 use super::mesh::{Candidate, Mesh, RawContact};
 use super::model::cohesion::Cohesion;
-use super::neighbor::{carry_over, new_indices};
+use super::neighbor::{carry_over, new_indices, sort_keyed};
 use super::particles::Particles;
 use super::system::{ContactPartner, ContactSample};
 
@@ -43,7 +43,7 @@ impl WallShape {
     /// Number of contact elements: 1 for a primitive, the triangles of a mesh.
     fn elements(&self) -> usize {
         match self {
-            WallShape::Mesh(m) => m.triangles.len(),
+            WallShape::Mesh(m) => m.triangles().len(),
             _ => 1,
         }
     }
@@ -142,9 +142,6 @@ pub struct Wall<C: Cohesion> {
     motion: AxialMotion,
     /// A bound on how far any node has moved since the candidates were built [m].
     moved_m: f64,
-    /// The largest distance of a node from the z axis [m], which the axial
-    /// motion does not change (computed at the first step of motion).
-    reach_m: Option<f64>,
     load: WallLoad,
     /// (particle, element), sorted; `start[k]..start[k + 1]` are particle k's.
     candidates: Vec<(u32, u32)>,
@@ -162,7 +159,6 @@ impl<C: Cohesion> Wall<C> {
             velocity: Vec3::ZERO,
             motion: AxialMotion::default(),
             moved_m: 0.0,
-            reach_m: None,
             load: WallLoad::default(),
             candidates: Vec::new(),
             old_candidates: Vec::new(),
@@ -201,9 +197,8 @@ impl<C: Cohesion> Wall<C> {
         if let WallShape::Mesh(mesh) = &mut self.shape
             && m != AxialMotion::default()
         {
-            let reach = *self.reach_m.get_or_insert_with(|| mesh.axis_reach());
             mesh.move_axially(m.vz_m_s * dt, m.omega_rad_s * dt);
-            self.moved_m += (m.vz_m_s.abs() + m.omega_rad_s.abs() * reach) * dt;
+            self.moved_m += (m.vz_m_s.abs() + m.omega_rad_s.abs() * mesh.axis_reach()) * dt;
         }
     }
 
@@ -224,9 +219,7 @@ impl<C: Cohesion> Wall<C> {
             key.0 = new_of[key.0 as usize];
             slot.particle = key.0;
         }
-        let mut keyed: Vec<_> = self.candidates.iter().copied().zip(self.slots.iter().copied()).collect();
-        keyed.sort_unstable_by_key(|e: &((u32, u32), Slot<C::History>)| e.0);
-        (self.candidates, self.slots) = keyed.into_iter().unzip();
+        sort_keyed(&mut self.candidates, &mut self.slots);
         self.start.clear();
     }
 
@@ -234,7 +227,6 @@ impl<C: Cohesion> Wall<C> {
     /// candidate listed before keeps its history.
     pub(crate) fn rebuild(&mut self, p: &Particles, skin: f64) {
         self.moved_m = 0.0;
-        self.reach_m = None;
         std::mem::swap(&mut self.candidates, &mut self.old_candidates);
         self.candidates.clear();
         self.start.clear();

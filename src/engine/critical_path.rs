@@ -58,10 +58,11 @@ pub const CANDIDATES: [(PriorityRule, Widening); 4] = [
     (PriorityRule::WorkBelow, Widening::IdleCores),
 ];
 
-/// The speed-up of one stage on 2 ranks over 1, measured on the standard
-/// preset's compression stage (12 959 particles, processor grid 2 1 1,
-/// this project's 2-core machine: ×1.76; `docs/liggghts-pitfalls.md`
-/// gives ~1.8 for 1 300–7 900 spheres).
+/// The speed-up of one stage on 2 ranks over 1: a fixed 10 000-step
+/// compression deck on the standard preset's 12 959-particle bed ran at
+/// 4.07 M atom-steps/s on 1 rank and 7.33 M on 2 (processor grid 2 1 1,
+/// this project's 2-core machine; README); the LIGGGHTS notes give ~1.8
+/// for 1 300–7 900 spheres.
 pub const TWO_RANK_SPEEDUP: f64 = 1.76;
 
 /// How much faster a stage runs on `ranks` ranks than on one:
@@ -167,8 +168,9 @@ pub fn plan(tasks: &[Task], cores: usize) -> Schedule {
 pub fn fixed(tasks: &[Task], cores: usize, ranks: usize) -> Schedule {
     let ranks = ranks.max(1);
     let slots = (cores / ranks).max(1);
-    let scaled: Vec<Task> = tasks.iter().map(|t| Task { cost: t.cost / speedup(ranks), ..*t }).collect();
-    let mut s = best_of(CANDIDATES.iter().filter(|c| c.1 == Widening::None).map(|&(r, w)| simulate(&scaled, slots, r, w)));
+    let mut s = best_of(CANDIDATES.iter().filter(|c| c.1 == Widening::None).map(|&(r, w)| simulate(tasks, slots, r, w)));
+    // Every stage runs speedup(ranks) faster: the same order, a shorter makespan.
+    s.makespan /= speedup(ranks);
     s.ranks = vec![ranks; tasks.len()];
     s
 }

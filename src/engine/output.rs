@@ -67,6 +67,12 @@ impl<D> RunOutput<D> {
         if stage.ranks == 0 { self.provenance.ranks.max(1) } else { stage.ranks }
     }
 
+    /// Σ wall time × ranks over the stages this run ran itself (reused
+    /// ones not counted) [core-s].
+    pub fn busy_core_s(&self) -> f64 {
+        self.stages.iter().filter(|s| !s.reused).map(|s| s.wall_time_s * self.stage_ranks(s) as f64).sum()
+    }
+
     /// The deepest overlap of any stage relative to d_min, and its stage
     /// (`None`: no stage wrote figures).
     pub fn worst_overlap_d(&self) -> Option<(f64, &str)> {
@@ -185,6 +191,12 @@ pub struct Provenance {
     /// SHA-256 of `inputs`: the run's provenance key.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub key: Option<String>,
+}
+
+/// The share of `cores` × `wall_s` that `busy_core_s` filled; `None`
+/// without wall time.
+pub fn utilisation(busy_core_s: f64, wall_s: f64, cores: usize) -> Option<f64> {
+    (wall_s > 0.0).then(|| busy_core_s / (wall_s * cores.max(1) as f64))
 }
 
 /// How a stage ended.

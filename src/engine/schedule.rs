@@ -51,7 +51,8 @@ impl CoreBudget {
     }
 
     /// The cores taken now.
-    pub fn busy(&self) -> usize {
+    #[cfg(test)]
+    fn busy(&self) -> usize {
         *self.busy.lock().unwrap_or_else(|p| p.into_inner())
     }
 }

@@ -178,8 +178,14 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     // Each point runs on the ranks of its smallest stage (one core each
     // under `auto`), `jobs / ranks` points at a time; a point's inputs,
     // decks included, are those of that run.
+    // The points share the cores: `jobs / ranks` of them at a time, and
+    // a point whose neighbours have finished (the sweep's tail) runs its
+    // ready stages side by side on the freed cores.
     let ranks = runner.options.ranks_for(&base).least();
-    let runner = &PointRunner { options: crate::engine::RunOptions { jobs: ranks, progress: ProgressMode::Quiet, ..runner.options.clone() }, ..runner.clone() };
+    let cores = opts.jobs.unwrap_or(ranks).max(1);
+    let budget = std::sync::Arc::new(crate::engine::schedule::CoreBudget::new(cores));
+    let point_options = crate::engine::RunOptions { jobs: ranks, progress: ProgressMode::Quiet, cores: Some(budget), ..runner.options.clone() };
+    let runner = &PointRunner { options: point_options, ..runner.clone() };
     // Slurm: the tasks still queued or running write into their run
     // directories; the store leaves those alone.
     let slurm = match &opts.executor {
@@ -248,15 +254,9 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     if todo.is_empty() {
         return Ok(summary);
     }
-    // The points share the cores: `jobs / ranks` of them at a time, and
-    // a point whose neighbours have finished (the sweep's tail) runs its
-    // ready stages side by side on the freed cores.
-    let cores = opts.jobs.unwrap_or(ranks).max(1);
-    let budget = std::sync::Arc::new(crate::engine::schedule::CoreBudget::new(cores));
     let jobs = (cores / ranks).max(1).min(todo.len());
     let bounds: Vec<f64> = todo.iter().map(|(_, s)| runner.cost_bound(s)).collect();
     let bar = Progress::new(opts.progress, &format!("sweep ({})", runner.name()), "points", summary.total - todo.len(), &bounds, jobs);
-    let runner = &PointRunner { options: crate::engine::RunOptions { cores: Some(budget.clone()), ..runner.options.clone() }, ..runner.clone() };
     let next = AtomicUsize::new(0);
     let outcome: Mutex<(Vec<usize>, Option<SweepError>, usize)> = Mutex::new((Vec::new(), None, 0));
     let busy_core_s = Mutex::new(0.0_f64);
@@ -279,7 +279,7 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
                 let mut o = outcome.lock().unwrap_or_else(|p| p.into_inner());
                 match result {
                     Ok(r) => {
-                        *busy_core_s.lock().unwrap_or_else(|p| p.into_inner()) += r.stages.iter().filter(|x| !x.reused).map(|x| x.wall_time_s * x.ranks as f64).sum::<f64>();
+                        *busy_core_s.lock().unwrap_or_else(|p| p.into_inner()) += r.busy_core_s();
                         o.2 += 1;
                         if !r.is_complete() {
                             o.0.push(*run);

@@ -196,7 +196,7 @@ pub struct Session {
 impl Session {
     pub fn new(wall_time_s: f64, cores: usize, points_run: usize, busy_core_s: f64) -> Session {
         let ended_unix_s = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
-        let utilisation = (wall_time_s > 0.0).then(|| busy_core_s / (wall_time_s * cores.max(1) as f64));
+        let utilisation = crate::engine::output::utilisation(busy_core_s, wall_time_s, cores);
         Session { ended_unix_s, wall_time_s, cores, points_run, busy_core_s, utilisation }
     }
 }

@@ -24,7 +24,7 @@ for s in sorted(r["stages"], key=lambda s: (s.get("started_at_s") is None, s.get
     c = s["wall_time_s"] * s["ranks"]
     if not s.get("reused"):
         core_s += c
-    st = f"{start:.0f}" if start is not None else "reused"
+    st = f"{start:.0f}" if start is not None else ("reused" if s.get("reused") else "not recorded")
     end = f"{start + s['wall_time_s']:.0f}" if start is not None else ""
     print(f"| {s['name']} | {s['ranks']} | {prio[s['name']]:.0f} | {st} | {s['wall_time_s']:.0f} | {end} | {c:.0f} | {s['steps']} / {bound[s['name']]} |")
 wall = p["wall_time_s"]

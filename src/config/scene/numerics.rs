@@ -52,14 +52,11 @@ impl From<Ranks> for RanksRepr {
 
 impl std::str::FromStr for Ranks {
     type Err = String;
-    /// `auto` or a count from 1 to 1024.
+    /// `auto` or a count from 1 to [`Ranks::MAX`].
     fn from_str(s: &str) -> Result<Ranks, String> {
         match s.trim() {
             "auto" => Ok(Ranks::Auto),
-            t => match t.parse::<usize>() {
-                Ok(n) if (1..=1024).contains(&n) => Ok(Ranks::Fixed(n)),
-                _ => Err(format!("`{s}`: accepted are a rank count from 1 to 1024, or `auto`")),
-            },
+            t => t.parse::<usize>().ok().map(Ranks::Fixed).filter(|r| r.check().is_ok()).ok_or_else(|| format!("`{s}`: {}", Ranks::ACCEPTED)),
         }
     }
 }
@@ -74,6 +71,19 @@ impl std::fmt::Display for Ranks {
 }
 
 impl Ranks {
+    /// The most ranks a stage may be given a fixed count of.
+    pub const MAX: usize = 1024;
+    /// What a rank setting may be.
+    pub const ACCEPTED: &'static str = "accepted are a rank count from 1 to 1024, or `auto`";
+
+    /// A fixed count must be in 1..=[`Ranks::MAX`].
+    pub fn check(self) -> Result<(), String> {
+        match self {
+            Ranks::Fixed(n) if !(1..=Ranks::MAX).contains(&n) => Err(format!("{n}: {}", Ranks::ACCEPTED)),
+            _ => Ok(()),
+        }
+    }
+
     /// The ranks of the smallest stage: n for `Fixed(n)`, 1 for `Auto`
     /// (what `--jobs` defaults to).
     pub fn least(self) -> usize {

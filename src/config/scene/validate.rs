@@ -5,7 +5,7 @@
 use super::cohesion::CohesionModel;
 use super::parameters::PARAMETERS;
 use super::procedures::TestKind;
-use super::{Ranks, Scene};
+use super::Scene;
 use crate::config::ConfigError;
 
 type Checked = Result<(), ConfigError>;
@@ -172,10 +172,8 @@ impl Scene {
         if c.creep_windows < 2 || c.creep_windows > n.max_windows {
             return self.bad("compress.creep_windows", format!("{} must be in [2, max_windows = {}]", c.creep_windows, n.max_windows));
         }
-        if let Ranks::Fixed(r) = n.ranks
-            && !(1..=1024).contains(&r)
-        {
-            return self.bad("numerics.ranks", format!("{r}: a rank count from 1 to 1024, or \"auto\""));
+        if let Err(e) = n.ranks.check() {
+            return self.bad("numerics.ranks", e);
         }
         Ok(())
     }
