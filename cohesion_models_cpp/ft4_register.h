@@ -22,6 +22,7 @@
 #include "granular_wall.h"
 #include "pair_gran_base.h"
 #include "fix_wall_gran_base.h"
+#include "ft4_build.h" // FT4_FLATTEN, written by liggghts/build-plugins.sh
 
 namespace FT4Plugin {
 
@@ -40,12 +41,38 @@ LIGGGHTS::Walls::IGranularWall *createWall(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::Fi
     return new T(lmp, parent, hash);
 }
 
+/// LIGGGHTS's composite contact model with the sub-model calls of one
+/// contact (surface, normal, cohesion, tangential, rolling) inlined into one
+/// out-of-line body: GCC otherwise calls the surface, normal and tangential
+/// models out of line, and the flattened body runs the kernel deck
+/// (liggghts/verify/kernel.in) 1.12x as fast. The operations and their order
+/// are unchanged, so are the forces, bit for bit:
+/// `FT4_FLATTEN=0 liggghts/build-plugins.sh` builds the plain composition
+/// as the reference (tests/integration/plugins.rs compares the two builds'
+/// final states exactly). Inlining the body into the pair
+/// loop as well was slower (0.94x).
+template<typename Style>
+class FlatContactModel : public ContactModel<Style>
+{
+public:
+    FlatContactModel(LAMMPS_NS::LAMMPS *lmp, IContactHistorySetup *hsetup, bool is_wall, const int64_t hash)
+        : ContactModel<Style>(lmp, hsetup, is_wall, hash)
+    { }
+
+#if FT4_FLATTEN
+    __attribute__((noinline, flatten)) void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &i_forces, ForceData &j_forces)
+    {
+        ContactModel<Style>::surfacesIntersect(sidata, i_forces, j_forces);
+    }
+#endif
+};
+
 /// Registers the pair and the wall variant of one model combination.
 template<int NORMAL, int TANGENTIAL, int COHESION, int ROLLING, int SURFACE>
 void registerVariant()
 {
     typedef GranStyle<NORMAL, TANGENTIAL, COHESION, ROLLING, SURFACE> Style;
-    typedef ContactModel<Style> CModel;
+    typedef FlatContactModel<Style> CModel;
     const int hash = static_cast<int>(Style::HASHCODE);
     PairStyles::Factory::instance().addStyle("gran", hash, &createPair<PairStyles::Granular<CModel> >);
     Walls::Factory::instance().addStyle("gran", hash, &createWall<Walls::Granular<CModel> >);

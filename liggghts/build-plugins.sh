@@ -3,10 +3,13 @@
 # and the driver liggghts/build/liggghts-ft4 against Debian's libliggghts-dev.
 # Idempotent: style headers are rewritten only when their content changes and
 # make rebuilds only what is out of date. Called by liggghts/install.sh.
+#   FT4_PLUGIN_BUILD=DIR  build there instead (default liggghts/build)
+#   FT4_FLATTEN=0         the plain, unflattened composition of each contact
+#                         model (the bitwise reference of the tests)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 src="$here/../cohesion_models_cpp"
-build="$here/build"
+build=${FT4_PLUGIN_BUILD:-$here/build}
 inc=${LIGGGHTS_INC:-/usr/include/liggghts}
 [[ -f "$inc/contact_models.h" ]] || { echo "build-plugins.sh: LIGGGHTS headers not found in $inc (install libliggghts-dev)" >&2; exit 1; }
 command -v mpicxx >/dev/null || { echo "build-plugins.sh: mpicxx not found (install mpi-default-dev)" >&2; exit 1; }
@@ -27,6 +30,14 @@ for kind in surface normal tangential cohesion rolling; do
   } > "$tmp"
   if cmp -s "$tmp" "$out"; then rm -f "$tmp"; else mv "$tmp" "$out"; fi
 done
+
+# The kernel build switch, as a generated header so that changing it
+# rebuilds the objects.
+flatten=${FT4_FLATTEN:-1}
+[[ "$flatten" == 0 || "$flatten" == 1 ]] || { echo "build-plugins.sh: FT4_FLATTEN must be 0 or 1, not '$flatten'" >&2; exit 1; }
+tmp=$(mktemp)
+echo "#define FT4_FLATTEN $flatten" > "$tmp"
+if cmp -s "$tmp" "$build/include/ft4_build.h"; then rm -f "$tmp"; else mv "$tmp" "$build/include/ft4_build.h"; fi
 
 jobs=${FT4_BUILD_JOBS:-$(nproc 2>/dev/null || echo 1)}
 make --no-print-directory -C "$src" -j"$jobs" BUILD="$build"

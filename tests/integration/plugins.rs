@@ -870,10 +870,13 @@ const BULK_VARS: [(&str, &str); 13] = [
     ("rolling", "off"),
 ];
 
-/// Runs the bulk deck with `model` and `rolling`; checks that the vessel was
+/// Runs the bulk deck with `model` and `rolling` on `program` (the driver,
+/// the reference build or stock `liggghts`); checks that the vessel was
 /// overfilled and trimmed, that no particle is lost while the piston
-/// compresses the bed, and that the piston force builds up.
-fn bulk_run(model: &str, rolling: &str) {
+/// compresses the bed, and that the piston force builds up. Returns the
+/// final state (`${out}.state`: positions, velocities, forces and angular
+/// velocities in 17 digits).
+fn bulk_run_with(program: &Path, model: &str, rolling: &str) -> String {
     let tmp = tempfile::tempdir().expect("temp dir");
     let (out, log) = (tmp.path().join("piston.txt"), tmp.path().join("log.lammps"));
     let verify = repo("liggghts/verify");
@@ -884,8 +887,8 @@ fn bulk_run(model: &str, rolling: &str) {
     for (k, v) in BULK_VARS {
         args.extend(["-var".to_string(), k.to_string(), (if k == "rolling" { rolling } else { v }).to_string()]);
     }
-    let launch = Launch { program: driver(), mpirun: PathBuf::from("mpirun"), ranks: 1, dir: tmp.path().to_path_buf(), args, timeout: LIGGGHTS_TIMEOUT };
-    let ended = process::run_to_end(&launch).expect("start liggghts-ft4");
+    let launch = Launch { program: program.to_path_buf(), mpirun: PathBuf::from("mpirun"), ranks: 1, dir: tmp.path().to_path_buf(), args, timeout: LIGGGHTS_TIMEOUT };
+    let ended = process::run_to_end(&launch).expect("start liggghts");
     let text = std::fs::read_to_string(&log).unwrap_or_default();
     assert!(
         ended.status.is_some_and(|s| s.success()) && !text.contains("ERROR"),
@@ -894,9 +897,12 @@ fn bulk_run(model: &str, rolling: &str) {
         ended.timed_out,
         tail(&text, 15)
     );
-    assert!(
-        !text.contains("whitelist"),
-        "bulk {model}/{rolling}: generic (unoptimised) variant used"
+    let stock = program == Path::new("liggghts");
+    assert_eq!(
+        text.contains("whitelist"),
+        stock,
+        "bulk {model}/{rolling} on {}: generic (unoptimised) variant used or not",
+        program.display()
     );
     let field = |key: &str| -> Vec<u64> {
         let line = text
@@ -961,34 +967,91 @@ fn bulk_run(model: &str, rolling: &str) {
         "plugin-bulk {model}/{rolling}: {filled} particles, final piston stress {stress_end:.0} Pa, travel to 300 Pa {} % of H",
         travel_300.map_or("n/a".to_owned(), |t| format!("{t:.2}"))
     );
+    let state = std::fs::read_to_string(tmp.path().join("piston.txt.state")).expect("final state");
+    assert!(state.lines().count() as u64 > filled, "bulk {model}/{rolling}: final state too short");
+    state
+}
+
+/// `bulk_run_with` on the plugin driver.
+fn bulk_run(model: &str, rolling: &str) -> String {
+    bulk_run_with(&driver(), model, rolling)
+}
+
+/// The plugin built with `FT4_FLATTEN=0` (each contact's sub-models called
+/// as LIGGGHTS composes them, not flattened into one body): the reference
+/// the optimised kernels must match bit for bit. Built once per test
+/// process into the target's temporary directory (make skips it when it is
+/// up to date).
+fn reference_driver() -> PathBuf {
+    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("plugin-reference");
+            let out = std::process::Command::new("bash")
+                .arg(repo("liggghts/build-plugins.sh"))
+                .env("FT4_PLUGIN_BUILD", &dir)
+                .env("FT4_FLATTEN", "0")
+                .output()
+                .expect("run liggghts/build-plugins.sh");
+            assert!(
+                out.status.success(),
+                "reference plugin build failed:\n{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            dir.join("liggghts-ft4")
+        })
+        .clone()
+}
+
+/// The bulk deck's final state on the plugin driver equals the reference
+/// build's exactly: thousands of steps of fill, settling and compression
+/// (pair, primitive and mesh walls, contacts opening and closing) amplify
+/// any difference of one unit in the last place into the positions.
+fn same_state_as_reference(model: &str, rolling: &str, optimised: &str) {
+    let reference = bulk_run_with(&reference_driver(), model, rolling);
+    let first = optimised.lines().zip(reference.lines()).position(|(a, b)| a != b);
+    assert!(
+        first.is_none() && optimised.lines().count() == reference.lines().count(),
+        "bulk {model}/{rolling}: the optimised kernel's final state differs from the reference build's (first at line {first:?})"
+    );
+    println!("plugin-bitwise {model}/{rolling}: final state equal to the reference build's, bit for bit");
 }
 
 #[test]
 fn plugin_bulk_sjkr2_optimised() {
-    bulk_run("sjkr2", "off");
-    bulk_run("sjkr2", "cdt");
+    let off = bulk_run("sjkr2", "off");
+    let cdt = bulk_run("sjkr2", "cdt");
+    same_state_as_reference("sjkr2", "cdt", &cdt);
+    // Debian's own sjkr2 (its generic path) is the reference here.
+    let stock = bulk_run_with(Path::new("liggghts"), "sjkr2", "off");
+    assert!(off == stock, "bulk sjkr2/off: the plugin's final state differs from stock LIGGGHTS's");
+    println!("plugin-bitwise sjkr2/off: final state equal to stock LIGGGHTS's, bit for bit");
 }
 
 #[test]
 fn plugin_bulk_sjkr3() {
     bulk_run("sjkr3", "off");
-    bulk_run("sjkr3", "cdt");
+    let cdt = bulk_run("sjkr3", "cdt");
+    same_state_as_reference("sjkr3", "cdt", &cdt);
 }
 
 #[test]
 fn plugin_bulk_sjkr_hys() {
-    bulk_run("sjkr_hys", "off");
+    let off = bulk_run("sjkr_hys", "off");
     bulk_run("sjkr_hys", "cdt");
+    same_state_as_reference("sjkr_hys", "off", &off);
 }
 
 #[test]
 fn plugin_bulk_hvdw() {
     bulk_run("hvdw", "off");
-    bulk_run("hvdw", "cdt");
+    let cdt = bulk_run("hvdw", "cdt");
+    same_state_as_reference("hvdw", "cdt", &cdt);
 }
 
 #[test]
 fn plugin_bulk_hsf() {
-    bulk_run("hsf", "off");
+    let off = bulk_run("hsf", "off");
     bulk_run("hsf", "cdt");
+    same_state_as_reference("hsf", "off", &off);
 }
