@@ -4,9 +4,12 @@
 BUILD ?= ../liggghts/build
 LIGGGHTS_INC ?= /usr/include/liggghts
 CXX = mpicxx
-CXXFLAGS ?= -O2
+# -O3 -fno-math-errno: the fused pair kernel ran the kernel deck 1.2x as fast
+# as with -O2 (inline square roots, no errno branch; same values). No
+# contraction into FMA and no fast-math: the forces must stay bit for bit.
+CXXFLAGS ?= -O3 -fno-math-errno
 CPPFLAGS = -I. -isystem $(BUILD)/include -isystem $(LIGGGHTS_INC) -DLAMMPS_GZIP
-FLAGS = -std=c++11 -fPIC -fvisibility=hidden -fvisibility-inlines-hidden -Wall -Wno-unused-variable -Wno-unused-but-set-variable -Wno-maybe-uninitialized
+FLAGS = -std=c++11 -ffp-contract=off -fPIC -fvisibility=hidden -fvisibility-inlines-hidden -Wall -Wno-unused-variable -Wno-unused-but-set-variable -Wno-maybe-uninitialized
 
 SRC = ft4_register_stock.cpp ft4_register_sjkr3.cpp ft4_register_sjkr_hys.cpp ft4_register_hvdw.cpp ft4_register_hsf.cpp
 OBJ = $(SRC:%.cpp=$(BUILD)/obj/%.o)

@@ -57,7 +57,7 @@ namespace ContactModels {
         const double W = FT4::referenceWeight(atom, sidata, gravity);
         const double Fi = initialBond[it][jt] * W;
         const double Fmax = maximumBond[it][jt] * W;
-        const double F = (Fmax - Fi) * (1.0 - exp(-Fhmax / W)) + Fi;
+        const double F = (Fmax - Fi) * (1.0 - FT4::expUnderflowing(-Fhmax / W)) + Fi;
         FT4::applyAttraction(sidata, i_forces, j_forces, F, tangentialReduce_);
     }
 

@@ -64,7 +64,7 @@ namespace ContactModels {
     {
         const int it = sidata.itype, jt = sidata.jtype;
         const double Fhmax = maxHertz.update(update, sidata, FT4::elasticNormalForce(sidata));
-        const double D = (maxDistance - minDistance) * exp(-distanceCoeff[it][jt] * Fhmax) + minDistance;
+        const double D = (maxDistance - minDistance) * FT4::expUnderflowing(-distanceCoeff[it][jt] * Fhmax) + minDistance;
         const double ratio = maxDistance / D;
         const double W = FT4::referenceWeight(atom, sidata, gravity);
         const double F = bondNumber[it][jt] * W * ratio * ratio;

@@ -30,6 +30,16 @@ static const double DEFAULT_MAXIMUM_DISTANCE = 10e-9;
 /// HVDW minimum separation distance D_min [m] (docs/contact-law.md#cohesion-models).
 static const double DEFAULT_MINIMUM_DISTANCE = 4e-9;
 
+/// exp(x), answering 0 directly far below the underflow threshold. For
+/// x < -746, e^x < 2^-1076, less than half the smallest subnormal, so exp
+/// rounds it to +0 exactly: the same value, without glibc's underflow path
+/// (errno ERANGE), which took 14 % of the HSF kernel deck's time. Contacts
+/// reach it all the time: F_h,max/W is ~10^3 or more at FT4 stresses.
+inline double expUnderflowing(double x)
+{
+    return x < -746.0 ? 0.0 : exp(x);
+}
+
 /// Reference weight of a contact [N]:  W = ρ g π d³ / 6
 /// with d = 2·(2 r_i r_j/(r_i + r_j)) for a pair, d = 2 r_i on a wall, and
 /// ρ the mean of the two particle densities (a wall contact: the particle's).

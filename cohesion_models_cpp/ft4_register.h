@@ -22,7 +22,7 @@
 #include "granular_wall.h"
 #include "pair_gran_base.h"
 #include "fix_wall_gran_base.h"
-#include "ft4_build.h" // FT4_FLATTEN, written by liggghts/build-plugins.sh
+#include "ft4_build.h" // FT4_OPTIMISED_KERNELS, written by liggghts/build-plugins.sh
 
 namespace FT4Plugin {
 
@@ -47,9 +47,10 @@ LIGGGHTS::Walls::IGranularWall *createWall(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::Fi
 /// models out of line, and the flattened body runs the kernel deck
 /// (liggghts/verify/kernel.in) 1.12x as fast. The operations and their order
 /// are unchanged, so are the forces, bit for bit:
-/// `FT4_FLATTEN=0 liggghts/build-plugins.sh` builds the plain composition
-/// as the reference (tests/integration/plugins.rs compares the two builds'
-/// final states exactly). Inlining the body into the pair
+/// `FT4_KERNELS=reference liggghts/build-plugins.sh` builds the plain
+/// composition (and no fused pair kernel, ft4_fused_pair.h) as the
+/// reference; tests/integration/plugins.rs compares the two builds' final
+/// states exactly. Walls keep this flattened model. Inlining the body into the pair
 /// loop as well was slower (0.94x).
 template<typename Style>
 class FlatContactModel : public ContactModel<Style>
@@ -59,7 +60,7 @@ public:
         : ContactModel<Style>(lmp, hsetup, is_wall, hash)
     { }
 
-#if FT4_FLATTEN
+#if FT4_OPTIMISED_KERNELS
     __attribute__((noinline, flatten)) void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &i_forces, ForceData &j_forces)
     {
         ContactModel<Style>::surfacesIntersect(sidata, i_forces, j_forces);
@@ -67,15 +68,21 @@ public:
 #endif
 };
 
+/// Registers the wall variant of one model combination.
+template<int NORMAL, int TANGENTIAL, int COHESION, int ROLLING, int SURFACE>
+void registerWallVariant()
+{
+    typedef GranStyle<NORMAL, TANGENTIAL, COHESION, ROLLING, SURFACE> Style;
+    Walls::Factory::instance().addStyle("gran", static_cast<int>(Style::HASHCODE), &createWall<Walls::Granular<FlatContactModel<Style> > >);
+}
+
 /// Registers the pair and the wall variant of one model combination.
 template<int NORMAL, int TANGENTIAL, int COHESION, int ROLLING, int SURFACE>
 void registerVariant()
 {
     typedef GranStyle<NORMAL, TANGENTIAL, COHESION, ROLLING, SURFACE> Style;
-    typedef FlatContactModel<Style> CModel;
-    const int hash = static_cast<int>(Style::HASHCODE);
-    PairStyles::Factory::instance().addStyle("gran", hash, &createPair<PairStyles::Granular<CModel> >);
-    Walls::Factory::instance().addStyle("gran", hash, &createWall<Walls::Granular<CModel> >);
+    PairStyles::Factory::instance().addStyle("gran", static_cast<int>(Style::HASHCODE), &createPair<PairStyles::Granular<FlatContactModel<Style> > >);
+    registerWallVariant<NORMAL, TANGENTIAL, COHESION, ROLLING, SURFACE>();
 }
 
 /// The ft4cal deck family: hertz / tangential history / COHESION /

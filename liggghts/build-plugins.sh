@@ -4,8 +4,9 @@
 # Idempotent: style headers are rewritten only when their content changes and
 # make rebuilds only what is out of date. Called by liggghts/install.sh.
 #   FT4_PLUGIN_BUILD=DIR  build there instead (default liggghts/build)
-#   FT4_FLATTEN=0         the plain, unflattened composition of each contact
-#                         model (the bitwise reference of the tests)
+#   FT4_KERNELS=reference LIGGGHTS's plain composition of each contact model,
+#                         no flattening and no fused pair kernel (the bitwise
+#                         reference of the tests); default: optimised
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 src="$here/../cohesion_models_cpp"
@@ -33,10 +34,13 @@ done
 
 # The kernel build switch, as a generated header so that changing it
 # rebuilds the objects.
-flatten=${FT4_FLATTEN:-1}
-[[ "$flatten" == 0 || "$flatten" == 1 ]] || { echo "build-plugins.sh: FT4_FLATTEN must be 0 or 1, not '$flatten'" >&2; exit 1; }
+case "${FT4_KERNELS:-optimised}" in
+  optimised) optimised=1 ;;
+  reference) optimised=0 ;;
+  *) echo "build-plugins.sh: FT4_KERNELS must be optimised or reference, not '${FT4_KERNELS}'" >&2; exit 1 ;;
+esac
 tmp=$(mktemp)
-echo "#define FT4_FLATTEN $flatten" > "$tmp"
+echo "#define FT4_OPTIMISED_KERNELS $optimised" > "$tmp"
 if cmp -s "$tmp" "$build/include/ft4_build.h"; then rm -f "$tmp"; else mv "$tmp" "$build/include/ft4_build.h"; fi
 
 jobs=${FT4_BUILD_JOBS:-$(nproc 2>/dev/null || echo 1)}

@@ -904,6 +904,21 @@ fn bulk_run_with(program: &Path, model: &str, rolling: &str) -> String {
         "bulk {model}/{rolling} on {}: generic (unoptimised) variant used or not",
         program.display()
     );
+    // The driver's pairs run on the fused kernel (so the bitwise
+    // comparisons below test it), the reference build's and stock's never.
+    let fused = text.contains("ft4cal: pair contacts on the fused kernel");
+    assert_eq!(
+        fused,
+        program == driver(),
+        "bulk {model}/{rolling} on {}: fused pair kernel used = {fused}\n{}",
+        program.display(),
+        text.lines().filter(|l| l.starts_with("ft4cal:")).collect::<Vec<_>>().join("\n")
+    );
+    assert!(
+        !text.contains("fused kernel not used"),
+        "bulk {model}/{rolling}: the fused kernel fell back to LIGGGHTS's loop:\n{}",
+        tail(&text, 20)
+    );
     let field = |key: &str| -> Vec<u64> {
         let line = text
             .lines()
@@ -977,9 +992,10 @@ fn bulk_run(model: &str, rolling: &str) -> String {
     bulk_run_with(&driver(), model, rolling)
 }
 
-/// The plugin built with `FT4_FLATTEN=0` (each contact's sub-models called
-/// as LIGGGHTS composes them, not flattened into one body): the reference
-/// the optimised kernels must match bit for bit. Built once per test
+/// The plugin built with `FT4_KERNELS=reference` (each contact's
+/// sub-models called as LIGGGHTS composes them: neither flattened into one
+/// body nor run by the fused pair kernel): the reference the optimised
+/// kernels must match bit for bit. Built once per test
 /// process into the target's temporary directory (make skips it when it is
 /// up to date).
 fn reference_driver() -> PathBuf {
@@ -990,7 +1006,7 @@ fn reference_driver() -> PathBuf {
             let out = std::process::Command::new("bash")
                 .arg(repo("liggghts/build-plugins.sh"))
                 .env("FT4_PLUGIN_BUILD", &dir)
-                .env("FT4_FLATTEN", "0")
+                .env("FT4_KERNELS", "reference")
                 .output()
                 .expect("run liggghts/build-plugins.sh");
             assert!(
