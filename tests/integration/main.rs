@@ -1,5 +1,6 @@
 //! The one integration-test binary: real files, real processes.
 
+mod allocation;
 mod crosscheck;
 mod docs;
 mod doe;
