@@ -38,9 +38,21 @@ pub fn find_driver() -> Option<PathBuf> {
 /// driver when the cohesion model is a plugin model. Search order for the
 /// driver: `[engine] driver` of the scene (if given, nothing else is
 /// tried), else `$FT4CAL_DRIVER`, the source tree's
-/// `liggghts/build/liggghts-ft4`, `liggghts-ft4` on PATH.
+/// `liggghts/build/liggghts-ft4`, `liggghts-ft4` on PATH. An SJKR2 scene
+/// takes the driver when one is found ([`runs_on_driver_when_found`]), else
+/// stock `liggghts`.
 pub fn executable(scene: &Scene, needs_plugin: bool) -> Result<PathBuf, EngineError> {
+    // An explicit driver in the scene is the only candidate: no silent fallback.
+    let candidates: Vec<PathBuf> = match &scene.engine.driver {
+        Some(d) => vec![scene.resolve(d)],
+        None => driver_candidates(),
+    };
     if !needs_plugin {
+        if runs_on_driver_when_found(scene)
+            && let Some(driver) = candidates.iter().find_map(|c| find_program(c))
+        {
+            return Ok(driver);
+        }
         let p = scene.resolve(&scene.engine.liggghts);
         return find_program(&p).ok_or_else(|| EngineError::MissingProgram {
             what: "LIGGGHTS".into(),
@@ -48,11 +60,6 @@ pub fn executable(scene: &Scene, needs_plugin: bool) -> Result<PathBuf, EngineEr
             hint: "install it with liggghts/install.sh or set [engine] liggghts in the scene".into(),
         });
     }
-    // An explicit driver in the scene is the only candidate: no silent fallback.
-    let candidates: Vec<PathBuf> = match &scene.engine.driver {
-        Some(d) => vec![scene.resolve(d)],
-        None => driver_candidates(),
-    };
     candidates.iter().find_map(|c| find_program(c)).ok_or_else(|| EngineError::MissingProgram {
         what: format!("plugin driver for cohesion model `{}`", scene.cohesion.model.as_str()),
         path: candidates[0].clone(),
@@ -61,6 +68,17 @@ pub fn executable(scene: &Scene, needs_plugin: bool) -> Result<PathBuf, EngineEr
             candidates.iter().map(|c| c.display().to_string()).collect::<Vec<_>>().join(", ")
         ),
     })
+}
+
+/// Does a stock-model scene run on the plugin driver when one is found?
+/// SJKR2 does (its fused kernel: the same forces as stock, bit for bit),
+/// unless `[engine] stock_models_on_driver = false` or `[engine] liggghts`
+/// names another LIGGGHTS. Model `none` stays on stock `liggghts`, whose
+/// own compiled variant is as fast.
+pub fn runs_on_driver_when_found(scene: &Scene) -> bool {
+    scene.engine.stock_models_on_driver
+        && scene.cohesion.model == crate::config::scene::CohesionModel::Sjkr2
+        && scene.engine.liggghts == crate::config::scene::EnginePaths::default().liggghts
 }
 
 /// The MPI launcher of `scene`. $FT4CAL_MPIRUN (the Slurm executor's
@@ -345,6 +363,22 @@ fn read_figures(stage: &Stage, dir: &Path, log: Option<&LiggghtsLog>, warnings: 
 mod tests {
     use super::*;
     use crate::deck::StageKind;
+
+    /// SJKR2 takes the driver unless switched off or another LIGGGHTS is
+    /// named; `none` and plugin models are not affected; the default stays
+    /// out of the scene's serialized form (its provenance key).
+    #[test]
+    fn sjkr2_runs_on_the_driver_unless_told_otherwise() {
+        let scene = |toml: &str| Scene::parse(Path::new("s.toml"), toml).unwrap();
+        let sjkr2 = "[cohesion]\nmodel = \"sjkr2\"\ncohesion_energy_density = 1000.0\n";
+        assert!(runs_on_driver_when_found(&scene(sjkr2)));
+        assert!(!runs_on_driver_when_found(&scene("[cohesion]\nmodel = \"none\"\n")));
+        assert!(!runs_on_driver_when_found(&scene(&format!("{sjkr2}[engine]\nstock_models_on_driver = false\n"))));
+        assert!(!runs_on_driver_when_found(&scene(&format!("{sjkr2}[engine]\nliggghts = \"/opt/liggghts/lmp\"\n"))));
+        let json = |toml: &str| serde_json::to_string(&scene(toml).engine).unwrap();
+        assert!(!json(sjkr2).contains("stock_models_on_driver"), "{}", json(sjkr2));
+        assert!(json(&format!("{sjkr2}[engine]\nstock_models_on_driver = false\n")).contains("\"stock_models_on_driver\":false"));
+    }
 
     /// The counts a lost-atoms line gives, or at least 1 when they cannot
     /// be right (LIGGGHTS 3.8's "original 2 current 2" after a blow-up).

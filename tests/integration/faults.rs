@@ -96,7 +96,8 @@ fn a_sweep_through_a_full_disk_a_killed_liggghts_and_read_only_media_loses_nothi
     let run1 = out.join("runs/run-001");
     let t0 = Instant::now();
     let pid = loop {
-        if let Some((pid, _)) = processes_in(&run1).into_iter().find(|(_, c)| c == "liggghts") {
+        // Stock LIGGGHTS, or the plugin driver an SJKR2 scene runs on.
+        if let Some((pid, _)) = processes_in(&run1).into_iter().find(|(_, c)| c == "liggghts" || c == "liggghts-ft4") {
             break pid;
         }
         assert!(t0.elapsed() < Duration::from_secs(300), "no LIGGGHTS started in run-001");

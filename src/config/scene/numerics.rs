@@ -282,11 +282,25 @@ pub struct EnginePaths {
     pub driver: Option<PathBuf>,
     /// MPI launcher used when ranks > 1.
     pub mpirun: PathBuf,
+    /// `true` (default): a scene with SJKR2, the stock model that Debian's
+    /// LIGGGHTS runs only on its generic path, runs on the plugin driver
+    /// when one is found and `liggghts` is left at its default. The
+    /// driver's fused kernel gives the same forces bit for bit (tested in
+    /// tests/integration/plugins.rs) for 0.73 of stock's CPU time on the
+    /// bulk deck **\[decision\]**. `false`: stock `liggghts` always. Left out
+    /// of the scene's serialized form while `true`, so scenes keep their
+    /// provenance keys.
+    #[serde(skip_serializing_if = "is_true")]
+    pub stock_models_on_driver: bool,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 impl Default for EnginePaths {
     fn default() -> Self {
-        EnginePaths { liggghts: "liggghts".into(), driver: None, mpirun: "mpirun".into() }
+        EnginePaths { liggghts: "liggghts".into(), driver: None, mpirun: "mpirun".into(), stock_models_on_driver: true }
     }
 }
 
