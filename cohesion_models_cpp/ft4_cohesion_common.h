@@ -33,7 +33,8 @@ static const double DEFAULT_MINIMUM_DISTANCE = 4e-9;
 /// exp(x), answering 0 directly far below the underflow threshold. For
 /// x < -746, e^x < 2^-1076, less than half the smallest subnormal, so exp
 /// rounds it to +0 exactly: the same value, without glibc's underflow path
-/// (errno ERANGE), which took 14 % of the HSF kernel deck's time. Contacts
+/// (errno ERANGE), which took 12 % of the HSF kernel deck's time
+/// (perf on the kernel deck: xflow 11.8 %, with_errno 0.7 %). Contacts
 /// reach it all the time: F_h,max/W is ~10^3 or more at FT4 stresses.
 inline double expUnderflowing(double x)
 {

@@ -39,7 +39,6 @@
 #include "update.h"
 #include "neighbor.h"
 #include "neigh_list.h"
-#include "fix_rigid.h"
 #include "comm.h"
 
 namespace FT4Plugin {
@@ -56,7 +55,7 @@ struct HertzParams {
 struct PairGeometry {
     int jj, j;
     double del[3], rsq, radj;
-    double r, rinv, en[3], deltan, meff, kn, kt, gamman, gammat;
+    double r, rinv, en[3], deltan, reff, kn, kt, gammat;
     double vtr[3], cri, crj, Fn, dFi[3], dFj[3];
 };
 
@@ -161,12 +160,17 @@ public:
     }
 
 private:
+    /// Reasons that recur on single passes of a run that otherwise takes
+    /// the fast path (thermo steps, each run's set-up): not reported.
+    static const char *tallyPass() { return "energy or virial tally"; }
+    static const char *setupPass() { return "a set-up pass"; }
+
     /// Why this pass cannot take the fast path (NULL: it can).
     const char *whyNotFast(LAMMPS_NS::PairGran *pg, int eflag, int vflag, int addflag)
     {
         if (!settingsSupported) return "a model setting it does not follow";
-        if (eflag || vflag) return "energy or virial tally";
-        if (!pg->computeflag() || !pg->shearupdate()) return "a set-up pass";
+        if (eflag || vflag) return tallyPass();
+        if (!pg->computeflag() || !pg->shearupdate()) return setupPass();
         if (!pg->listgranhistory || pg->dnum() != historyValues) return "other contact-history values";
         if (pg->storeContactForces() || pg->storeContactForcesStress() || pg->storeSumDelta() || pg->store_sum_normal_force())
             return "stored contact forces";
@@ -184,7 +188,7 @@ private:
     void report(const char *fallback)
     {
         const bool fast = fallback == NULL;
-        if (!fast && (std::strcmp(fallback, "a set-up pass") == 0 || std::strcmp(fallback, "energy or virial tally") == 0))
+        if (fallback == setupPass() || fallback == tallyPass())
             return;
         if (reported && fast == reportedFast) return;
         reported = true;
@@ -261,17 +265,16 @@ private:
                 double meff = mi * mj / (mi + mj);
                 if (mask[i] & freeze_group_bit) meff = mj;
                 if (mask[j] & freeze_group_bit) meff = mi;
-                g.meff = meff;
                 g.deltan = (radi + g.radj) - g.r;
-                const double reff = radi * g.radj / (radi + g.radj);
-                const double sqrtval = sqrt(reff * g.deltan);
+                g.reff = radi * g.radj / (radi + g.radj);
+                const double sqrtval = sqrt(g.reff * g.deltan);
                 const double Y = hp.Yeff[itype][jtype];
                 const double Sn = 2. * Y * sqrtval;
                 const double St = 8. * hp.Geff[itype][jtype] * sqrtval;
                 double kn = 4. / 3. * Y * sqrtval;
                 double kt = St;
                 const double beta = hp.betaeff[itype][jtype];
-                g.gamman = -2. * sqrtFiveOverSix * beta * sqrt(Sn * meff);
+                const double gamman = -2. * sqrtFiveOverSix * beta * sqrt(Sn * meff);
                 g.gammat = tangentialDamping ? -2. * sqrtFiveOverSix * beta * sqrt(St * meff) : 0.0;
                 if (nktv2p != 1.0) {
                     kn /= nktv2p;
@@ -300,7 +303,7 @@ private:
 
                 // normal model: Hertz with damping
                 *flag |= CONTACT_NORMAL_MODEL;
-                double Fn = -g.gamman * vn + g.kn * g.deltan;
+                double Fn = -gamman * vn + g.kn * g.deltan;
                 if (limitForce && Fn < 0.0) Fn = 0.0;
                 double dFi[3], dFj[3];
                 dFi[0] = 0.0 + Fn * enx;
@@ -388,11 +391,10 @@ private:
                 if (ROLLING == ROLLING_CDT) {
                     const double rmu = coeffRollFrict[itype][jtype];
                     double r_torque[3] = {0.0, 0.0, 0.0};
-                    const double reff = radi * g.radj / (radi + g.radj);
                     const double wroll[3] = {wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]};
                     const double wrollmag = sqrt(wroll[0] * wroll[0] + wroll[1] * wroll[1] + wroll[2] * wroll[2]);
                     if (wrollmag > 0.) {
-                        const double s = rmu * g.kn * g.deltan * reff / wrollmag;
+                        const double s = rmu * g.kn * g.deltan * g.reff / wrollmag;
                         r_torque[0] = wroll[0] * s;
                         r_torque[1] = wroll[1] * s;
                         r_torque[2] = wroll[2] * s;

@@ -271,7 +271,6 @@ impl StageReport {
     }
 }
 
-
 /// Why a stage failed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

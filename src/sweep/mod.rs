@@ -176,10 +176,9 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     let base = Scene::load(&study.scene)?;
     let points = point_scenes(study, &base)?;
     // Each point runs on the ranks of its smallest stage (one core each
-    // under `auto`), `jobs / ranks` points at a time; a point's inputs,
-    // decks included, are those of that run.
-    // The points share the cores: `jobs / ranks` of them at a time, and
-    // a point whose neighbours have finished (the sweep's tail) runs its
+    // under `auto`), `jobs / ranks` points at a time, its inputs (decks
+    // included) those of that run. The points share one core budget: a
+    // point whose neighbours have finished (the sweep's tail) runs its
     // ready stages side by side on the freed cores.
     let ranks = runner.options.ranks_for(&base).least();
     let cores = opts.jobs.unwrap_or(ranks).max(1);
