@@ -12,7 +12,6 @@ pub fn run(a: &CalibrateArgs) -> anyhow::Result<()> {
     let study = Study::load(&a.study)?;
     let targets = Targets::load(&a.targets)?;
     let runner = Runner::from(a.runner);
-    runner.check()?;
     let points = PointRunner { runner, options: super::run_options(&a.cores) };
     let opts = SweepOptions { jobs: a.cores.jobs.map(|j| j as usize), retry_failed: false, progress: ProgressMode::from_quiet(a.quiet), changed: a.changed.into(), executor: super::executor(&a.exec, &study)? };
     let say = |line: &str| eprintln!("{line}");

@@ -10,7 +10,6 @@ use ft4cal::sweep::fidelity;
 pub fn run(args: &FidelityArgs) -> anyhow::Result<()> {
     let scene = Scene::load(&args.scene)?;
     let runner = Runner::from(args.runner);
-    runner.check()?;
     let opts = super::stage_options(&args.stages, &scene);
     let progress = ft4cal::progress::ProgressMode::from_quiet(args.stages.quiet);
     let rows = fidelity::run(&scene, &args.knobs, runner, &opts, &args.out, progress)

@@ -17,7 +17,6 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         max_seeds: args.max_seeds as usize,
     };
     req.check()?;
-    runner.check()?;
     let opts = super::stage_options(&args.stages, &scene);
     let jobs = args.stages.cores.jobs.map_or(opts.jobs, |j| j as usize);
     let total = req.sizes.len() * req.seeds;

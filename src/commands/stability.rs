@@ -9,7 +9,6 @@ use ft4cal::sweep::stability::{self, StabilityOptions};
 pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
     let scene = Scene::load(&args.scene)?;
     let runner = Runner::from(args.runner);
-    runner.check()?;
     let mut opts = super::run_options(&args.cores);
     if args.cores.jobs.is_none() {
         opts.jobs = opts.ranks_for(&scene).least();

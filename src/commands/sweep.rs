@@ -11,7 +11,6 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
     }
     let study = Study::load(&a.study)?;
     let runner = Runner::from(a.runner);
-    runner.check()?;
     let points = PointRunner { runner, options: super::run_options(&a.cores) };
     let opts = SweepOptions { jobs: a.cores.jobs.map(|j| j as usize), retry_failed: a.retry_failed, progress: ft4cal::progress::ProgressMode::from_quiet(a.quiet), changed: a.changed.into(), executor: super::executor(&a.exec, &study)? };
     let s = run_sweep(&study, &points, &a.out, &opts)?;

@@ -218,6 +218,10 @@ pub struct Plan {
     pub manifest: Manifest,
     /// Deck text per stage, in `manifest.stages` order.
     pub decks: Vec<String>,
+    /// The values each deck was rendered from (its template context), in
+    /// the same order: what the native engine runs a stage by, so that it
+    /// follows the same set points, windows and rules as the deck.
+    pub parameters: Vec<serde_json::Value>,
     /// STL text per mesh, in `manifest.meshes` order.
     pub meshes: Vec<String>,
 }
@@ -303,7 +307,7 @@ pub struct Planner<'a> {
     contact: String,
     base: tera::Context,
     tera: tera::Tera,
-    stages: Vec<(Stage, String)>,
+    stages: Vec<(Stage, String, serde_json::Value)>,
     meshes: Vec<(String, usize, String)>,
 }
 
@@ -501,7 +505,7 @@ impl<'a> Planner<'a> {
             ranks,
             priority: 0.0,
         };
-        self.stages.push((stage, text));
+        self.stages.push((stage, text, ctx.into_json()));
         Ok(())
     }
 
@@ -516,14 +520,14 @@ impl<'a> Planner<'a> {
     /// The plan: every stage rendered, meshes, manifest and deck hash.
     pub fn finish(self) -> Plan {
         let mut hasher = Sha256::new();
-        for (_, text) in &self.stages {
+        for (_, text, _) in &self.stages {
             hasher.update(text.as_bytes());
         }
         for (_, _, text) in &self.meshes {
             hasher.update(text.as_bytes());
         }
         let deck_hash: String = hasher.finalize().iter().map(|b| format!("{b:02x}")).collect();
-        let widest = self.stages.iter().map(|(s, _)| s.ranks).max().unwrap_or(self.ranks.default);
+        let widest = self.stages.iter().map(|(s, _, _)| s.ranks).max().unwrap_or(self.ranks.default);
         let manifest = Manifest {
             scene: self.scene.name.clone(),
             seed: self.scene.seed,
@@ -534,7 +538,7 @@ impl<'a> Planner<'a> {
             needs_plugin: self.scene.cohesion.model.is_plugin(),
             ranks: widest,
             processors: processor_grid(widest),
-            stages: self.stages.iter().map(|(s, _)| s.clone()).collect(),
+            stages: self.stages.iter().map(|(s, _, _)| s.clone()).collect(),
             yield_rule: self.yield_rule,
             meshes: self
                 .meshes
@@ -543,9 +547,11 @@ impl<'a> Planner<'a> {
                 .collect(),
             deck_hash,
         };
+        let (decks, parameters) = self.stages.into_iter().map(|(_, t, c)| (t, c)).unzip();
         Plan {
             manifest,
-            decks: self.stages.into_iter().map(|(_, t)| t).collect(),
+            decks,
+            parameters,
             meshes: self.meshes.into_iter().map(|(_, _, t)| t).collect(),
         }
     }

@@ -37,6 +37,7 @@ pub mod system;
 pub mod vec3;
 pub mod walls;
 
+pub use system::System;
 pub use vec3::Vec3;
 
 /// Errors of the native DEM: invalid physical input.

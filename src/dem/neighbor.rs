@@ -193,6 +193,27 @@ impl NeighborList {
         self.x_built.clear();
     }
 
+    /// Take `pairs` (sorted, i < j) as the last build's list, their
+    /// histories in the slots aligned with them: the next
+    /// [`NeighborList::update`] rebuilds and carries them over (a contact
+    /// handed on from an earlier run).
+    pub fn preset(&mut self, pairs: Vec<(u32, u32)>) {
+        self.pairs = pairs;
+        self.x_built.clear();
+    }
+
+    /// Forget the pairs with a particle at index `n` or above (after
+    /// [`NeighborList::renumber`] put the particles to remove last), and
+    /// their `slots`; the next [`NeighborList::update`] rebuilds.
+    pub fn truncate<T>(&mut self, n: usize, slots: &mut Vec<T>) {
+        let keep: Vec<bool> = self.pairs.iter().map(|&(_, j)| (j as usize) < n).collect();
+        let mut k = keep.iter();
+        self.pairs.retain(|_| *k.next().unwrap_or(&false));
+        let mut k = keep.iter();
+        slots.retain(|_| *k.next().unwrap_or(&false));
+        self.x_built.clear();
+    }
+
     /// Build the pair list for positions `x` and radii `radius` [m].
     fn build(&mut self, x: &[Vec3], radius: &[f64]) {
         let n = x.len();

@@ -103,6 +103,23 @@ impl Particles {
         apply(&mut self.mass, order);
     }
 
+    /// Keep the first `n` particles only.
+    pub fn truncate(&mut self, n: usize) {
+        self.x.truncate(n);
+        self.v.truncate(n);
+        self.omega.truncate(n);
+        self.f.truncate(n);
+        self.torque.truncate(n);
+        self.radius.truncate(n);
+        self.density.truncate(n);
+        self.mass.truncate(n);
+    }
+
+    /// The largest speed |v| [m/s] (0 for no particles).
+    pub fn max_speed(&self) -> f64 {
+        self.v.iter().map(|v| v.norm2()).fold(0.0, f64::max).sqrt()
+    }
+
     /// Set every force and torque to zero.
     pub fn clear_forces(&mut self) {
         self.f.iter_mut().for_each(|f| *f = Vec3::ZERO);

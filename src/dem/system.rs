@@ -41,6 +41,9 @@ impl AddedForce {
     }
 }
 
+/// Particle pairs `(i, j)`, i < j, with their contact histories.
+pub type PairHistories<H> = Vec<((u32, u32), ContactHistory<H>)>;
+
 /// The other side of a recorded contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum ContactPartner {
@@ -92,6 +95,9 @@ pub struct System<C: Cohesion> {
     /// Gravitational acceleration [m/s²].
     pub gravity: Vec3,
     pub added_forces: Vec<AddedForce>,
+    /// A drag F = −m c v on every particle, c [1/s] (0: none): the fill's
+    /// settling drag `fix addforce -mass*(g/v_t)*v`, c = g/v_t.
+    pub drag_per_s: f64,
     pub integrator: NveSphere,
     /// Steps done.
     pub step: u64,
@@ -121,6 +127,7 @@ impl<C: Cohesion> System<C> {
             walls: Vec::new(),
             gravity: Vec3::ZERO,
             added_forces: Vec::new(),
+            drag_per_s: 0.0,
             integrator: NveSphere { dt },
             step: 0,
             record_contacts: false,
@@ -201,6 +208,77 @@ impl<C: Cohesion> System<C> {
         for a in &self.added_forces {
             p.f[a.particle] += a.at(self.step);
         }
+        if self.drag_per_s != 0.0 {
+            let c = self.drag_per_s;
+            for i in 0..n {
+                let k = -p.mass[i] * c;
+                p.f[i] += p.v[i] * k;
+            }
+        }
+    }
+
+    /// Remove the particles for which `keep` is false, as LIGGGHTS'
+    /// `delete_atoms … compress no` does: the others keep their order,
+    /// their contacts and the contacts' histories. Added forces on removed
+    /// particles go with them. Returns how many were removed.
+    pub fn remove_particles(&mut self, keep: &[bool]) -> usize {
+        let n = self.particles.len();
+        let order: Vec<usize> = (0..n).filter(|&k| keep.get(k).copied().unwrap_or(true)).chain((0..n).filter(|&k| !keep.get(k).copied().unwrap_or(true))).collect();
+        let kept = n - keep.iter().take(n).filter(|&&k| !k).count();
+        if kept == n {
+            return 0;
+        }
+        self.particles.permute(&order);
+        // Kept particles keep their relative order, so no kept pair swaps sides.
+        self.neighbors.renumber(&order, &mut self.pair_history, |h| h.shear = -h.shear);
+        self.neighbors.truncate(kept, &mut self.pair_history);
+        self.particles.truncate(kept);
+        for wall in &mut self.walls {
+            wall.renumber(&order);
+            wall.truncate(kept);
+        }
+        let new_of = super::neighbor::new_indices(&order);
+        self.added_forces.retain_mut(|a| {
+            a.particle = new_of[a.particle] as usize;
+            a.particle < kept
+        });
+        self.set_up = false;
+        n - kept
+    }
+
+    /// The particle pairs with a contact history, and the histories: what
+    /// a restart hands on (`(i, j)` sorted, i < j).
+    pub fn pair_histories(&self) -> PairHistories<C::History> {
+        let touching = |k: usize| self.pair_touching.get(k).copied().unwrap_or(false);
+        self.neighbors.pairs().iter().zip(&self.pair_history).enumerate().filter(|(k, _)| touching(*k)).map(|(_, (p, h))| (*p, *h)).collect()
+    }
+
+    /// Take the pair histories of [`System::pair_histories`] (for the
+    /// particles as they are numbered now); they are carried over to the
+    /// pairs of the next neighbour build.
+    pub fn restore_pair_histories(&mut self, pairs: PairHistories<C::History>) {
+        let (keys, histories): (Vec<_>, Vec<_>) = pairs.into_iter().unzip();
+        self.neighbors.preset(keys);
+        self.pair_history = histories;
+        self.pair_touching.clear();
+        self.set_up = false;
+    }
+
+    /// The deepest particle–particle overlap of the last force pass and the
+    /// mean over the touching pairs [m] (`None`: no pair touches).
+    pub fn pair_overlaps_m(&self) -> Option<(f64, f64)> {
+        let p = &self.particles;
+        let (mut max, mut sum, mut count) = (f64::MIN, 0.0, 0usize);
+        for (&(i, j), &t) in self.neighbors.pairs().iter().zip(&self.pair_touching) {
+            if t {
+                let (i, j) = (i as usize, j as usize);
+                let d = p.radius[i] + p.radius[j] - (p.x[i] - p.x[j]).norm();
+                max = max.max(d);
+                sum += d;
+                count += 1;
+            }
+        }
+        (count > 0).then(|| (max, sum / count as f64))
     }
 
     /// Sort the particles in space (by cell of the neighbour grid), as
@@ -367,6 +445,91 @@ mod tests {
         assert!((2..100).contains(&w), "the wide skin rebuilt {w} times in 400 steps");
         // The comparison is not empty: contacts carried history through rebuilds.
         assert!(wide.pair_history.iter().any(|h| h.shear.norm() > 0.0));
+    }
+
+    /// Removing particles (the split) keeps the others' order, contacts
+    /// and histories: a bed with five far-away particles at the front,
+    /// removed half-way, then steps bitwise as the bed that never had them,
+    /// although every kept particle's index shifted by five.
+    #[test]
+    fn removed_particles_leave_the_others_and_their_contacts_as_they_were() {
+        let plain = bed(600, None);
+        let mut with_extra = System::new(plain.pair_law, plain.integrator.dt).unwrap();
+        for k in 0..5 {
+            let x = Vec3::new((2.0 + 4.0 * k as f64) * R, 3.0 * R, 1.0);
+            with_extra.add_particle(ParticleInit { x, v: Vec3::ZERO, omega: Vec3::ZERO, radius_m: R, density_kg_m3: 1500.0 }).unwrap();
+        }
+        for k in 0..plain.particles.len() {
+            let p = &plain.particles;
+            with_extra.add_particle(ParticleInit { x: p.x[k], v: p.v[k], omega: p.omega[k], radius_m: p.radius[k], density_kg_m3: p.density[k] }).unwrap();
+        }
+        (with_extra.walls, with_extra.gravity, with_extra.skin_m) = (plain.walls.clone(), plain.gravity, plain.skin_m);
+        let mut plain = plain;
+        for _ in 0..200 {
+            plain.step();
+            with_extra.step();
+        }
+        let keep: Vec<bool> = (0..605).map(|k| k >= 5).collect();
+        assert_eq!(with_extra.remove_particles(&keep), 5);
+        assert!(with_extra.pair_history.iter().any(|h| h.shear.norm() > 0.0), "the kept contacts have tangential history");
+        plain.setup();
+        for _ in 0..200 {
+            plain.step();
+            with_extra.step();
+        }
+        assert_eq!(state(&plain), state(&with_extra));
+    }
+
+    /// The pair histories handed to a fresh system of the same particles
+    /// continue the contacts: without walls, the two trajectories are
+    /// bitwise the same (a restart); dropped, the tangential springs start
+    /// afresh and the trajectories part.
+    #[test]
+    fn handed_on_pair_histories_continue_the_contacts() {
+        let mut first = bed(400, None);
+        for _ in 0..300 {
+            first.step();
+        }
+        let fresh = |from: &System<Sjkr2>| {
+            let mut s = System::new(from.pair_law, from.integrator.dt).unwrap();
+            let p = &from.particles;
+            for k in 0..p.len() {
+                s.add_particle(ParticleInit { x: p.x[k], v: p.v[k], omega: p.omega[k], radius_m: p.radius[k], density_kg_m3: p.density[k] }).unwrap();
+            }
+            (s.gravity, s.skin_m, s.step) = (from.gravity, from.skin_m, from.step);
+            s
+        };
+        let (mut resumed, mut forgetful) = (fresh(&first), fresh(&first));
+        let histories = first.pair_histories();
+        assert!(histories.iter().any(|(_, h)| h.shear.norm() > 0.0));
+        resumed.restore_pair_histories(histories);
+        first.walls.clear();
+        first.setup();
+        for _ in 0..200 {
+            first.step();
+            resumed.step();
+            forgetful.step();
+        }
+        assert_eq!(state(&first), state(&resumed));
+        assert_ne!(state(&first), state(&forgetful));
+    }
+
+    /// The drag F = −m c v is what `fix addforce` adds: a free particle's
+    /// velocity decays as (1 − c dt/2)/(1 + c dt/2) per step, to first
+    /// order in c·dt, e^(−c t).
+    #[test]
+    fn the_settling_drag_slows_a_free_particle_exponentially() {
+        let m = Elastic::new(25e6, 0.3).unwrap();
+        let law = ContactLaw::new(PairCoefficients::new(m, m, 0.5, 0.3).unwrap(), Sjkr2::new(2e4).unwrap());
+        let mut sys = System::new(law, 1e-5).unwrap();
+        sys.add_particle(ParticleInit { x: Vec3::ZERO, v: Vec3::new(0.1, 0.0, 0.0), omega: Vec3::ZERO, radius_m: R, density_kg_m3: 1500.0 }).unwrap();
+        sys.drag_per_s = 98.1;
+        for _ in 0..1000 {
+            sys.step();
+        }
+        let expected = 0.1 * (-98.1f64 * 1e-2).exp();
+        let got = sys.particles.v[0].x;
+        assert!((got / expected - 1.0).abs() < 1e-3, "v = {got:e}, e^(-ct) gives {expected:e}");
     }
 
     /// Sorting the particles in space renumbers them and changes nothing

@@ -223,6 +223,21 @@ impl<C: Cohesion> Wall<C> {
         self.start.clear();
     }
 
+    /// Forget the candidates of particles at index `n` or above (after
+    /// [`Wall::renumber`] put the particles to remove last).
+    pub(crate) fn truncate(&mut self, n: usize) {
+        let keep = self.candidates.partition_point(|&(k, _)| (k as usize) < n);
+        self.candidates.truncate(keep);
+        self.slots.truncate(keep);
+        self.start.clear();
+    }
+
+    /// The deepest overlap of a particle with this wall in the last force
+    /// pass [m] (`None`: no contact).
+    pub fn max_overlap_m(&self) -> Option<f64> {
+        self.slots.iter().filter(|s| s.out.touching).filter_map(|s| s.rules.raw.map(|r| r.geometry.deltan)).reduce(f64::max)
+    }
+
     /// List the elements within r + `skin` [m] of each particle; a
     /// candidate listed before keeps its history.
     pub(crate) fn rebuild(&mut self, p: &Particles, skin: f64) {

@@ -18,6 +18,7 @@
 pub mod figures;
 pub mod identity;
 pub mod liggghts;
+pub mod native;
 pub mod output;
 pub mod process;
 pub mod critical_path;
@@ -40,12 +41,9 @@ use std::time::Duration;
 pub enum Runner {
     /// Debian's LIGGGHTS (with the ft4cal plugin driver for plugin models).
     Liggghts,
-    /// The native Rust DEM (not yet able to run whole FT4 scenes).
+    /// The native Rust DEM (the fill, conditioning and compression so far).
     Native,
 }
-
-/// Why `--runner native` is refused today.
-const NATIVE_NOT_YET: &str = "--runner native: the native engine cannot run whole FT4 scenes yet (it mirrors the contact laws only; see `ft4cal crosscheck`); use --runner liggghts";
 
 impl Runner {
     /// The engine that runs `plan` (a scene's decks), each stage on its
@@ -53,17 +51,10 @@ impl Runner {
     pub fn engine(self, scene: &Scene, plan: &Plan) -> Result<Box<dyn Engine>, EngineError> {
         match self {
             Runner::Liggghts => Ok(Box::new(liggghts::Liggghts::new(scene, plan.manifest.needs_plugin, plan.manifest.ranks)?)),
-            Runner::Native => Err(EngineError::NotYet(NATIVE_NOT_YET.into())),
+            Runner::Native => Ok(Box::new(native::Native::new(scene, plan)?)),
         }
     }
 
-    /// Refuse a runner that cannot run scenes, before any work starts.
-    pub fn check(self) -> Result<(), EngineError> {
-        match self {
-            Runner::Liggghts => Ok(()),
-            Runner::Native => Err(EngineError::NotYet(NATIVE_NOT_YET.into())),
-        }
-    }
 
     /// `liggghts` or `native`.
     pub fn as_str(self) -> &'static str {

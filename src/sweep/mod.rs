@@ -201,7 +201,8 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     let store = Store::open_keeping(out, DesignDoc::new(&study.design), base.seed, &busy)?;
     let mut summary = SweepSummary { total: points.len(), ..Default::default() };
     let mut todo = Vec::new();
-    let mut refused: Vec<String> = Vec::new();
+    // Refused points grouped by what changed, so that every one is named.
+    let mut refused: std::collections::BTreeMap<String, Vec<usize>> = Default::default();
     for (run, scene) in points {
         // In flight on Slurm: its task decides, the wait reports it.
         if busy.contains(&run) {
@@ -218,7 +219,7 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
                 if !changed.is_empty() {
                     summary.changed.push(run);
                     match opts.changed {
-                        ChangedPoints::Refuse => refused.push(format!("run {run}: {}", changed.join(", "))),
+                        ChangedPoints::Refuse => refused.entry(changed.join(", ")).or_default().push(run),
                         ChangedPoints::Rerun => todo.push((run, scene)),
                         ChangedPoints::Keep => summary.already_done += 1,
                     }
@@ -232,13 +233,13 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
         }
     }
     if !refused.is_empty() {
-        let shown = refused.iter().take(5).cloned().collect::<Vec<_>>().join("; ");
-        let more = if refused.len() > 5 { format!(" and {} more", refused.len() - 5) } else { String::new() };
+        let count: usize = refused.values().map(Vec::len).sum();
+        let shown = refused.iter().map(|(what, runs)| format!("{}: {what}", runs_named(runs))).collect::<Vec<_>>().join("; ");
         return Err(SweepError::Changed {
             path: out.to_path_buf(),
             message: format!(
-                "{} finished point(s) were computed from other inputs than the study gives now: {shown}{more}. Start anew with another --out (or remove this directory), run them again with --rerun-changed, or keep their results on purpose with --keep-changed",
-                refused.len()
+                "{} finished point(s) were computed from other inputs than the study gives now: {shown}. Start anew with another --out (or remove this directory), run them again with --rerun-changed, or keep their results on purpose with --keep-changed",
+                count
             ),
         });
     }
@@ -313,4 +314,29 @@ pub fn run_sweep(study: &Study, runner: &PointRunner, out: &Path, opts: &SweepOp
     summary.failed = failed;
     summary.failed.sort();
     Ok(summary)
+}
+
+/// Names a sorted list of run numbers compactly: "run 3", "runs 1–4, 7".
+fn runs_named(runs: &[usize]) -> String {
+    let mut spans: Vec<(usize, usize)> = Vec::new();
+    for &r in runs {
+        match spans.last_mut() {
+            Some((_, hi)) if *hi + 1 == r => *hi = r,
+            _ => spans.push((r, r)),
+        }
+    }
+    let text = spans.iter().map(|&(lo, hi)| if lo == hi { lo.to_string() } else { format!("{lo}–{hi}") }).collect::<Vec<_>>().join(", ");
+    if runs.len() == 1 { format!("run {text}") } else { format!("runs {text}") }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::runs_named;
+
+    #[test]
+    fn run_lists_are_named_compactly() {
+        assert_eq!(runs_named(&[3]), "run 3");
+        assert_eq!(runs_named(&[1, 2, 3, 4, 7]), "runs 1–4, 7");
+        assert_eq!(runs_named(&[2, 5]), "runs 2, 5");
+    }
 }

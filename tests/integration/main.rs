@@ -8,6 +8,7 @@ mod energy;
 mod export;
 mod faults;
 mod helpers;
+mod native;
 mod parse;
 mod pipeline;
 mod plan;

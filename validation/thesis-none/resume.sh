@@ -31,8 +31,8 @@ start)
   done
   if ! out=$("$ft4cal" sweep --study "$study" --runner liggghts --out "$scratch" --jobs 2 2>&1 >/dev/null); then
     echo "$out" | tail -2 >&2
-    # Every "run N: ..." clause must name the ft4cal binary and nothing else.
-    others=$(echo "$out" | grep -o 'run [0-9]*: [^;.]*' | grep -v ': the ft4cal binary$' || true)
+    # Every "run(s) N, M–K: ..." clause must name the ft4cal binary and nothing else.
+    others=$(echo "$out" | grep -oE 'runs? [0-9, –]+: [^;.]*' | grep -v ': the ft4cal binary$' || true)
     if [ -n "$others" ] || ! echo "$out" | grep -q 'computed from other inputs'; then
       echo "resume.sh: not resuming; differences beyond the ft4cal binary:" >&2
       echo "$others" >&2

@@ -75,7 +75,7 @@ pub enum Partner {
 
 /// History of one contact: the tangential spring ξ [m] and the cohesion
 /// model's own history. `Default` is a new contact.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct ContactHistory<H> {
     pub shear: Vec3,
     pub cohesion: H,

@@ -33,7 +33,7 @@ pub struct Hvdw {
 }
 
 /// Per-contact history of the load-dependent models (HVDW, HSF).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LoadHistory {
     /// F_h,max [N].
     pub max_elastic_force_n: f64,

@@ -105,7 +105,8 @@ impl Property {
 /// A cohesion model: its parameters, its per-contact history and its force.
 pub trait Cohesion: Copy + Debug + Send + Sync + 'static {
     /// Per-contact history; `Default` is the state of a new contact.
-    type History: Copy + Default + Debug + PartialEq + Send + Sync;
+    /// It is serializable: a stage hands its contacts on to the next one.
+    type History: Copy + Default + Debug + PartialEq + Send + Sync + serde::Serialize + serde::de::DeserializeOwned;
     /// The model's name in ft4cal (`none`, `sjkr2`, …).
     const NAME: &'static str;
     /// The LIGGGHTS `cohesion` keyword (`None`: no cohesion keyword).

@@ -23,7 +23,7 @@ pub struct SjkrHys {
 }
 
 /// Per-contact history of SJKR-HYS.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AreaHistory {
     /// A_max [m²].
     pub max_area_m2: f64,

@@ -1,0 +1,363 @@
+//! The native engine: runs a plan's stages with the Rust DEM ([`crate::dem`])
+//! instead of LIGGGHTS, each by the parameters its deck was rendered from
+//! ([`crate::deck::Plan::parameters`]), so set points, windows, hold rules
+//! and the split are the deck's. A stage writes the same `series.txt` and
+//! `figures.txt` as its deck, a log with the deck's `FT4CAL` markers
+//! (`log.native`), and hands its state on in its restart file (a native
+//! state, not a LIGGGHTS restart). The outcome is read back from those
+//! files as for LIGGGHTS, so responses, figures and reuse work unchanged.
+//!
+//! Stages so far: fill, conditioning and compression. The shear and
+//! wall-friction stages are refused with a message before anything runs
+//! ([`Native::check`]).
+//!
+//! A stage runs in a thread of its own on a rayon pool of as many threads
+//! as the stage has ranks; its results do not depend on the thread count
+//! (the DEM sums forces in a fixed order).
+
+mod compress;
+mod condition;
+mod fill;
+pub mod params;
+mod stage;
+mod tool;
+
+use super::figures::StageFigures;
+use super::output::{Failure, FailureKind, StageReport, StageStatus};
+use super::{Engine, EngineError, RunningStage, StageOutcome};
+use crate::config::scene::Scene;
+use crate::deck::{FIGURES_FILE, Plan, SERIES_FILE, Stage, StageKind};
+use crate::dem::crosscheck::CohesionChoice;
+use crate::dem::model::cohesion::{Cohesion, NoCohesion};
+use crate::dem::scene::ScenePhysics;
+use crate::dem::contact::ContactLaw;
+use crate::dem::System;
+use crate::parse::{markers, parse_print_file};
+use stage::{SavedState, StageRun, Stop};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+/// The log a native stage writes in its folder.
+pub const LOG: &str = "log.native";
+
+/// The native engine for one plan.
+pub struct Native {
+    program: PathBuf,
+    inner: Arc<Inner>,
+}
+
+/// What the stages read: the scene and the plan.
+struct Inner {
+    scene: Scene,
+    plan: Plan,
+}
+
+impl Native {
+    /// The engine for `plan` of `scene`; refuses a plan with a stage it cannot run yet.
+    pub fn new(scene: &Scene, plan: &Plan) -> Result<Native, EngineError> {
+        Native::check(scene, plan)?;
+        let program = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("ft4cal"));
+        Ok(Native { program, inner: Arc::new(Inner { scene: scene.clone(), plan: plan.clone() }) })
+    }
+
+    /// Refuse what the native engine cannot run yet, naming it.
+    pub fn check(scene: &Scene, plan: &Plan) -> Result<(), EngineError> {
+        let missing: Vec<&str> = plan
+            .manifest
+            .stages
+            .iter()
+            .filter(|s| matches!(s.kind, StageKind::ShearPre { .. } | StageKind::ShearYield { .. } | StageKind::Wallfric { .. }))
+            .map(|s| s.name.as_str())
+            .collect();
+        if !missing.is_empty() {
+            return Err(EngineError::NotYet(format!(
+                "--runner native: the native engine runs the fill, the conditioning and the compression so far, not stage(s) {} (the shear and wall-friction tests): run --tests compress, or use --runner liggghts",
+                missing.join(", ")
+            )));
+        }
+        for kind in ["fill", "condition", "compress"] {
+            ScenePhysics::of(scene, kind).map_err(|e| EngineError::NotYet(format!("--runner native: {e}")))?;
+        }
+        Ok(())
+    }
+}
+
+impl Engine for Native {
+    fn name(&self) -> &'static str {
+        "native"
+    }
+
+    fn program(&self) -> &Path {
+        &self.program
+    }
+
+    fn ranks(&self) -> usize {
+        self.inner.plan.manifest.ranks
+    }
+
+    fn prepare(&self, plan: &Plan, out_dir: &Path) -> Result<(), EngineError> {
+        // The decks are written too: they are the record of what each stage follows.
+        Ok(crate::deck::write_plan(plan, out_dir)?)
+    }
+
+    fn start(&self, stage: &Stage, dir: &Path, timeout: Duration) -> Result<Box<dyn RunningStage>, EngineError> {
+        let name = stage.name.clone();
+        let (inner, stage, dir) = (self.inner.clone(), stage.clone(), dir.to_path_buf());
+        let deadline = Instant::now() + timeout;
+        let threads = threads_for(&stage);
+        let handle = std::thread::Builder::new()
+            .name(format!("native {}", stage.name))
+            .spawn(move || {
+                let started = Instant::now();
+                let stop = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+                    Ok(pool) => pool.install(|| run_stage(&inner, &stage, &dir, deadline)),
+                    Err(e) => Err(Stop::Error(format!("no thread pool of {threads} thread(s): {e}"))),
+                };
+                check_stage(&stage, &dir, started.elapsed().as_secs_f64(), stop.err())
+            })
+            .map_err(|e| EngineError::io(&self.program, e))?;
+        Ok(Box::new(NativeStage { handle: Some(handle), name }))
+    }
+
+    fn read_finished(&self, stage: &Stage, dir: &Path, wall_s: f64) -> StageOutcome {
+        check_stage(stage, dir, wall_s, None)
+    }
+}
+
+/// The threads a stage runs on: `RAYON_NUM_THREADS` when set to a count,
+/// else as many as the stage's ranks (the plan's share of the cores).
+fn threads_for(stage: &Stage) -> usize {
+    std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.trim().parse::<usize>().ok()).filter(|&n| n > 0).unwrap_or(stage.ranks).max(1)
+}
+
+/// A stage running in its thread.
+struct NativeStage {
+    handle: Option<JoinHandle<StageOutcome>>,
+    name: String,
+}
+
+impl RunningStage for NativeStage {
+    fn poll(&mut self) -> Result<Option<StageOutcome>, EngineError> {
+        if !self.handle.as_ref().is_some_and(|h| h.is_finished()) {
+            return Ok(None);
+        }
+        let handle = self.handle.take().expect("a finished stage has its handle");
+        let outcome = handle.join().map_err(|_| EngineError::NotYet(format!("native stage {} panicked (a bug in ft4cal: please report it)", self.name)))?;
+        Ok(Some(outcome))
+    }
+}
+
+/// Run one stage in `dir`; its outputs are written whether it ends or stops.
+fn run_stage(inner: &Inner, stage: &Stage, dir: &Path, deadline: Instant) -> Result<(), Stop> {
+    let scene = &inner.scene;
+    let kind = stage.kind.as_str();
+    let physics = ScenePhysics::of(scene, kind).map_err(Stop::Error)?;
+    // The fill runs without cohesion when the scene says so, as its deck does.
+    let cohesion = if matches!(stage.kind, StageKind::Fill) && !scene.cohesion.during_fill { CohesionChoice::None } else { physics.cohesion };
+    let job = Job { inner, stage, dir, deadline, physics };
+    match cohesion {
+        CohesionChoice::None => job.run(NoCohesion),
+        CohesionChoice::Sjkr2(m) => job.run(m),
+        CohesionChoice::Sjkr3(m) => job.run(m),
+        CohesionChoice::SjkrHys(m) => job.run(m),
+        CohesionChoice::Hvdw(m) => job.run(m),
+        CohesionChoice::Hsf(m) => job.run(m),
+    }
+}
+
+/// One stage to run, before its cohesion model is chosen.
+struct Job<'a> {
+    inner: &'a Inner,
+    stage: &'a Stage,
+    dir: &'a Path,
+    deadline: Instant,
+    physics: ScenePhysics,
+}
+
+impl Job<'_> {
+    fn run<C: Cohesion>(&self, cohesion: C) -> Result<(), Stop> {
+        let plan = &self.inner.plan;
+        let index = plan.manifest.stages.iter().position(|s| s.name == self.stage.name).ok_or_else(|| Stop::Error(format!("stage {} is not in the plan", self.stage.name)))?;
+        let values = &plan.parameters[index];
+        let mut sys = self.physics.vessel_system(cohesion, &[]).map_err(|e| Stop::Error(e.to_string()))?;
+        let law = ContactLaw::new(self.physics.wall, cohesion);
+        let mut time_s = 0.0;
+        if !matches!(self.stage.kind, StageKind::Fill) {
+            time_s = self.load_start(&mut sys)?;
+        }
+        let name = &self.stage.name;
+        let common = params::of::<params::Common>(name, values).map_err(Stop::Error)?;
+        let stage = |columns: &str| StageRun::new(sys, common, time_s, columns, self.deadline);
+        let (run, ended) = match &self.stage.kind {
+            StageKind::Fill => {
+                let mut run = stage(fill::COLUMNS);
+                let ended = params::of(name, values).map_err(Stop::Error).and_then(|p| fill::run(&mut run, &p));
+                (run, ended)
+            }
+            StageKind::Condition { .. } => {
+                let mut run = stage(condition::COLUMNS);
+                let ended = params::of(name, values).map_err(Stop::Error).and_then(|p| condition::run(&mut run, &p, self.mesh("blade.stl")?, law));
+                (run, ended)
+            }
+            StageKind::Compress { .. } => {
+                let mut run = stage(compress::COLUMNS);
+                let ended = params::of::<params::Compress>(name, values).map_err(Stop::Error).and_then(|p| compress::run(&mut run, &p, self.mesh(&p.tool.file)?, law));
+                (run, ended)
+            }
+            other => return Err(Stop::Error(format!("the native engine cannot run a {} stage yet", other.as_str()))),
+        };
+        run.write_outputs(self.dir).map_err(|e| Stop::Error(format!("{}: {e}", self.dir.display())))?;
+        write_counts(self.dir, &run)?;
+        if let (Ok(()), Some(restart)) = (&ended, &self.stage.restart) {
+            SavedState::of(&run.sys, run.time_s).write(&self.dir.join(restart)).map_err(Stop::Error)?;
+        }
+        ended
+    }
+
+    /// Put the state of the stage this one starts from into `sys`; returns its time [s].
+    fn load_start<C: Cohesion>(&self, sys: &mut System<C>) -> Result<f64, Stop> {
+        let manifest = &self.inner.plan.manifest;
+        let from = self.stage.depends_on.as_deref().and_then(|d| manifest.stage(d)).ok_or_else(|| Stop::Error(format!("stage {} has no stage to start from", self.stage.name)))?;
+        let restart = from.restart.as_deref().ok_or_else(|| Stop::Error(format!("stage {} writes no restart", from.name)))?;
+        let path = self.dir.parent().unwrap_or(Path::new(".")).join(&from.name).join(restart);
+        let state = SavedState::read(&path).map_err(Stop::Error)?;
+        state.load_into(sys).map_err(Stop::Error)?;
+        Ok(state.time_s)
+    }
+
+    /// The STL text of mesh `file` of the plan.
+    fn mesh(&self, file: &str) -> Result<&str, Stop> {
+        let plan = &self.inner.plan;
+        plan.manifest.meshes.iter().position(|m| m.file == file).map(|k| plan.meshes[k].as_str()).ok_or_else(|| Stop::Error(format!("the plan has no mesh {file}")))
+    }
+}
+
+/// The stage's counts for its report: steps, atoms, loop time (`counts.json`).
+const COUNTS: &str = "counts.json";
+
+fn write_counts<C: Cohesion>(dir: &Path, run: &StageRun<C>) -> Result<(), Stop> {
+    let counts = serde_json::json!({"steps": run.steps_run, "atoms": run.sys.particles.len(), "loop_wall_s": run.loop_wall_s});
+    crate::util::write_atomic(&dir.join(COUNTS), counts.to_string().as_bytes()).map_err(|e| Stop::Error(format!("{}: {e}", dir.display())))
+}
+
+/// The outcome of a stage from the files it left in `dir` (and how it stopped, when it did).
+fn check_stage(stage: &Stage, dir: &Path, wall_s: f64, stop: Option<Stop>) -> StageOutcome {
+    let log = std::fs::read_to_string(dir.join(LOG)).unwrap_or_default();
+    let series = parse_print_file(&dir.join(SERIES_FILE)).ok();
+    let capped_loops: Vec<String> = markers(&log, "FT4CAL").iter().filter(|m| m.words.first().is_some_and(|w| w == "capped")).map(|m| m.words[1..].join(" ")).collect();
+    let mut warnings: Vec<String> = capped_loops.iter().map(|l| format!("{}: loop `{l}` reached its window cap before its criterion", stage.name)).collect();
+    warnings.extend(markers(&log, "FT4CAL").iter().filter(|m| m.words.first().is_some_and(|w| w == "warning")).map(|m| format!("{}: {}", stage.name, m.words[1..].join(" "))));
+    let lost = match &stop {
+        Some(Stop::Lost(n, _)) => *n,
+        _ => 0,
+    };
+    let mut problem = stop.map(|s| match s {
+        Stop::Timeout(_) => (FailureKind::Timeout, format!("stopped after {wall_s:.0} s (stage time-out)")),
+        Stop::NonFinite(m) => (FailureKind::Nan, format!("native engine: {m}")),
+        Stop::Lost(_, m) => (FailureKind::LostAtoms, format!("native engine: {m}")),
+        Stop::Error(m) => (FailureKind::Error, format!("native engine: {m}")),
+    });
+    if problem.is_none() {
+        problem = match &series {
+            Some(p) => p.non_finite().first().map(|n| (FailureKind::Nan, format!("{SERIES_FILE} line {}: {} in column `{}`", n.line, n.value, n.column))),
+            None => Some((FailureKind::NoOutput, format!("{SERIES_FILE} missing or unreadable"))),
+        };
+    }
+    if problem.is_none() {
+        problem = stage.restart.as_ref().filter(|r| !dir.join(r).is_file()).map(|r| (FailureKind::NoOutput, format!("{r} was not written")));
+    }
+    let failure = problem.map(|(kind, message)| Failure { stage: stage.name.clone(), kind, message, deck_line: None, log: format!("{}/{LOG}", stage.name) });
+    let counts: serde_json::Value = std::fs::read(dir.join(COUNTS)).ok().and_then(|t| serde_json::from_slice(&t).ok()).unwrap_or_default();
+    let count = |k: &str| counts.get(k).and_then(|v| v.as_f64()).unwrap_or(0.0);
+    let (steps, atoms, loop_wall_s) = (count("steps") as u64, count("atoms") as u64, count("loop_wall_s"));
+    let figures = parse_print_file(&dir.join(FIGURES_FILE)).ok().and_then(|p| StageFigures::from_table(&p.table, &stage.figures, lost).ok());
+    if let Some(f) = &figures {
+        warnings.extend(f.warnings(&stage.name, &stage.figures));
+    }
+    let report = StageReport {
+        name: stage.name.clone(),
+        status: if failure.is_some() { StageStatus::Failed } else { StageStatus::Ok },
+        wall_time_s: wall_s,
+        steps,
+        atoms,
+        atom_steps_per_s: if loop_wall_s > 0.0 { steps as f64 * atoms as f64 / loop_wall_s } else { 0.0 },
+        dir: stage.name.clone(),
+        reused: false,
+        ranks: stage.ranks,
+        started_at_s: None,
+        figures,
+    };
+    StageOutcome { report, failure, series: series.map(|p| p.table), warnings, capped_loops, version: Some(format!("ft4cal native {}", env!("CARGO_PKG_VERSION"))), loop_wall_s }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::scene::{Ranks, TestKind};
+
+    fn plan_of(text: &str, tests: &[TestKind]) -> (Scene, Plan) {
+        let scene = Scene::parse(Path::new("s.toml"), text).unwrap();
+        let plan = crate::ft4::plan(&scene, Some(tests), Ranks::Fixed(1), 1).unwrap();
+        (scene, plan)
+    }
+
+    fn values<'a>(plan: &'a Plan, stage: &str) -> &'a serde_json::Value {
+        &plan.parameters[plan.manifest.stages.iter().position(|s| s.name == stage).unwrap()]
+    }
+
+    /// Every stage the native engine runs reads its deck's parameters.
+    #[test]
+    fn the_decks_parameters_are_read_for_every_native_stage() {
+        let (_, plan) = plan_of("", &[TestKind::Compress]);
+        let fill: params::Fill = params::of("fill", values(&plan, "fill")).unwrap();
+        assert!(!fill.split_here, "conditioning follows, so the fill is not split");
+        let cond: params::Condition = params::of("condition", values(&plan, "condition")).unwrap();
+        assert!(cond.cycles >= 1 && cond.omega < 0.0);
+        let comp: params::Compress = params::of("compress", values(&plan, "compress")).unwrap();
+        assert_eq!(comp.steps.iter().map(|s| s.pa).collect::<Vec<_>>(), Scene::parse(Path::new("s.toml"), "").unwrap().compress.steps_pa);
+        assert!(comp.steps.iter().all(|s| s.vmax > 0.0) && comp.creep[0].scale == plan.manifest.geometry.vessel_height_m);
+        let err = params::of::<params::Compress>("fill", values(&plan, "fill")).unwrap_err();
+        assert!(err.contains("stage `fill`") && err.contains("tool"), "{err}");
+    }
+
+    /// The fill's particles: as many as asked, split among the classes by
+    /// number as the mass fractions give, wholly inside the insertion
+    /// cylinder, no two overlapping.
+    #[test]
+    fn the_fill_inserts_every_particle_inside_and_apart() {
+        let (scene, plan) = plan_of("[numerics]\nparticles = 1500\n", &[TestKind::Compress]);
+        let p: params::Fill = params::of("fill", values(&plan, "fill")).unwrap();
+        let got = fill::insert(&p).unwrap();
+        assert_eq!(got.len(), p.insert.count);
+        for q in &got {
+            let (x, r) = (q.x, q.radius_m);
+            assert!(x.x.hypot(x.y) + r <= p.insert.radius + 1e-15 && x.z - r >= p.insert.bottom && x.z + r <= p.insert.top);
+        }
+        for (a, qa) in got.iter().enumerate() {
+            for qb in &got[a + 1..] {
+                assert!((qa.x - qb.x).norm() >= qa.radius_m + qb.radius_m, "two particles overlap");
+            }
+        }
+        // Mass fractions by class, against the scene's (rounding to whole particles).
+        let m = &scene.material;
+        let mass = |r: f64| got.iter().filter(|q| q.radius_m == r).map(|q| q.radius_m.powi(3)).sum::<f64>();
+        let total: f64 = got.iter().map(|q| q.radius_m.powi(3)).sum();
+        for (ratio, f) in m.size_ratios.iter().zip(&m.mass_fractions) {
+            let share = mass(ratio * m.diameter_m / 2.0) / total;
+            assert!((share - f).abs() < 0.01, "class {ratio}: mass share {share}, asked {f}");
+        }
+    }
+
+    /// The shear and wall-friction stages are refused before anything
+    /// runs, saying what does run.
+    #[test]
+    fn stages_the_native_engine_lacks_are_refused_with_what_runs() {
+        let (scene, plan) = plan_of("", &[TestKind::Shear, TestKind::Compress]);
+        let e = Native::new(&scene, &plan).err().expect("refused").to_string();
+        assert!(e.contains("shear_pre") && e.contains("--tests compress") && e.contains("--runner liggghts"), "{e}");
+        let (scene, plan) = plan_of("", &[TestKind::Compress]);
+        assert!(Native::new(&scene, &plan).is_ok());
+    }
+}

@@ -1,0 +1,153 @@
+//! The values a stage's deck was rendered from ([`crate::deck::Plan::parameters`]),
+//! typed: the native engine runs a stage by the same set points, windows
+//! and rules as its deck. Only the keys the native stages read are named.
+
+use serde::Deserialize;
+
+/// Keys every deck shares (the planner's base context).
+#[derive(Debug, Clone, Deserialize)]
+pub struct Common {
+    /// Time step [s].
+    pub dt: f64,
+    /// Steps per window.
+    pub window: u64,
+    /// Window means sample every this many steps.
+    pub sample_every: u64,
+    /// Series rows every this many steps.
+    pub print_every: u64,
+    /// Numerical figures every this many steps.
+    pub figures_every: u64,
+    /// Cap of the windows of one hold.
+    pub max_windows: u64,
+    /// A set point is reached when the window mean is within this fraction.
+    pub setpoint_tolerance: f64,
+    pub vessel_radius: f64,
+    pub vessel_height: f64,
+    /// Normal-stress controller: gain [m/s], stress scale [Pa], integral time [s].
+    pub gain: f64,
+    pub stress_scale: f64,
+    pub integral_time: f64,
+}
+
+/// One size class of the fill.
+#[derive(Debug, Clone, Deserialize)]
+pub struct SizeClass {
+    /// Radius [m].
+    pub radius: f64,
+    /// Mass fraction.
+    pub fraction: f64,
+}
+
+/// The cylinder the fill inserts into.
+#[derive(Debug, Clone, Deserialize)]
+pub struct InsertRegion {
+    pub radius: f64,
+    pub bottom: f64,
+    pub top: f64,
+    /// Particles to insert.
+    pub count: usize,
+}
+
+/// LIGGGHTS seeds of the fill.
+#[derive(Debug, Clone, Deserialize)]
+pub struct FillSeeds {
+    pub insert: u64,
+}
+
+/// Settling until the window-mean kinetic energy is below `settle_ke` [J]
+/// (at most `max_settle_windows` windows), then the split.
+#[derive(Debug, Clone, Deserialize)]
+pub struct Settle {
+    pub settle_ke: f64,
+    pub max_settle_windows: u64,
+    /// `top` or `centre` (`common/split.tera`).
+    pub split: String,
+}
+
+/// The fill (`templates/fill.tera`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct Fill {
+    #[serde(flatten)]
+    pub common: Common,
+    #[serde(flatten)]
+    pub settle: Settle,
+    pub classes: Vec<SizeClass>,
+    pub density: f64,
+    pub insert: InsertRegion,
+    pub seeds: FillSeeds,
+    /// Settling drag terminal velocity [m/s].
+    pub terminal_velocity: f64,
+    pub gravity: f64,
+    /// Split at the end of the fill (no conditioning).
+    pub split_here: bool,
+}
+
+/// The conditioning blade's place.
+#[derive(Debug, Clone, Deserialize)]
+pub struct Blade {
+    pub height: f64,
+    pub z_low: f64,
+    /// Start this far above the bed [m].
+    pub gap: f64,
+}
+
+/// The conditioning (`templates/condition.tera`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct Condition {
+    #[serde(flatten)]
+    pub common: Common,
+    #[serde(flatten)]
+    pub settle: Settle,
+    pub cycles: usize,
+    pub blade: Blade,
+    /// Axial speed [m/s] and spin [rad/s] of the blade.
+    pub axial_speed: f64,
+    pub omega: f64,
+}
+
+/// A tool driven by the normal-stress controller (`common/tool.tera`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct Tool {
+    /// Mesh file under `meshes/`.
+    pub file: String,
+    /// Radius [m]: σ = F_z/(πR²).
+    pub radius: f64,
+    /// Start this far above the highest particle centre [m].
+    pub gap: f64,
+    /// τ = k|T_z|/R³.
+    pub torque_factor: f64,
+}
+
+/// One set point of a loading sequence.
+#[derive(Debug, Clone, Deserialize)]
+pub struct SetPoint {
+    /// Normal stress [Pa].
+    pub pa: f64,
+    /// The fastest the tool may move towards it [m/s].
+    pub vmax: f64,
+}
+
+/// A quantity whose least-squares drift a hold tests (`macros.tera`, `hold`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct Steadiness {
+    /// Relative tolerance and the scale it is relative to.
+    pub tol: f64,
+    pub scale: f64,
+}
+
+/// The compression (`templates/compress.tera`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct Compress {
+    #[serde(flatten)]
+    pub common: Common,
+    pub tool: Tool,
+    pub steps: Vec<SetPoint>,
+    /// The piston height's drift test, over `creep_windows` windows.
+    pub creep: Vec<Steadiness>,
+    pub creep_windows: usize,
+}
+
+/// Read the parameters of stage `stage` as `T`.
+pub fn of<T: serde::de::DeserializeOwned>(stage: &str, values: &serde_json::Value) -> Result<T, String> {
+    T::deserialize(values).map_err(|e| format!("stage `{stage}`: its deck parameters lack what the native engine reads: {e}"))
+}
