@@ -1,15 +1,15 @@
-//! `--runner native` runs the fill, conditioning and compression with the
-//! Rust DEM (issue 14), on a machine without LIGGGHTS: here with no
-//! program on PATH and every engine path pointing nowhere. The same seed
-//! gives the same bits on 1 and 2 threads.
+//! `--runner native` runs every FT4 test with the Rust DEM (issue 14), on a
+//! machine without LIGGGHTS: here with no program on PATH and every engine
+//! path pointing nowhere. The same seed gives the same bits on 1 and 2
+//! threads.
 
 use crate::helpers::{ft4cal, read_json, scene_file};
 
-/// A 200-particle SJKR2 bed: conditioned, split and compressed to 4 kPa in
-/// about 10 s of one core.
+/// A 200-particle SJKR2 bed, conditioned and split, with every test cut
+/// short (two yield points, two wall-friction steps): about 25 s of one core.
 const SCENE: &str = r#"name = "native-tiny"
 seed = 7
-tests = ["compress"]
+tests = ["shear", "compress", "wallfric"]
 [material]
 friction = 0.3
 [cohesion]
@@ -21,8 +21,12 @@ helix_angle_deg = 45.0
 preset = "smoke"
 particles = 200
 max_settle_windows = 60
+[shear]
+yield_pa = [2000.0, 1000.0]
 [compress]
 steps_pa = [1000.0, 4000.0]
+[wallfric]
+steps_pa = [6000.0, 2000.0]
 [engine]
 liggghts = "/nonexistent/liggghts"
 driver = "/nonexistent/liggghts-ft4"
@@ -37,33 +41,42 @@ fn run_native(scene: &std::path::Path, out: &std::path::Path, threads: &str, ext
 }
 
 #[test]
-fn the_native_engine_compresses_a_conditioned_bed_without_liggghts_the_same_on_any_thread_count() {
+fn the_native_engine_runs_every_test_without_liggghts_the_same_on_any_thread_count() {
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_file(dir.path(), SCENE);
     let (one, two) = (dir.path().join("one"), dir.path().join("two"));
-    run_native(&scene, &one, "1", &[]).success();
-    run_native(&scene, &two, "2", &[]).success();
+    // One thread per stage, two stages side by side; then two threads per stage, one at a time.
+    run_native(&scene, &one, "1", &["--jobs", "2"]).success();
+    run_native(&scene, &two, "2", &["--jobs", "1"]).success();
     let r = read_json(&one.join("responses.json"));
     assert_eq!(r["status"], "ok", "{r:#}");
     assert_eq!(r["provenance"]["engine"], "native");
-    let c = r["responses"]["compressibility"].as_f64().unwrap();
-    let rho = r["responses"]["bulk_density"].as_f64().unwrap();
+    let v = |k: &str| r["responses"][k].as_f64().unwrap_or_else(|| panic!("no {k}: {r:#}"));
     // A loose cohesive bed of lactose-like spheres (1540 kg/m³): a packing
-    // fraction of 0.35–0.65, and a compressibility of a few percent.
-    assert!((0.35 * 1540.0..0.65 * 1540.0).contains(&rho), "bulk density {rho} kg/m³");
-    assert!((0.0..30.0).contains(&c), "compressibility {c} %");
-    for stage in ["fill", "condition", "compress"] {
+    // fraction of 0.35–0.65, a compressibility of a few percent, a
+    // pre-shear stress of the order of μ_eff·σ_pre (3 kPa) with
+    // μ_eff = 0.2–1, a yield slope below 1, a wall friction angle below
+    // the particle–wall friction's atan(0.3) = 16.7° plus rolling slack.
+    assert!((0.35 * 1540.0..0.65 * 1540.0).contains(&v("bulk_density")));
+    assert!((0.0..30.0).contains(&v("compressibility")));
+    assert!((0.6..3.0).contains(&v("pre_shear_stress")));
+    assert!((0.05..1.0).contains(&v("yield_slope")));
+    assert!((1.0..25.0).contains(&v("wall_friction_angle")));
+    for stage in ["fill", "condition", "shear_pre", "shear_yield_1", "shear_yield_2", "compress", "wallfric"] {
         for file in ["series.txt", "figures.txt"] {
             let (a, b) = (std::fs::read(one.join(stage).join(file)).unwrap(), std::fs::read(two.join(stage).join(file)).unwrap());
             assert!(a == b, "{stage}/{file} differs between 1 and 2 threads");
         }
     }
     // The stages report their figures as LIGGGHTS' do.
-    let figures = &r["stages"][2]["figures"];
+    let figures = &r["stages"].as_array().unwrap().iter().find(|s| s["name"] == "compress").unwrap()["figures"];
     assert!(figures["max_overlap_d"].as_f64().unwrap() > 0.0 && figures["lost_particles"] == 0, "{figures:#}");
 
-    // What it cannot run yet is refused before anything runs, with what does.
-    let refused = run_native(&scene, &dir.path().join("shear"), "1", &["--tests", "shear"]).failure();
+    // What it cannot run yet is refused before anything runs, saying what to do.
+    std::fs::create_dir_all(dir.path().join("hvdw")).unwrap();
+    let hvdw = scene_file(&dir.path().join("hvdw"), &SCENE.replace("model = \"sjkr2\"\ncohesion_energy_density = 20000.0", "model = \"hvdw\"\nbond_number = 100.0\ndistance_coefficient = 1000.0"));
+    let refused = run_native(&hvdw, &dir.path().join("hvdw-out"), "1", &[]).failure();
     let err = String::from_utf8_lossy(&refused.get_output().stderr).into_owned();
-    assert!(err.contains("shear_pre") && err.contains("--tests compress") && err.contains("--runner liggghts"), "{err}");
+    assert!(err.contains("hvdw") && err.contains("--runner liggghts"), "{err}");
+    assert!(!dir.path().join("hvdw-out").join("fill").exists(), "nothing ran");
 }

@@ -46,7 +46,7 @@ pub const COLUMNS: &str = "atoms mass ke ztop fz tz phase";
 /// blade mesh, `law` its contact law.
 pub fn run<C: Cohesion>(run: &mut StageRun<C>, p: &Condition, blade_stl: &str, law: ContactLaw<C>) -> Result<(), Stop> {
     let z_high = run.z_top() + p.blade.gap + p.blade.height / 2.0;
-    let blade = add_mesh(&mut run.sys, blade_stl, z_high, law)?;
+    let blade = add_mesh(&mut run.sys, blade_stl, z_high, 0.0, law)?;
     run.tool = Some(blade);
     let traverse = ((z_high - p.blade.z_low) / (p.axial_speed * p.common.dt)).floor().max(0.0) as u64;
     run.say(&format!("FT4CAL conditioning traverse {traverse} steps from {z_high:e} m to {:e} m", p.blade.z_low));

@@ -7,9 +7,10 @@
 //! state, not a LIGGGHTS restart). The outcome is read back from those
 //! files as for LIGGGHTS, so responses, figures and reuse work unchanged.
 //!
-//! Stages so far: fill, conditioning and compression. The shear and
-//! wall-friction stages are refused with a message before anything runs
-//! ([`Native::check`]).
+//! Every stage kind runs: fill, conditioning, pre-shear, yield points,
+//! compression, wall friction. What the native DEM lacks (cohesion models
+//! other than none and sjkr2, rolling resistance) is refused with a
+//! message before anything runs ([`Native::check`]).
 //!
 //! A stage runs in a thread of its own on a rayon pool of as many threads
 //! as the stage has ranks; its results do not depend on the thread count
@@ -19,8 +20,10 @@ mod compress;
 mod condition;
 mod fill;
 pub mod params;
+mod shear;
 mod stage;
 mod tool;
+mod wallfric;
 
 use super::figures::StageFigures;
 use super::output::{Failure, FailureKind, StageReport, StageStatus};
@@ -64,21 +67,8 @@ impl Native {
 
     /// Refuse what the native engine cannot run yet, naming it.
     pub fn check(scene: &Scene, plan: &Plan) -> Result<(), EngineError> {
-        let missing: Vec<&str> = plan
-            .manifest
-            .stages
-            .iter()
-            .filter(|s| matches!(s.kind, StageKind::ShearPre { .. } | StageKind::ShearYield { .. } | StageKind::Wallfric { .. }))
-            .map(|s| s.name.as_str())
-            .collect();
-        if !missing.is_empty() {
-            return Err(EngineError::NotYet(format!(
-                "--runner native: the native engine runs the fill, the conditioning and the compression so far, not stage(s) {} (the shear and wall-friction tests): run --tests compress, or use --runner liggghts",
-                missing.join(", ")
-            )));
-        }
-        for kind in ["fill", "condition", "compress"] {
-            ScenePhysics::of(scene, kind).map_err(|e| EngineError::NotYet(format!("--runner native: {e}")))?;
+        for stage in &plan.manifest.stages {
+            ScenePhysics::of(scene, stage.kind.as_str()).map_err(|e| EngineError::NotYet(format!("--runner native: {e}")))?;
         }
         Ok(())
     }
@@ -183,9 +173,12 @@ impl Job<'_> {
         let values = &plan.parameters[index];
         let mut sys = self.physics.vessel_system(cohesion, &[]).map_err(|e| Stop::Error(e.to_string()))?;
         let law = ContactLaw::new(self.physics.wall, cohesion);
-        let mut time_s = 0.0;
+        // Atom type 3, the shear head, is of the particles' material.
+        let tool_law = |t: &params::Tool| if t.atom_type == 3 { ContactLaw::new(self.physics.pair, cohesion) } else { law };
+        let (mut time_s, mut head) = (0.0, None);
         if !matches!(self.stage.kind, StageKind::Fill) {
-            time_s = self.load_start(&mut sys)?;
+            let start = self.load_start(&mut sys)?;
+            (time_s, head) = (start.time_s, start.tool);
         }
         let name = &self.stage.name;
         let common = params::of::<params::Common>(name, values).map_err(Stop::Error)?;
@@ -202,29 +195,48 @@ impl Job<'_> {
                 (run, ended)
             }
             StageKind::Compress { .. } => {
-                let mut run = stage(compress::COLUMNS);
-                let ended = params::of::<params::Compress>(name, values).map_err(Stop::Error).and_then(|p| compress::run(&mut run, &p, self.mesh(&p.tool.file)?, law));
+                let p: params::Compress = params::of(name, values).map_err(Stop::Error)?;
+                let mut run = stage(tool::columns(p.tool.track_z));
+                let ended = compress::run(&mut run, &p, self.mesh(&p.tool.file)?, tool_law(&p.tool));
                 (run, ended)
             }
-            other => return Err(Stop::Error(format!("the native engine cannot run a {} stage yet", other.as_str()))),
+            StageKind::Wallfric { .. } => {
+                let p: params::Wallfric = params::of(name, values).map_err(Stop::Error)?;
+                let mut run = stage(tool::columns(p.tool.track_z));
+                let ended = wallfric::run(&mut run, &p, self.mesh(&p.tool.file)?, tool_law(&p.tool));
+                (run, ended)
+            }
+            StageKind::ShearPre { .. } => {
+                let p: params::ShearPre = params::of(name, values).map_err(Stop::Error)?;
+                let mut run = stage(tool::columns(p.tool.track_z));
+                let ended = shear::pre(&mut run, &p, self.mesh(&p.tool.file)?, tool_law(&p.tool)).map(|place| head = Some(place));
+                (run, ended)
+            }
+            StageKind::ShearYield { .. } => {
+                let p: params::ShearYield = params::of(name, values).map_err(Stop::Error)?;
+                let place = head.ok_or_else(|| Stop::Error(format!("stage {name}: the pre-shear's state has no shear head")))?;
+                let mut run = stage(tool::columns(p.tool.track_z));
+                let ended = shear::yield_point(&mut run, &p, self.mesh(&p.tool.file)?, place, tool_law(&p.tool));
+                (run, ended)
+            }
         };
         run.write_outputs(self.dir).map_err(|e| Stop::Error(format!("{}: {e}", self.dir.display())))?;
         write_counts(self.dir, &run)?;
         if let (Ok(()), Some(restart)) = (&ended, &self.stage.restart) {
-            SavedState::of(&run.sys, run.time_s).write(&self.dir.join(restart)).map_err(Stop::Error)?;
+            SavedState::of(&run.sys, run.time_s, head).write(&self.dir.join(restart)).map_err(Stop::Error)?;
         }
         ended
     }
 
-    /// Put the state of the stage this one starts from into `sys`; returns its time [s].
-    fn load_start<C: Cohesion>(&self, sys: &mut System<C>) -> Result<f64, Stop> {
+    /// Put the state of the stage this one starts from into `sys`; returns that state.
+    fn load_start<C: Cohesion>(&self, sys: &mut System<C>) -> Result<SavedState, Stop> {
         let manifest = &self.inner.plan.manifest;
         let from = self.stage.depends_on.as_deref().and_then(|d| manifest.stage(d)).ok_or_else(|| Stop::Error(format!("stage {} has no stage to start from", self.stage.name)))?;
         let restart = from.restart.as_deref().ok_or_else(|| Stop::Error(format!("stage {} writes no restart", from.name)))?;
         let path = self.dir.parent().unwrap_or(Path::new(".")).join(&from.name).join(restart);
         let state = SavedState::read(&path).map_err(Stop::Error)?;
         state.load_into(sys).map_err(Stop::Error)?;
-        Ok(state.time_s)
+        Ok(state)
     }
 
     /// The STL text of mesh `file` of the plan.
@@ -317,7 +329,7 @@ mod tests {
         assert!(cond.cycles >= 1 && cond.omega < 0.0);
         let comp: params::Compress = params::of("compress", values(&plan, "compress")).unwrap();
         assert_eq!(comp.steps.iter().map(|s| s.pa).collect::<Vec<_>>(), Scene::parse(Path::new("s.toml"), "").unwrap().compress.steps_pa);
-        assert!(comp.steps.iter().all(|s| s.vmax > 0.0) && comp.creep[0].scale == plan.manifest.geometry.vessel_height_m);
+        assert!(comp.steps.iter().all(|s| s.vmax > 0.0) && matches!(comp.creep[0].scale, params::Scale::Value(h) if h == plan.manifest.geometry.vessel_height_m));
         let err = params::of::<params::Compress>("fill", values(&plan, "fill")).unwrap_err();
         assert!(err.contains("stage `fill`") && err.contains("tool"), "{err}");
     }
@@ -350,14 +362,23 @@ mod tests {
         }
     }
 
-    /// The shear and wall-friction stages are refused before anything
-    /// runs, saying what does run.
+    /// What the native DEM lacks is refused before anything runs, saying
+    /// what to do; every test's stages are accepted.
     #[test]
-    fn stages_the_native_engine_lacks_are_refused_with_what_runs() {
-        let (scene, plan) = plan_of("", &[TestKind::Shear, TestKind::Compress]);
+    fn what_the_native_engine_lacks_is_refused_with_what_to_do() {
+        let (scene, plan) = plan_of("[cohesion]\nmodel = \"hvdw\"\nbond_number = 100\ndistance_coefficient = 1e3\n", &[TestKind::Compress]);
         let e = Native::new(&scene, &plan).err().expect("refused").to_string();
-        assert!(e.contains("shear_pre") && e.contains("--tests compress") && e.contains("--runner liggghts"), "{e}");
-        let (scene, plan) = plan_of("", &[TestKind::Compress]);
+        assert!(e.contains("hvdw") && e.contains("--runner liggghts"), "{e}");
+        let (scene, plan) = plan_of("", &[TestKind::Shear, TestKind::Compress, TestKind::Wallfric]);
         assert!(Native::new(&scene, &plan).is_ok());
+        for stage in ["shear_pre", "shear_yield_1", "wallfric"] {
+            let v = values(&plan, stage);
+            let ok = match stage {
+                "shear_pre" => params::of::<params::ShearPre>(stage, v).map(|_| ()),
+                "wallfric" => params::of::<params::Wallfric>(stage, v).map(|_| ()),
+                _ => params::of::<params::ShearYield>(stage, v).map(|_| ()),
+            };
+            assert!(ok.is_ok(), "{stage}: {ok:?}");
+        }
     }
 }

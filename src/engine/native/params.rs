@@ -21,6 +21,8 @@ pub struct Common {
     pub max_windows: u64,
     /// A set point is reached when the window mean is within this fraction.
     pub setpoint_tolerance: f64,
+    /// Windows a steadiness test spans.
+    pub steady_windows: usize,
     pub vessel_radius: f64,
     pub vessel_height: f64,
     /// Normal-stress controller: gain [m/s], stress scale [Pa], integral time [s].
@@ -110,6 +112,11 @@ pub struct Condition {
 pub struct Tool {
     /// Mesh file under `meshes/`.
     pub file: String,
+    /// Atom type: 2 wall material, 3 the shear head (particle material).
+    #[serde(rename = "type")]
+    pub atom_type: u32,
+    /// Whether the series has the tool's height (`z`).
+    pub track_z: bool,
     /// Radius [m]: σ = F_z/(πR²).
     pub radius: f64,
     /// Start this far above the highest particle centre [m].
@@ -130,9 +137,20 @@ pub struct SetPoint {
 /// A quantity whose least-squares drift a hold tests (`macros.tera`, `hold`).
 #[derive(Debug, Clone, Deserialize)]
 pub struct Steadiness {
+    /// Which window mean: `zw` (the tool height) or `tauw` (τ).
+    pub q: String,
     /// Relative tolerance and the scale it is relative to.
     pub tol: f64,
-    pub scale: f64,
+    pub scale: Scale,
+}
+
+/// The scale of a steadiness tolerance: a number, or the deck expression
+/// `abs(v_tauw)` (the current window mean of |τ|).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum Scale {
+    Value(f64),
+    Expression(String),
 }
 
 /// The compression (`templates/compress.tera`).
@@ -145,6 +163,72 @@ pub struct Compress {
     /// The piston height's drift test, over `creep_windows` windows.
     pub creep: Vec<Steadiness>,
     pub creep_windows: usize,
+}
+
+/// The pre-shear (`templates/shear_pre.tera`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct ShearPre {
+    #[serde(flatten)]
+    pub common: Common,
+    pub tool: Tool,
+    pub pre_shear_pa: f64,
+    /// The approach speed bound [m/s] and the head's spin [rad/s].
+    pub vmax: f64,
+    pub omega: f64,
+    pub relax_windows: usize,
+    pub preshear_min_windows: u64,
+    pub preshear_steady: Vec<Steadiness>,
+}
+
+/// The yield rule the yield decks stop on (`responses::YieldRule`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct Rule {
+    pub ramp_windows: u64,
+    pub peak_drop: f64,
+    pub plateau: Option<Plateau>,
+}
+
+/// A plateau: `windows` windows without a rise above `rise`.
+#[derive(Debug, Clone, Deserialize)]
+pub struct Plateau {
+    pub rise: f64,
+    pub windows: u64,
+}
+
+/// One yield point (`templates/shear_yield.tera`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct ShearYield {
+    #[serde(flatten)]
+    pub common: Common,
+    pub tool: Tool,
+    pub yield_pa: f64,
+    pub vmax: f64,
+    pub omega: f64,
+    /// Steps of one yield window, of the spin-up ramp, and the window cap.
+    pub peak_window: u64,
+    pub ramp_steps: u64,
+    pub max_peak_windows: u64,
+    pub rule: Rule,
+}
+
+/// One wall-friction step: normal stress, the disc's spin, the speed bound.
+#[derive(Debug, Clone, Deserialize)]
+pub struct SpinStep {
+    pub pa: f64,
+    pub omega: f64,
+    pub vmax: f64,
+}
+
+/// The wall friction (`templates/wallfric.tera`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct Wallfric {
+    #[serde(flatten)]
+    pub common: Common,
+    pub tool: Tool,
+    pub consolidation_pa: f64,
+    pub vmax: f64,
+    pub steps: Vec<SpinStep>,
+    pub steady_tau: Vec<Steadiness>,
 }
 
 /// Read the parameters of stage `stage` as `T`.

@@ -217,9 +217,18 @@ struct SavedContact {
     cohesion: serde_json::Value,
 }
 
+/// Where a tool a stage hands on stands: raised by `z_m` [m] and turned by
+/// `angle_rad` about the vessel axis from its mesh file's place.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ToolPlace {
+    pub z_m: f64,
+    pub angle_rad: f64,
+}
+
 /// What a native stage hands on to the stages that start from it: the
-/// particles, their pair contacts with history, the step and the time
-/// (LIGGGHTS' restart keeps the same; wall contacts start afresh there as here).
+/// particles, their pair contacts with history, the step and the time,
+/// and the place of a tool that stays (the shear head). LIGGGHTS' restart
+/// keeps the same; the contacts with walls and tools start afresh here.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SavedState {
     /// What wrote it (`ft4cal native`), so a LIGGGHTS restart is not mistaken for one.
@@ -228,13 +237,15 @@ pub struct SavedState {
     pub time_s: f64,
     particles: Vec<SavedParticle>,
     contacts: Vec<SavedContact>,
+    #[serde(default)]
+    pub tool: Option<ToolPlace>,
 }
 
 const STATE_FORMAT: &str = "ft4cal native state 1";
 
 impl SavedState {
-    /// The state of `sys` at simulated time `time_s`.
-    pub fn of<C: Cohesion>(sys: &System<C>, time_s: f64) -> SavedState {
+    /// The state of `sys` at simulated time `time_s`, with the place of a tool that stays.
+    pub fn of<C: Cohesion>(sys: &System<C>, time_s: f64, tool: Option<ToolPlace>) -> SavedState {
         let p = &sys.particles;
         let particles = (0..p.len()).map(|k| SavedParticle { x: p.x[k], v: p.v[k], omega: p.omega[k], radius: p.radius[k], density: p.density[k] }).collect();
         let contacts = sys
@@ -242,7 +253,7 @@ impl SavedState {
             .into_iter()
             .map(|((i, j), h)| SavedContact { i, j, shear: h.shear, cohesion: serde_json::to_value(h.cohesion).unwrap_or(serde_json::Value::Null) })
             .collect();
-        SavedState { format: STATE_FORMAT.into(), step: sys.step, time_s, particles, contacts }
+        SavedState { format: STATE_FORMAT.into(), step: sys.step, time_s, particles, contacts, tool }
     }
 
     /// Put the particles and their contacts into `sys` (empty), with its step.
@@ -349,7 +360,7 @@ mod tests {
         for _ in 0..50 {
             sys.step();
         }
-        let saved = SavedState::of(&sys, 1.0 / 3.0);
+        let saved = SavedState::of(&sys, 1.0 / 3.0, Some(ToolPlace { z_m: 0.1, angle_rad: -2.0 / 3.0 }));
         assert_eq!(saved.contacts.len(), 2, "two touching pairs");
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("s.restart");

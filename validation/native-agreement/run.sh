@@ -1,0 +1,48 @@
+#!/bin/bash
+# Native engine against LIGGGHTS on the same scene: K seeds per engine, the
+# scene's tests (or EXTRA `--tests …`), one core each, one run at a time,
+# alternating the engines.
+#
+#   validation/native-agreement/run.sh SCENE K OUT [EXTRA ft4cal run ARGS...]
+#
+# writes OUT/<engine>-seed<S>/ (each a whole `ft4cal run` folder) and
+# OUT/runs.tsv (engine, seed, status, the six responses, particles, wall
+# time, each main stage's atom-steps per second); then
+#   python3 validation/native-agreement/summary.py OUT/runs.tsv
+# prints each response's mean and standard error per engine and their
+# difference in combined standard errors, and the stages' speed ratio.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+scene=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+k=$2
+out=$3
+shift 3
+ft4cal=${FT4CAL:-$root/target/release/ft4cal}   # FT4CAL=PATH: a frozen copy while you rebuild
+mkdir -p "$out"
+tsv=$out/runs.tsv
+responses="pre_shear_stress yield_slope yield_intercept compressibility wall_friction_angle bulk_density"
+stages="fill condition shear_pre shear_yield_1 compress wallfric"
+[ -f "$tsv" ] || { printf 'engine\tseed\tstatus'; for r in $responses particles wall_s; do printf '\t%s' "$r"; done; for s in $stages; do printf '\t%s_rate' "$s"; done; echo; } > "$tsv"
+base=$(grep -E '^seed *=' "$scene" | head -1 | sed 's/[^0-9]//g')
+for i in $(seq 0 $((k - 1))); do
+  seed=$((base + i))
+  for engine in liggghts native; do
+    dir=$out/$engine-seed$seed
+    if grep -q "^$engine	$seed	" "$tsv"; then continue; fi
+    # The scene with its seed replaced, next to the original so relative paths still resolve.
+    s=$(dirname "$scene")/.agreement-seed$seed.toml
+    sed -E "s/^seed *=.*/seed = $seed/" "$scene" > "$s"
+    "$ft4cal" run --scene "$s" --runner "$engine" --jobs 1 --ranks 1 --quiet --out "$dir" "$@" >/dev/null 2>"$dir.log" || true
+    rm -f "$s"
+    python3 - "$dir/responses.json" "$engine" "$seed" "$responses" "$stages" >> "$tsv" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+v, p = r["responses"], r["provenance"]
+rate = {s["name"]: s["atom_steps_per_s"] for s in r["stages"]}
+cells = [sys.argv[2], sys.argv[3], r["status"]] + [str(v.get(k, "")) for k in sys.argv[4].split()]
+cells += [str(p.get("particle_count", "")), f'{p.get("wall_time_s", 0):.1f}'] + [f'{rate[s]:.4g}' if s in rate else "" for s in sys.argv[5].split()]
+print("\t".join(cells))
+PY
+    tail -1 "$tsv"
+  done
+done
