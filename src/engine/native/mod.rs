@@ -12,6 +12,9 @@
 //! other than none and sjkr2, rolling resistance) is refused with a
 //! message before anything runs ([`Native::check`]).
 //!
+//! With `numerics.dumps = true` a stage also writes VTK files of the
+//! particles and meshes every window, for ParaView ([`vtk`]).
+//!
 //! A stage runs in a thread of its own on a rayon pool of as many threads
 //! as the stage has ranks; its results do not depend on the thread count
 //! (the DEM sums forces in a fixed order).
@@ -23,6 +26,7 @@ pub mod params;
 mod shear;
 mod stage;
 mod tool;
+mod vtk;
 mod wallfric;
 
 use super::figures::StageFigures;
@@ -182,7 +186,12 @@ impl Job<'_> {
         }
         let name = &self.stage.name;
         let common = params::of::<params::Common>(name, values).map_err(Stop::Error)?;
-        let stage = |columns: &str| StageRun::new(sys, common, time_s, columns, self.deadline);
+        let vtk_dir = common.dumps.then(|| self.dir.to_path_buf());
+        let stage = |columns: &str| {
+            let mut run = StageRun::new(sys, common, time_s, columns, self.deadline);
+            run.vtk_dir = vtk_dir;
+            run
+        };
         let (run, ended) = match &self.stage.kind {
             StageKind::Fill => {
                 let mut run = stage(fill::COLUMNS);

@@ -29,6 +29,8 @@ pub struct Common {
     pub gain: f64,
     pub stress_scale: f64,
     pub integral_time: f64,
+    /// Write VTK files of particles and meshes every window (`numerics.dumps`).
+    pub dumps: bool,
 }
 
 /// One size class of the fill.

@@ -80,6 +80,8 @@ pub struct StageRun<C: Cohesion> {
     deadline: Instant,
     /// The domain's half width and height [m]: a particle beyond is lost.
     bounds: (f64, f64),
+    /// Where the VTK files go every window (`None`: not written).
+    pub vtk_dir: Option<std::path::PathBuf>,
 }
 
 impl<C: Cohesion> StageRun<C> {
@@ -100,6 +102,7 @@ impl<C: Cohesion> StageRun<C> {
             loop_wall_s: 0.0,
             deadline,
             bounds,
+            vtk_dir: None,
         }
     }
 
@@ -130,6 +133,9 @@ impl<C: Cohesion> StageRun<C> {
             }
             if step.is_multiple_of(figures_every) {
                 self.figures_row(step)?;
+            }
+            if let Some(dir) = self.vtk_dir.as_deref().filter(|_| step.is_multiple_of(window)) {
+                super::vtk::write(&self.sys, dir).map_err(|e| Stop::Error(format!("{}: {e}", dir.display())))?;
             }
             if step.is_multiple_of(window) && Instant::now() > self.deadline {
                 self.loop_wall_s += started.elapsed().as_secs_f64();
