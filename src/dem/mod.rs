@@ -27,6 +27,7 @@ pub mod crosscheck;
 pub mod integrate;
 pub mod material;
 pub mod mesh;
+pub mod mesh_bins;
 pub mod model;
 pub mod neighbor;
 pub mod particles;

@@ -19,6 +19,7 @@ use super::contact::sphere_cylinder::{self, Cylinder};
 use super::contact::sphere_plane::{self, Plane};
 use super::contact::{ContactHistory, ContactLaw, Partner};
 use super::mesh::{Candidate, Mesh, RawContact};
+use super::mesh_bins::TriangleBins;
 use super::model::cohesion::Cohesion;
 use super::neighbor::{carry_over, new_indices, sort_keyed};
 use super::particles::Particles;
@@ -40,14 +41,6 @@ pub enum WallShape {
 }
 
 impl WallShape {
-    /// Number of contact elements: 1 for a primitive, the triangles of a mesh.
-    fn elements(&self) -> usize {
-        match self {
-            WallShape::Mesh(m) => m.triangles().len(),
-            _ => 1,
-        }
-    }
-
     /// The contact of a sphere (centre `x`, radius `r`) with element `e`,
     /// before a mesh's per-particle rules (a primitive's is a face contact).
     fn contact(&self, e: usize, x: Vec3, r: f64) -> Option<RawContact> {
@@ -148,6 +141,8 @@ pub struct Wall<C: Cohesion> {
     old_candidates: Vec<(u32, u32)>,
     start: Vec<u32>,
     slots: Vec<Slot<C::History>>,
+    /// A mesh's triangles binned for the candidate search.
+    bins: TriangleBins,
 }
 
 impl<C: Cohesion> Wall<C> {
@@ -164,6 +159,7 @@ impl<C: Cohesion> Wall<C> {
             old_candidates: Vec::new(),
             start: Vec::new(),
             slots: Vec::new(),
+            bins: TriangleBins::default(),
         }
     }
 
@@ -246,13 +242,25 @@ impl<C: Cohesion> Wall<C> {
         self.candidates.clear();
         self.start.clear();
         self.start.push(0);
-        for k in 0..p.len() {
-            for e in 0..self.shape.elements() {
-                if self.shape.near(e, p.x[k], p.radius[k] + skin) {
-                    self.candidates.push((k as u32, e as u32));
+        if let WallShape::Mesh(m) = &self.shape {
+            // Only the triangles binned near the particle can be within its reach.
+            let r_max = p.radius.iter().fold(0.0f64, |a, &r| a.max(r));
+            self.bins.build(m.triangles(), r_max + skin);
+            for k in 0..p.len() {
+                for &e in self.bins.near(p.x[k]) {
+                    if m.near(e as usize, p.x[k], p.radius[k] + skin) {
+                        self.candidates.push((k as u32, e));
+                    }
                 }
+                self.start.push(self.candidates.len() as u32);
             }
-            self.start.push(self.candidates.len() as u32);
+        } else {
+            for k in 0..p.len() {
+                if self.shape.near(0, p.x[k], p.radius[k] + skin) {
+                    self.candidates.push((k as u32, 0));
+                }
+                self.start.push(self.candidates.len() as u32);
+            }
         }
         carry_over(&self.old_candidates, &self.candidates, &mut self.slots);
         for (slot, &(k, e)) in self.slots.iter_mut().zip(&self.candidates) {
