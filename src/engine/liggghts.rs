@@ -12,7 +12,7 @@ use super::{Engine, EngineError, RunningStage, StageOutcome};
 use crate::config::scene::Scene;
 use super::figures::StageFigures;
 use crate::deck::{FIGURES_FILE, Plan, SERIES_FILE, Stage};
-use crate::parse::{LiggghtsLog, locate_command, markers, parse_log, parse_log_file, parse_print_file};
+use crate::parse::{LiggghtsLog, locate_command, parse_log, parse_log_file, parse_print_file};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -270,25 +270,9 @@ fn check_stage(stage: &Stage, dir: &Path, outcome: &Outcome) -> StageOutcome {
     let screen = parse_log(&screen_text).ok();
     let log = parse_log_file(&outcome.log).ok();
     let series = parse_print_file(&dir.join(SERIES_FILE)).ok();
-    let capped_loops: Vec<String> = markers(&screen_text, "FT4CAL")
-        .iter()
-        .filter(|m| m.words.first().is_some_and(|w| w == "capped"))
-        .map(|m| m.words[1..].join(" "))
-        .collect();
-    let mut warnings: Vec<String> =
-        capped_loops.iter().map(|l| format!("{}: loop `{l}` reached its window cap before its criterion", stage.name)).collect();
-    let mut problem = first_problem(stage, dir, outcome, &screen_text, [screen.as_ref(), log.as_ref()]);
-    if problem.is_none() {
-        problem = match &series {
-            Some(p) => p.non_finite().first().map(|n| {
-                (FailureKind::Nan, format!("{SERIES_FILE} line {}: {} in column `{}`", n.line, n.value, n.column), None)
-            }),
-            None => Some((FailureKind::NoOutput, format!("{SERIES_FILE} missing or unreadable"), None)),
-        };
-    }
-    if problem.is_none() {
-        problem = stage.restart.as_ref().filter(|r| !dir.join(r).is_file()).map(|r| (FailureKind::NoOutput, format!("{r} was not written"), None));
-    }
+    let (capped_loops, mut warnings) = super::stage_files::capped_loops(stage, &screen_text);
+    let problem = first_problem(stage, dir, outcome, &screen_text, [screen.as_ref(), log.as_ref()])
+        .or_else(|| super::stage_files::output_problem(stage, dir, series.as_ref()).map(|(kind, message)| (kind, message, None)));
     let failure = problem.map(|(kind, message, deck_line)| Failure {
         stage: stage.name.clone(),
         kind,

@@ -24,6 +24,7 @@ pub mod process;
 pub mod critical_path;
 pub mod reuse;
 pub mod schedule;
+pub mod stage_files;
 
 pub use figures::StageFigures;
 pub use output::{

@@ -267,8 +267,7 @@ fn write_counts<C: Cohesion>(dir: &Path, run: &StageRun<C>) -> Result<(), Stop> 
 fn check_stage(stage: &Stage, dir: &Path, wall_s: f64, stop: Option<Stop>) -> StageOutcome {
     let log = std::fs::read_to_string(dir.join(LOG)).unwrap_or_default();
     let series = parse_print_file(&dir.join(SERIES_FILE)).ok();
-    let capped_loops: Vec<String> = markers(&log, "FT4CAL").iter().filter(|m| m.words.first().is_some_and(|w| w == "capped")).map(|m| m.words[1..].join(" ")).collect();
-    let mut warnings: Vec<String> = capped_loops.iter().map(|l| format!("{}: loop `{l}` reached its window cap before its criterion", stage.name)).collect();
+    let (capped_loops, mut warnings) = super::stage_files::capped_loops(stage, &log);
     warnings.extend(markers(&log, "FT4CAL").iter().filter(|m| m.words.first().is_some_and(|w| w == "warning")).map(|m| format!("{}: {}", stage.name, m.words[1..].join(" "))));
     let lost = match &stop {
         Some(Stop::Lost(n, _)) => *n,
@@ -281,13 +280,7 @@ fn check_stage(stage: &Stage, dir: &Path, wall_s: f64, stop: Option<Stop>) -> St
         Stop::Error(m) => (FailureKind::Error, format!("native engine: {m}")),
     });
     if problem.is_none() {
-        problem = match &series {
-            Some(p) => p.non_finite().first().map(|n| (FailureKind::Nan, format!("{SERIES_FILE} line {}: {} in column `{}`", n.line, n.value, n.column))),
-            None => Some((FailureKind::NoOutput, format!("{SERIES_FILE} missing or unreadable"))),
-        };
-    }
-    if problem.is_none() {
-        problem = stage.restart.as_ref().filter(|r| !dir.join(r).is_file()).map(|r| (FailureKind::NoOutput, format!("{r} was not written")));
+        problem = super::stage_files::output_problem(stage, dir, series.as_ref());
     }
     let failure = problem.map(|(kind, message)| Failure { stage: stage.name.clone(), kind, message, deck_line: None, log: format!("{}/{LOG}", stage.name) });
     let counts: serde_json::Value = std::fs::read(dir.join(COUNTS)).ok().and_then(|t| serde_json::from_slice(&t).ok()).unwrap_or_default();
