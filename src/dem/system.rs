@@ -71,14 +71,14 @@ pub struct ContactSample {
 }
 
 /// What the force pass leaves in a listed pair's slot (meaningful when
-/// the pair touches: see `System::pair_touching`).
+/// the pair touches: see `System::pair_touching`). Kept small (72 bytes):
+/// the slots are written every step, and the recorded contacts, when
+/// asked for, go to a buffer of their own.
 #[derive(Debug, Clone, Copy, Default)]
 struct PairOutcome {
     force_i: Vec3,
     torque_i: Vec3,
     torque_j: Vec3,
-    /// The contact as recorded (only filled when contacts are recorded).
-    sample: Option<ContactSample>,
 }
 
 /// Pairs per parallel task: below this, splitting costs more than it saves.
@@ -111,6 +111,8 @@ pub struct System<C: Cohesion> {
     /// History and outcome of each listed pair, aligned with the list.
     pair_history: Vec<ContactHistory<C::History>>,
     pair_out: Vec<PairOutcome>,
+    /// Each listed pair's recorded contact (only while contacts are recorded).
+    pair_samples: Vec<Option<ContactSample>>,
     /// Which listed pairs touched in the last force pass: a compact array,
     /// so the sum per particle reads the slots of touching pairs only.
     pair_touching: Vec<bool>,
@@ -136,6 +138,7 @@ impl<C: Cohesion> System<C> {
             neighbors: NeighborList::new(),
             pair_history: Vec::new(),
             pair_out: Vec::new(),
+            pair_samples: Vec::new(),
             pair_touching: Vec::new(),
             set_up: false,
         })
@@ -188,8 +191,7 @@ impl<C: Cohesion> System<C> {
         let record = self.record_contacts;
         self.pair_forces(update);
         if record {
-            let samples = self.pair_out.iter().filter_map(|o| o.sample);
-            self.contacts.extend(samples);
+            self.contacts.extend(self.pair_samples.iter().flatten().copied());
         }
         // Walls, each with its own law and history, in wall order.
         let contacts = &mut self.contacts;
@@ -329,25 +331,32 @@ impl<C: Cohesion> System<C> {
         self.pair_out.resize(pairs.len(), PairOutcome::default());
         self.pair_touching.resize(pairs.len(), false);
         let (law, state) = (&self.pair_law, &*p);
-        pairs
-            .par_iter()
-            .zip(self.pair_history.par_iter_mut())
-            .zip(self.pair_out.par_iter_mut())
-            .zip(self.pair_touching.par_iter_mut())
-            .with_min_len(PAIRS_PER_TASK)
-            .for_each(|(((&(i, j), history), out), touching)| {
-                let (i, j) = (i as usize, j as usize);
-                let Some(g) = sphere_sphere::geometry(state.x[i], state.radius[i], state.x[j], state.radius[j]) else {
-                    *history = ContactHistory::default();
-                    *touching = false;
-                    out.sample = None;
-                    return;
-                };
-                *touching = true;
-                let c = law.evaluate(&g, &state.body(i), &Partner::Particle(state.body(j)), history, dt, update);
-                let sample = record.then(|| ContactSample::new(i, ContactPartner::Particle(j), &g, &c));
-                *out = PairOutcome { force_i: c.force_i, torque_i: c.torque_i, torque_j: c.torque_j, sample };
+        // One pair's forces and, when recorded, its contact; a pair that
+        // does not touch starts afresh.
+        let evaluate = |&(i, j): &(u32, u32), history: &mut ContactHistory<C::History>, out: &mut PairOutcome, touching: &mut bool| {
+            let (i, j) = (i as usize, j as usize);
+            let Some(g) = sphere_sphere::geometry(state.x[i], state.radius[i], state.x[j], state.radius[j]) else {
+                *history = ContactHistory::default();
+                *touching = false;
+                return None;
+            };
+            *touching = true;
+            let c = law.evaluate(&g, &state.body(i), &Partner::Particle(state.body(j)), history, dt, update);
+            *out = PairOutcome { force_i: c.force_i, torque_i: c.torque_i, torque_j: c.torque_j };
+            record.then(|| ContactSample::new(i, ContactPartner::Particle(j), &g, &c))
+        };
+        let slots = pairs.par_iter().zip(self.pair_history.par_iter_mut()).zip(self.pair_out.par_iter_mut()).zip(self.pair_touching.par_iter_mut());
+        if record {
+            self.pair_samples.resize(pairs.len(), None);
+            slots.zip(self.pair_samples.par_iter_mut()).with_min_len(PAIRS_PER_TASK).for_each(|((((pair, history), out), touching), sample)| {
+                *sample = evaluate(pair, history, out, touching);
             });
+        } else {
+            self.pair_samples.clear();
+            slots.with_min_len(PAIRS_PER_TASK).for_each(|(((pair, history), out), touching)| {
+                evaluate(pair, history, out, touching);
+            });
+        }
         let (neighbors, outcomes, touching) = (&self.neighbors, &self.pair_out, &self.pair_touching);
         p.f.par_iter_mut().zip(p.torque.par_iter_mut()).enumerate().with_min_len(PARTICLES_PER_TASK).for_each(|(k, (f, t))| {
             for &(pair, side) in neighbors.incident(k) {
