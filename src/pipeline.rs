@@ -48,7 +48,7 @@ pub const RESPONSES_FILE: &str = "responses.json";
 /// write `out_dir/responses.json`.
 pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Path) -> Result<RunOutput, EngineError> {
     let started = Instant::now();
-    let plan = opts.plan(scene)?;
+    let plan = opts.plan_for(scene, runner)?;
     let engine = runner.engine(scene, &plan)?;
     let inputs = inputs_of(scene, &plan.manifest, opts, engine.as_ref())?;
     engine.prepare(&plan, out_dir)?;
@@ -96,7 +96,7 @@ pub fn run_scene(scene: &Scene, runner: Runner, opts: &RunOptions, out_dir: &Pat
 /// without running it: the provenance key a finished run must carry to be
 /// reused (docs/cli-and-files.md#provenance-keys).
 pub fn run_inputs(scene: &Scene, runner: Runner, opts: &RunOptions) -> Result<RunInputs, EngineError> {
-    let plan = opts.plan(scene)?;
+    let plan = opts.plan_for(scene, runner)?;
     let engine = runner.engine(scene, &plan)?;
     inputs_of(scene, &plan.manifest, opts, engine.as_ref())
 }

@@ -167,12 +167,19 @@ impl RunOptions {
         self.ranks.unwrap_or(scene.numerics.ranks)
     }
 
-    /// The plan of `scene` under these options: its tests, each stage on
-    /// the ranks planned within `jobs` (under `auto`, one rank each when no
-    /// MPI launcher is found: the plan may widen only what can start).
+    /// The plan of `scene` under these options for LIGGGHTS ([`RunOptions::plan_for`]).
     pub fn plan(&self, scene: &Scene) -> Result<Plan, crate::deck::DeckError> {
+        self.plan_for(scene, Runner::Liggghts)
+    }
+
+    /// The plan of `scene` under these options for `runner`: its tests,
+    /// each stage on the ranks planned within `jobs`. Under `auto`, a
+    /// LIGGGHTS stage gets one rank when no MPI launcher is found (the plan
+    /// may widen only what can start); a native stage's ranks are threads
+    /// and need no launcher.
+    pub fn plan_for(&self, scene: &Scene, runner: Runner) -> Result<Plan, crate::deck::DeckError> {
         let ranks = match self.ranks_for(scene) {
-            Ranks::Auto if self.jobs > 1 && !liggghts::can_run_ranks(scene) => Ranks::Fixed(1),
+            Ranks::Auto if self.jobs > 1 && runner == Runner::Liggghts && !liggghts::can_run_ranks(scene) => Ranks::Fixed(1),
             r => r,
         };
         crate::ft4::plan(scene, self.tests.as_deref(), ranks, self.jobs)
@@ -221,5 +228,8 @@ mod tests {
         assert!(without.manifest.stages.iter().all(|s| s.ranks == 1));
         let fixed = RunOptions { ranks: Some(Ranks::Fixed(2)), ..opts.clone() }.plan(&scene("/nonexistent/mpirun")).unwrap();
         assert!(fixed.manifest.stages.iter().all(|s| s.ranks == 2));
+        // The native engine's ranks are threads: `auto` widens them without a launcher.
+        let native = opts.plan_for(&scene("/nonexistent/mpirun"), Runner::Native).unwrap();
+        assert!(native.manifest.stages.iter().any(|s| s.ranks == 2));
     }
 }

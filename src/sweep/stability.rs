@@ -272,7 +272,7 @@ pub fn run(scene: &Scene, o: &StabilityOptions, runner: Runner, opts: &RunOption
             }
             let label = format!("{}/dt={f}", st.as_str());
             let dir = out_dir.join(&label);
-            let plan = run_opts.plan(&s)
+            let plan = run_opts.plan_for(&s, runner)
                 .map_err(|e| StabilityError::Engine { label: label.clone(), source: e.into() })?;
             seed_reused_stages(&first_ref, &dir, kinds, &plan)?;
             let t0 = std::time::Instant::now();
