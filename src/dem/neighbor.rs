@@ -206,11 +206,10 @@ impl NeighborList {
     /// [`NeighborList::renumber`] put the particles to remove last), and
     /// their `slots`; the next [`NeighborList::update`] rebuilds.
     pub fn truncate<T>(&mut self, n: usize, slots: &mut Vec<T>) {
-        let keep: Vec<bool> = self.pairs.iter().map(|&(_, j)| (j as usize) < n).collect();
-        let mut k = keep.iter();
-        self.pairs.retain(|_| *k.next().unwrap_or(&false));
-        let mut k = keep.iter();
-        slots.retain(|_| *k.next().unwrap_or(&false));
+        // j > i, so a pair is kept when j is.
+        let mut pairs = self.pairs.iter();
+        slots.retain(|_| pairs.next().is_some_and(|&(_, j)| (j as usize) < n));
+        self.pairs.retain(|&(_, j)| (j as usize) < n);
         self.x_built.clear();
     }
 

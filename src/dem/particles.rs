@@ -115,6 +115,11 @@ impl Particles {
         self.mass.truncate(n);
     }
 
+    /// The highest centre z [m] (`f64::MIN` for no particles).
+    pub fn highest_centre_m(&self) -> f64 {
+        self.x.iter().map(|x| x.z).fold(f64::MIN, f64::max)
+    }
+
     /// The largest speed |v| [m/s] (0 for no particles).
     pub fn max_speed(&self) -> f64 {
         self.v.iter().map(|v| v.norm2()).fold(0.0, f64::max).sqrt()

@@ -71,9 +71,10 @@ pub struct ContactSample {
 }
 
 /// What the force pass leaves in a listed pair's slot (meaningful when
-/// the pair touches: see `System::pair_touching`). Kept small (72 bytes):
-/// the slots are written every step, and the recorded contacts, when
-/// asked for, go to a buffer of their own.
+/// the pair touches: see `System::pair_touching`). Kept small (72 bytes,
+/// `size_of`; 192 with the recorded contact it used to carry): the slots
+/// are written every step, and the recorded contacts, when asked for, go
+/// to a buffer of their own.
 #[derive(Debug, Clone, Copy, Default)]
 struct PairOutcome {
     force_i: Vec3,
@@ -225,11 +226,12 @@ impl<C: Cohesion> System<C> {
     /// particles go with them. Returns how many were removed.
     pub fn remove_particles(&mut self, keep: &[bool]) -> usize {
         let n = self.particles.len();
-        let order: Vec<usize> = (0..n).filter(|&k| keep.get(k).copied().unwrap_or(true)).chain((0..n).filter(|&k| !keep.get(k).copied().unwrap_or(true))).collect();
-        let kept = n - keep.iter().take(n).filter(|&&k| !k).count();
+        let (mut order, removed): (Vec<usize>, Vec<usize>) = (0..n).partition(|&k| keep.get(k).copied().unwrap_or(true));
+        let kept = order.len();
         if kept == n {
             return 0;
         }
+        order.extend(removed);
         self.particles.permute(&order);
         // Kept particles keep their relative order, so no kept pair swaps sides.
         self.neighbors.renumber(&order, &mut self.pair_history, |h| h.shear = -h.shear);
@@ -524,8 +526,9 @@ mod tests {
     }
 
     /// The drag F = −m c v is what `fix addforce` adds: a free particle's
-    /// velocity decays as (1 − c dt/2)/(1 + c dt/2) per step, to first
-    /// order in c·dt, e^(−c t).
+    /// velocity decays as e^(−c t). At c·dt = 1e-3 the integrator, which
+    /// evaluates the drag on the half-step velocity, lags the exponential by
+    /// 4.8e-4 relative after 1 000 steps (measured); the tolerance is 1e-3.
     #[test]
     fn the_settling_drag_slows_a_free_particle_exponentially() {
         let m = Elastic::new(25e6, 0.3).unwrap();

@@ -42,7 +42,7 @@ use std::time::Duration;
 pub enum Runner {
     /// Debian's LIGGGHTS (with the ft4cal plugin driver for plugin models).
     Liggghts,
-    /// The native Rust DEM (the fill, conditioning and compression so far).
+    /// The native Rust DEM (cohesion models none and sjkr2).
     Native,
 }
 
@@ -55,7 +55,6 @@ impl Runner {
             Runner::Native => Ok(Box::new(native::Native::new(scene, plan)?)),
         }
     }
-
 
     /// `liggghts` or `native`.
     pub fn as_str(self) -> &'static str {

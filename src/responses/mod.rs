@@ -86,7 +86,7 @@ pub use stress::{
     LINEAR_TORQUE_FACTOR, UNIFORM_TORQUE_FACTOR, shear_stress_from_torque_pa, shear_stress_from_torque_with, shear_stress_series_pa,
 };
 pub use wall::{WallFriction, wall_friction};
-pub use yield_rule::{PlateauRule, YieldDetection, YieldKind, YieldRule, detect_yield, window_means};
+pub use yield_rule::{PlateauRule, YieldDetection, YieldKind, YieldRule, YieldWatch, detect_yield, window_means};
 
 #[cfg(test)]
 mod testutil;

@@ -134,6 +134,61 @@ fn post_peak_drop(m: &[f64], best: usize, n: usize, noise: f64, rise: f64, sds: 
     (drop / m[best], significant)
 }
 
+/// The stop rule, one window mean at a time (see the module doc): what
+/// [`detect_yield`] applies to a series and the native engine's yield
+/// stage applies as it runs, as the yield deck does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct YieldWatch {
+    /// Windows seen, the 0-based window of the largest mean and that mean,
+    /// the reference r and the 0-based window of the last step up.
+    windows: usize,
+    best: usize,
+    max: f64,
+    reference: f64,
+    step_up: usize,
+}
+
+impl Default for YieldWatch {
+    fn default() -> Self {
+        YieldWatch { windows: 0, best: 0, max: f64::NEG_INFINITY, reference: f64::NEG_INFINITY, step_up: 0 }
+    }
+}
+
+impl YieldWatch {
+    /// Take the mean `m` of the next window; the kind of yield point it
+    /// confirms under `rule`, if any.
+    pub fn push(&mut self, m: f64, rule: &YieldRule) -> Option<YieldKind> {
+        let n = self.windows;
+        self.windows += 1;
+        if m > self.max {
+            (self.best, self.max) = (n, m);
+        }
+        let rise = rule.plateau.map_or(0.0, |p| p.rise);
+        if m > (1.0 + rise) * self.reference {
+            (self.reference, self.step_up) = (m, n);
+        }
+        if n < rule.ramp_windows {
+            None
+        } else if m < (1.0 - rule.peak_drop) * self.max {
+            Some(YieldKind::Peak)
+        } else if rule.plateau.is_some_and(|p| n - self.step_up >= p.windows) {
+            Some(YieldKind::Plateau)
+        } else {
+            None
+        }
+    }
+
+    /// The 0-based window of the largest mean so far, and that mean.
+    pub fn best(&self) -> (usize, f64) {
+        (self.best, self.max)
+    }
+
+    /// The 0-based window of the last step up.
+    pub fn step_up(&self) -> usize {
+        self.step_up
+    }
+}
+
 /// Means of consecutive blocks of `n` values; a trailing partial block is
 /// dropped.
 pub fn window_means(values: &[f64], n: usize) -> Vec<f64> {
@@ -187,26 +242,10 @@ pub fn detect_yield(
     }
     let m = window_means(tau, spw);
     let rise = rule.plateau.map_or(0.0, |p| p.rise);
-    let (mut best, mut reference, mut step_up) = (0usize, f64::NEG_INFINITY, 0usize);
+    let mut watch = YieldWatch::default();
     for n in 0..m.len() {
-        if m[n] > m[best] {
-            best = n;
-        }
-        if m[n] > (1.0 + rise) * reference {
-            reference = m[n];
-            step_up = n;
-        }
-        if n < rule.ramp_windows {
-            continue;
-        }
-        let kind = if m[n] < (1.0 - rule.peak_drop) * m[best] {
-            Some(YieldKind::Peak)
-        } else if rule.plateau.is_some_and(|p| n - step_up >= p.windows) {
-            Some(YieldKind::Plateau)
-        } else {
-            None
-        };
-        if let Some(kind) = kind {
+        if let Some(kind) = watch.push(m[n], rule) {
+            let best = watch.best().0;
             let block = best * spw..(best + 1) * spw;
             let noise = window_noise(&m[rule.ramp_windows.min(n)..=n]);
             let (drop, softened) = post_peak_drop(&m, best, n, noise, rise, rule.softening_sds);
@@ -233,8 +272,9 @@ pub fn detect_yield(
         }
     }
     let last = m.len().saturating_sub(1);
+    let best = watch.best().0;
     let trend = if rule.plateau.is_some() {
-        format!("it last rose by more than {rise} at window {}", step_up + 1)
+        format!("it last rose by more than {rise} at window {}", watch.step_up() + 1)
     } else {
         "plateaus are not accepted (yield_rule = \"peak\")".to_string()
     };

@@ -62,7 +62,7 @@ pub fn run<C: Cohesion>(run: &mut StageRun<C>, p: &Condition, blade_stl: &str, l
     stepper.blade = None;
     stepper.settling.ke = WindowMean::default();
     settle(run, &mut stepper, p.settle.settle_ke, p.settle.max_settle_windows)?;
-    run.split(&p.settle.split);
+    run.split(p.settle.split);
     run.phase = 1.0;
     run.advance(p.common.window, &mut stepper)?;
     let p = &run.sys.particles;

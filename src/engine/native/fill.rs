@@ -136,7 +136,7 @@ pub fn run<C: Cohesion>(run: &mut StageRun<C>, p: &Fill) -> Result<(), Stop> {
     let mut stepper = Settling { sample_every: p.common.sample_every, ke: WindowMean::default() };
     settle(run, &mut stepper, p.settle.settle_ke, p.settle.max_settle_windows)?;
     if p.split_here {
-        run.split(&p.settle.split);
+        run.split(p.settle.split);
     }
     run.sys.drag_per_s = 0.0;
     run.phase = 1.0;

@@ -15,9 +15,10 @@
 //! With `numerics.dumps = true` a stage also writes VTK files of the
 //! particles and meshes every window, for ParaView ([`vtk`]).
 //!
-//! A stage runs in a thread of its own on a rayon pool of as many threads
-//! as the stage has ranks; its results do not depend on the thread count
-//! (the DEM sums forces in a fixed order).
+//! A stage runs in a thread of its own on a rayon pool of
+//! `RAYON_NUM_THREADS` threads, else as many as the stage has ranks; its
+//! results do not depend on the thread count (the DEM sums forces in a
+//! fixed order).
 
 mod compress;
 mod condition;
@@ -200,32 +201,32 @@ impl Job<'_> {
             }
             StageKind::Condition { .. } => {
                 let mut run = stage(condition::COLUMNS);
-                let ended = params::of(name, values).map_err(Stop::Error).and_then(|p| condition::run(&mut run, &p, self.mesh("blade.stl")?, law));
+                let ended = params::of(name, values).map_err(Stop::Error).and_then(|p| condition::run(&mut run, &p, self.mesh()?, law));
                 (run, ended)
             }
             StageKind::Compress { .. } => {
                 let p: params::Compress = params::of(name, values).map_err(Stop::Error)?;
                 let mut run = stage(tool::columns(p.tool.track_z));
-                let ended = compress::run(&mut run, &p, self.mesh(&p.tool.file)?, tool_law(&p.tool));
+                let ended = compress::run(&mut run, &p, self.mesh()?, tool_law(&p.tool));
                 (run, ended)
             }
             StageKind::Wallfric { .. } => {
                 let p: params::Wallfric = params::of(name, values).map_err(Stop::Error)?;
                 let mut run = stage(tool::columns(p.tool.track_z));
-                let ended = wallfric::run(&mut run, &p, self.mesh(&p.tool.file)?, tool_law(&p.tool));
+                let ended = wallfric::run(&mut run, &p, self.mesh()?, tool_law(&p.tool));
                 (run, ended)
             }
             StageKind::ShearPre { .. } => {
                 let p: params::ShearPre = params::of(name, values).map_err(Stop::Error)?;
                 let mut run = stage(tool::columns(p.tool.track_z));
-                let ended = shear::pre(&mut run, &p, self.mesh(&p.tool.file)?, tool_law(&p.tool)).map(|place| head = Some(place));
+                let ended = shear::pre(&mut run, &p, self.mesh()?, tool_law(&p.tool)).map(|place| head = Some(place));
                 (run, ended)
             }
             StageKind::ShearYield { .. } => {
                 let p: params::ShearYield = params::of(name, values).map_err(Stop::Error)?;
                 let place = head.ok_or_else(|| Stop::Error(format!("stage {name}: the pre-shear's state has no shear head")))?;
                 let mut run = stage(tool::columns(p.tool.track_z));
-                let ended = shear::yield_point(&mut run, &p, self.mesh(&p.tool.file)?, place, tool_law(&p.tool));
+                let ended = shear::yield_point(&mut run, &p, self.mesh()?, place, tool_law(&p.tool));
                 (run, ended)
             }
         };
@@ -248,10 +249,13 @@ impl Job<'_> {
         Ok(state)
     }
 
-    /// The STL text of mesh `file` of the plan.
-    fn mesh(&self, file: &str) -> Result<&str, Stop> {
+    /// The STL text of the one mesh this stage's deck reads (its tool).
+    fn mesh(&self) -> Result<&str, Stop> {
         let plan = &self.inner.plan;
-        plan.manifest.meshes.iter().position(|m| m.file == file).map(|k| plan.meshes[k].as_str()).ok_or_else(|| Stop::Error(format!("the plan has no mesh {file}")))
+        let [file] = &self.stage.meshes[..] else {
+            return Err(Stop::Error(format!("stage {} reads {} meshes; a native tool stage reads one", self.stage.name, self.stage.meshes.len())));
+        };
+        plan.manifest.meshes.iter().position(|m| &m.file == file).map(|k| plan.meshes[k].as_str()).ok_or_else(|| Stop::Error(format!("the plan has no mesh {file}")))
     }
 }
 
@@ -274,7 +278,7 @@ fn check_stage(stage: &Stage, dir: &Path, wall_s: f64, stop: Option<Stop>) -> St
         _ => 0,
     };
     let mut problem = stop.map(|s| match s {
-        Stop::Timeout(_) => (FailureKind::Timeout, format!("stopped after {wall_s:.0} s (stage time-out)")),
+        Stop::Timeout => (FailureKind::Timeout, format!("stopped after {wall_s:.0} s (stage time-out)")),
         Stop::NonFinite(m) => (FailureKind::Nan, format!("native engine: {m}")),
         Stop::Lost(_, m) => (FailureKind::LostAtoms, format!("native engine: {m}")),
         Stop::Error(m) => (FailureKind::Error, format!("native engine: {m}")),

@@ -64,8 +64,8 @@ pub struct FillSeeds {
 pub struct Settle {
     pub settle_ke: f64,
     pub max_settle_windows: u64,
-    /// `top` or `centre` (`common/split.tera`).
-    pub split: String,
+    /// How the excess is split off at the rim (`common/split.tera`).
+    pub split: crate::config::scene::SplitRule,
 }
 
 /// The fill (`templates/fill.tera`).
@@ -112,8 +112,6 @@ pub struct Condition {
 /// A tool driven by the normal-stress controller (`common/tool.tera`).
 #[derive(Debug, Clone, Deserialize)]
 pub struct Tool {
-    /// Mesh file under `meshes/`.
-    pub file: String,
     /// Atom type: 2 wall material, 3 the shear head (particle material).
     #[serde(rename = "type")]
     pub atom_type: u32,
@@ -139,20 +137,52 @@ pub struct SetPoint {
 /// A quantity whose least-squares drift a hold tests (`macros.tera`, `hold`).
 #[derive(Debug, Clone, Deserialize)]
 pub struct Steadiness {
-    /// Which window mean: `zw` (the tool height) or `tauw` (τ).
-    pub q: String,
+    /// Which window mean.
+    pub q: WindowQuantity,
     /// Relative tolerance and the scale it is relative to.
     pub tol: f64,
     pub scale: Scale,
 }
 
+/// A tool's window mean, by its deck variable.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+pub enum WindowQuantity {
+    /// The tool height (`zw`).
+    #[serde(rename = "zw")]
+    Height,
+    /// τ (`tauw`).
+    #[serde(rename = "tauw")]
+    Tau,
+}
+
 /// The scale of a steadiness tolerance: a number, or the deck expression
-/// `abs(v_tauw)` (the current window mean of |τ|).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+/// `abs(v_tauw)`, the current window mean of |τ|. Any other expression is
+/// refused when the parameters are read, before the stage runs.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(try_from = "ScaleText")]
 pub enum Scale {
     Value(f64),
+    CurrentTau,
+}
+
+/// A scale as the deck context writes it.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum ScaleText {
+    Value(f64),
     Expression(String),
+}
+
+impl TryFrom<ScaleText> for Scale {
+    type Error = String;
+
+    fn try_from(s: ScaleText) -> Result<Scale, String> {
+        match s {
+            ScaleText::Value(v) => Ok(Scale::Value(v)),
+            ScaleText::Expression(e) if e == "abs(v_tauw)" => Ok(Scale::CurrentTau),
+            ScaleText::Expression(e) => Err(format!("steadiness scale `{e}` is not one the native engine reads (a number, abs(v_tauw))")),
+        }
+    }
 }
 
 /// The compression (`templates/compress.tera`).
@@ -182,21 +212,6 @@ pub struct ShearPre {
     pub preshear_steady: Vec<Steadiness>,
 }
 
-/// The yield rule the yield decks stop on (`responses::YieldRule`).
-#[derive(Debug, Clone, Deserialize)]
-pub struct Rule {
-    pub ramp_windows: u64,
-    pub peak_drop: f64,
-    pub plateau: Option<Plateau>,
-}
-
-/// A plateau: `windows` windows without a rise above `rise`.
-#[derive(Debug, Clone, Deserialize)]
-pub struct Plateau {
-    pub rise: f64,
-    pub windows: u64,
-}
-
 /// One yield point (`templates/shear_yield.tera`).
 #[derive(Debug, Clone, Deserialize)]
 pub struct ShearYield {
@@ -210,7 +225,8 @@ pub struct ShearYield {
     pub peak_window: u64,
     pub ramp_steps: u64,
     pub max_peak_windows: u64,
-    pub rule: Rule,
+    /// The rule the yield deck stops on and the extraction applies.
+    pub rule: crate::responses::YieldRule,
 }
 
 /// One wall-friction step: normal stress, the disc's spin, the speed bound.
@@ -236,4 +252,22 @@ pub struct Wallfric {
 /// Read the parameters of stage `stage` as `T`.
 pub fn of<T: serde::de::DeserializeOwned>(stage: &str, values: &serde_json::Value) -> Result<T, String> {
     T::deserialize(values).map_err(|e| format!("stage `{stage}`: its deck parameters lack what the native engine reads: {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A steadiness test reads as typed values, and a scale the native
+    /// engine does not know is refused when the parameters are read.
+    #[test]
+    fn steadiness_reads_typed_and_refuses_unknown_scales() {
+        let s: Steadiness = serde_json::from_str(r#"{"q": "tauw", "scale": "abs(v_tauw)", "tol": 0.03}"#).unwrap();
+        assert_eq!((s.q, s.scale), (WindowQuantity::Tau, Scale::CurrentTau));
+        let s: Steadiness = serde_json::from_str(r#"{"q": "zw", "scale": 0.02, "tol": 1e-3}"#).unwrap();
+        assert_eq!((s.q, s.scale), (WindowQuantity::Height, Scale::Value(0.02)));
+        let e = serde_json::from_str::<Steadiness>(r#"{"q": "zw", "scale": "v_sigw", "tol": 1e-3}"#).unwrap_err().to_string();
+        assert!(e.contains("v_sigw") && e.contains("abs(v_tauw)"), "{e}");
+        assert!(serde_json::from_str::<Steadiness>(r#"{"q": "fz", "scale": 1.0, "tol": 1e-3}"#).is_err());
+    }
 }

@@ -10,6 +10,7 @@ use super::stage::{StageRun, Stop, ToolPlace};
 use super::tool::{Controller, HoldLimits, Spin, add_mesh, hold, measure, place};
 use crate::dem::contact::ContactLaw;
 use crate::dem::model::cohesion::Cohesion;
+use crate::responses::{YieldKind, YieldWatch};
 
 /// Run the pre-shear on the prepared vessel of `run`; returns where the head ended.
 pub fn pre<C: Cohesion>(run: &mut StageRun<C>, p: &ShearPre, head_stl: &str, law: ContactLaw<C>) -> Result<ToolPlace, Stop> {
@@ -45,33 +46,23 @@ pub fn yield_point<C: Cohesion>(run: &mut StageRun<C>, p: &ShearYield, head_stl:
     ctl.spin = Spin::Ramp { omega: p.omega, from: run.sys.step, steps: p.ramp_steps };
     ctl.sample_every = c.print_every;
     ctl.take();
-    let rule = &p.rule;
-    let (mut tmax, mut tref, mut plateau_at) = (0.0f64, -1.0f64, rule.plateau.as_ref().map_or(0, |q| q.windows + 1));
     run.phase = 1.0;
+    // The extraction's own stop rule, one window at a time.
+    let mut watch = YieldWatch::default();
     let mut kind = None;
     for n in 1..=p.max_peak_windows {
         run.advance(w, &mut ctl)?;
         let win = ctl.take();
         run.say(&format!("FT4CAL window peak {n} sigma={:e} tau={:e}", win.sigma_pa, win.tau_pa));
-        let tau = win.tau_pa;
-        tmax = tmax.max(tau);
-        if let Some(q) = &rule.plateau
-            && tau > (1.0 + q.rise) * tref
-        {
-            (tref, plateau_at) = (tau, n + q.windows);
-        }
-        if n > rule.ramp_windows && tau < (1.0 - rule.peak_drop) * tmax {
-            kind = Some("peak");
-            break;
-        }
-        if rule.plateau.is_some() && n > rule.ramp_windows && n >= plateau_at {
-            kind = Some("plateau");
+        kind = watch.push(win.tau_pa, &p.rule);
+        if kind.is_some() {
             break;
         }
     }
     if kind.is_none() {
         run.say("FT4CAL capped peak");
     }
-    run.say(&format!("FT4CAL measured yield {} tau_max={tmax:e}", kind.unwrap_or("peak")));
+    let label = if kind == Some(YieldKind::Plateau) { "plateau" } else { "peak" };
+    run.say(&format!("FT4CAL measured yield {label} tau_max={:e}", watch.best().1));
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! the split at the rim, and the state a stage hands on (its "restart").
 
 use super::params::Common;
+use crate::config::scene::SplitRule;
 use crate::deck::{FIGURES_FILE, SERIES_FILE};
 use crate::dem::System;
 use crate::dem::contact::ContactHistory;
@@ -18,7 +19,7 @@ use std::time::Instant;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Stop {
     /// Its wall-clock limit passed.
-    Timeout(f64),
+    Timeout,
     /// A position or velocity became NaN or infinite.
     NonFinite(String),
     /// Particles left the domain.
@@ -139,7 +140,7 @@ impl<C: Cohesion> StageRun<C> {
             }
             if step.is_multiple_of(window) && Instant::now() > self.deadline {
                 self.loop_wall_s += started.elapsed().as_secs_f64();
-                return Err(Stop::Timeout(self.loop_wall_s));
+                return Err(Stop::Timeout);
             }
         }
         self.loop_wall_s += started.elapsed().as_secs_f64();
@@ -181,18 +182,23 @@ impl<C: Cohesion> StageRun<C> {
         Ok(())
     }
 
-    /// The FT4 split: remove the particles above the rim (`top`: reaching
-    /// above it, centre + radius > H; `centre`: centres above it).
-    pub fn split(&mut self, rule: &str) -> usize {
+    /// The FT4 split: remove the particles above the rim (`Top`: reaching
+    /// above it, centre + radius > H; `Centre`: centres above it).
+    pub fn split(&mut self, rule: SplitRule) -> usize {
         let h = self.common.vessel_height;
         let p = &self.sys.particles;
-        let keep: Vec<bool> = (0..p.len()).map(|k| if rule == "top" { p.x[k].z + p.radius[k] <= h } else { p.x[k].z <= h }).collect();
+        let keep: Vec<bool> = (0..p.len())
+            .map(|k| match rule {
+                SplitRule::Top => p.x[k].z + p.radius[k] <= h,
+                SplitRule::Centre => p.x[k].z <= h,
+            })
+            .collect();
         self.sys.remove_particles(&keep)
     }
 
     /// The highest particle centre [m] (LIGGGHTS `bound(all,zmax)`).
     pub fn z_top(&self) -> f64 {
-        self.sys.particles.x.iter().map(|x| x.z).fold(f64::MIN, f64::max)
+        self.sys.particles.highest_centre_m()
     }
 
     /// Write series, figures and log into `dir`.
@@ -319,7 +325,7 @@ pub trait KineticMean {
 }
 
 /// The stepper of the settling stages: kinetic energy sampled every
-/// `sample_every` steps; rows `atoms mass ke ztop` (+ `extra`) and `phase`.
+/// `sample_every` steps; rows `atoms mass ke ztop phase`.
 pub struct Settling {
     pub sample_every: u64,
     pub ke: WindowMean,
@@ -340,8 +346,7 @@ impl<C: Cohesion> Stepper<C> for Settling {
 
     fn row(&self, sys: &System<C>, phase: f64) -> Vec<f64> {
         let p = &sys.particles;
-        let ztop = p.x.iter().map(|x| x.z).fold(f64::MIN, f64::max);
-        vec![p.len() as f64, p.mass.iter().sum(), p.kinetic_energy(), ztop, phase]
+        vec![p.len() as f64, p.mass.iter().sum(), p.kinetic_energy(), p.highest_centre_m(), phase]
     }
 }
 

@@ -2,7 +2,7 @@
 //! the normal-stress controller and hold loop of `common/tool.tera` and
 //! `common/macros.tera` (`hold`), term by term.
 
-use super::params::{Common, Scale, Steadiness, Tool};
+use super::params::{Common, Scale, Steadiness, Tool, WindowQuantity};
 use super::stage::{StageRun, Stepper, Stop, WindowMean};
 use crate::dem::contact::ContactLaw;
 use crate::dem::contact::sphere_triangle::Triangle;
@@ -12,9 +12,9 @@ use crate::dem::walls::{AxialMotion, Wall, WallShape};
 use crate::dem::{System, Vec3};
 
 /// The triangles of an ASCII STL as ft4cal writes it (`deck::mesh::to_stl`):
-/// every `vertex x y z` line, three per facet, shifted up by `dz` [m] (the
-/// decks' `move 0 0 dz`). The same 9-digit text LIGGGHTS reads.
-pub fn triangles(stl: &str, dz: f64) -> Result<Vec<Triangle>, String> {
+/// every `vertex x y z` line, three per facet. The same 9-digit text
+/// LIGGGHTS reads.
+pub fn triangles(stl: &str) -> Result<Vec<Triangle>, String> {
     let mut corners: Vec<Vec3> = Vec::new();
     for (n, line) in stl.lines().enumerate() {
         let mut words = line.split_whitespace();
@@ -23,7 +23,7 @@ pub fn triangles(stl: &str, dz: f64) -> Result<Vec<Triangle>, String> {
         }
         let xyz: Vec<f64> = words.map(str::parse::<f64>).collect::<Result<_, _>>().map_err(|e| format!("STL line {}: {e}", n + 1))?;
         let [x, y, z] = xyz[..] else { return Err(format!("STL line {}: a vertex needs 3 coordinates", n + 1)) };
-        corners.push(Vec3::new(x, y, z + dz));
+        corners.push(Vec3::new(x, y, z));
     }
     if corners.is_empty() || !corners.len().is_multiple_of(3) {
         return Err(format!("STL with {} vertices: not whole triangles", corners.len()));
@@ -32,9 +32,10 @@ pub fn triangles(stl: &str, dz: f64) -> Result<Vec<Triangle>, String> {
 }
 
 /// Add the mesh `stl`, turned by `angle` [rad] about the vessel axis and
-/// raised by `dz` [m], to `sys` with `law`; returns its wall index.
+/// raised by `dz` [m] (the decks' `move 0 0 dz`), to `sys` with `law`;
+/// returns its wall index.
 pub fn add_mesh<C: Cohesion>(sys: &mut System<C>, stl: &str, dz: f64, angle: f64, law: ContactLaw<C>) -> Result<usize, Stop> {
-    let mut mesh = Mesh::new(triangles(stl, 0.0).map_err(Stop::Error)?).map_err(|e| Stop::Error(e.to_string()))?;
+    let mut mesh = Mesh::new(triangles(stl).map_err(Stop::Error)?).map_err(|e| Stop::Error(e.to_string()))?;
     mesh.move_axially(dz, angle);
     sys.walls.push(Wall::new(WallShape::Mesh(mesh), law));
     Ok(sys.walls.len() - 1)
@@ -209,13 +210,12 @@ pub fn columns(track_z: bool) -> &'static str {
     if track_z { "target_pa fz tz z omega phase" } else { "target_pa fz tz omega phase" }
 }
 
-/// The least-squares drift over the span of `m` (oldest first):
-/// D = (n−1)·Σ x_i m_i / Σ x_i², x_i = i − (n−1)/2 (`macros.tera`, `hold`).
+/// The least-squares drift over the span of `m` (oldest first, at least
+/// two windows): the slope of the line through (i, m_i) times the span
+/// n − 1 (`macros.tera`, `hold`).
 pub fn drift(m: &[f64]) -> f64 {
-    let n = m.len() as f64;
-    let half = (n - 1.0) / 2.0;
-    let sx2 = n * (n * n - 1.0) / 12.0;
-    (n - 1.0) * m.iter().enumerate().map(|(i, v)| (i as f64 - half) * v).sum::<f64>() / sx2
+    let index: Vec<f64> = (0..m.len()).map(|i| i as f64).collect();
+    crate::responses::stats::fit_line("window means", &index, m).map_or(f64::NAN, |f| f.slope * (m.len() - 1) as f64)
 }
 
 /// How long a hold may and must run, in windows.
@@ -247,15 +247,13 @@ pub fn hold<C: Cohesion>(run: &mut StageRun<C>, ctl: &mut Controller, label: &st
         let last = errors.len().saturating_sub(span);
         let mut steady_now = errors.len() >= span;
         for s in steady {
-            let series = match s.q.as_str() {
-                "zw" => &heights[last..],
-                "tauw" => &taus[last..],
-                other => return Err(Stop::Error(format!("hold `{label}`: no window mean `{other}` (zw, tauw)"))),
+            let series = match s.q {
+                WindowQuantity::Height => &heights[last..],
+                WindowQuantity::Tau => &taus[last..],
             };
-            let scale = match &s.scale {
-                Scale::Value(v) => *v,
-                Scale::Expression(e) if e == "abs(v_tauw)" => w.tau_pa.abs(),
-                Scale::Expression(e) => return Err(Stop::Error(format!("hold `{label}`: scale `{e}` is not one the native engine reads (a number, abs(v_tauw))"))),
+            let scale = match s.scale {
+                Scale::Value(v) => v,
+                Scale::CurrentTau => w.tau_pa.abs(),
             };
             steady_now &= drift(series).abs() < s.tol * scale;
         }
@@ -292,10 +290,15 @@ mod tests {
 
     #[test]
     fn stl_triangles_are_read_and_moved() {
+        use crate::dem::material::{Elastic, PairCoefficients};
         let stl = crate::deck::mesh::to_stl("disc", &crate::deck::mesh::disc(0.01, 0.0, 1, false));
-        let t = triangles(&stl, 0.005).unwrap();
-        assert_eq!(t.len(), 6);
-        assert!(t.iter().flat_map(|t| t.corners).all(|c| (c.z - 0.005).abs() < 1e-12));
-        assert!(triangles("solid x\n  vertex 1 2\n", 0.0).unwrap_err().contains("3 coordinates"));
+        assert_eq!(triangles(&stl).unwrap().len(), 6);
+        let m = Elastic::new(25e6, 0.3).unwrap();
+        let law = ContactLaw::new(PairCoefficients::new(m, m, 0.5, 0.3).unwrap(), crate::dem::model::cohesion::NoCohesion);
+        let mut sys = System::new(law, 1e-7).unwrap();
+        let w = add_mesh(&mut sys, &stl, 0.005, 0.0, law).unwrap();
+        let WallShape::Mesh(mesh) = &sys.walls[w].shape else { panic!("a mesh wall") };
+        assert!(mesh.triangles().iter().flat_map(|t| t.corners).all(|c| (c.z - 0.005).abs() < 1e-12));
+        assert!(triangles("solid x\n  vertex 1 2\n").unwrap_err().contains("3 coordinates"));
     }
 }
