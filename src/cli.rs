@@ -119,7 +119,7 @@ pub enum ReportFormat {
 pub enum RunnerArg {
     /// Debian's LIGGGHTS (with the ft4cal plugin driver when a plugin model is used).
     Liggghts,
-    /// The native Rust DEM: not yet able to run whole FT4 scenes (refused; see `crosscheck`).
+    /// The native Rust DEM: runs every stage itself, without LIGGGHTS (cohesion none or sjkr2, no rolling resistance; others refused).
     Native,
 }
 

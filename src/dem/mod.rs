@@ -30,6 +30,7 @@ pub mod mesh;
 pub mod mesh_bins;
 pub mod model;
 pub mod neighbor;
+pub mod pair_blocks;
 pub mod particles;
 #[cfg(test)]
 mod physics_tests;

@@ -12,27 +12,19 @@
 //!
 //! The pairs are sorted by (i, j). Each pair keeps a slot, whose contact
 //! history a rebuild carries over to the same pair in the new list
-//! ([`NeighborList::update`]). The list also holds, per particle, the pairs
-//! it belongs to in pair order ([`NeighborList::incident`]), so forces can be
-//! summed per particle in the same order for any thread count.
+//! ([`NeighborList::update`]). Each build also cuts the pairs into blocks
+//! ([`PairBlocks`]), so the force loop can run on several threads with the
+//! same result for any thread count.
 //!
 //! Buffers are reused between builds: after the first builds, a rebuild
 //! allocates only when the number of pairs grows past every earlier count.
 
 use super::Vec3;
+use super::pair_blocks::PairBlocks;
 
 /// Largest number of cells per particle the grid may have; a sparse cloud
 /// with a large bounding box gets larger cells instead.
 const MAX_CELLS_PER_PARTICLE: usize = 8;
-
-/// Which side of a pair a particle is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Side {
-    /// The first particle, i (the contact force is computed on it).
-    I,
-    /// The second particle, j (it receives −F).
-    J,
-}
 
 /// A Verlet list of particle pairs, built from a cell list.
 #[derive(Debug, Clone, Default)]
@@ -44,10 +36,8 @@ pub struct NeighborList {
     old_pairs: Vec<(u32, u32)>,
     /// Positions at the last build [m].
     x_built: Vec<Vec3>,
-    /// Per particle, `incident_start[k]..incident_start[k + 1]` indexes
-    /// `incident`: (pair index, side), in pair order.
-    incident_start: Vec<u32>,
-    incident: Vec<(u32, Side)>,
+    /// The pairs' blocks for the force loop.
+    blocks: PairBlocks,
     /// Cell list: particles sorted by cell, and where each cell starts.
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
@@ -106,8 +96,7 @@ impl NeighborList {
             pairs: Vec::new(),
             old_pairs: Vec::new(),
             x_built: Vec::new(),
-            incident_start: vec![0],
-            incident: Vec::new(),
+            blocks: PairBlocks::default(),
             cell_of: Vec::new(),
             cell_start: Vec::new(),
             by_cell: Vec::new(),
@@ -125,9 +114,9 @@ impl NeighborList {
         &self.pairs
     }
 
-    /// The pairs particle `k` belongs to, in pair order, with its side.
-    pub fn incident(&self, k: usize) -> &[(u32, Side)] {
-        &self.incident[self.incident_start[k] as usize..self.incident_start[k + 1] as usize]
+    /// The blocks of the last build's pairs.
+    pub fn blocks(&self) -> &PairBlocks {
+        &self.blocks
     }
 
     /// Builds so far.
@@ -226,7 +215,7 @@ impl NeighborList {
             self.sort_into_cells(x, &grid);
             self.collect_pairs(x, radius, &grid);
         }
-        self.index_incidence(n);
+        self.blocks.build(&self.pairs, n);
     }
 
     /// Counting sort of the particles by cell.
@@ -277,31 +266,6 @@ impl NeighborList {
                 }
             }
             self.pairs[first..].sort_unstable();
-        }
-    }
-
-    /// Per particle, the pairs it belongs to, in pair order.
-    fn index_incidence(&mut self, n: usize) {
-        self.incident_start.clear();
-        self.incident_start.resize(n + 1, 0);
-        for &(i, j) in &self.pairs {
-            self.incident_start[i as usize + 1] += 1;
-            self.incident_start[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            self.incident_start[k + 1] += self.incident_start[k];
-        }
-        self.incident.clear();
-        self.incident.resize(2 * self.pairs.len(), (0, Side::I));
-        // `cell_of` is free now: use it as the fill cursor per particle.
-        self.cell_of.clear();
-        self.cell_of.extend_from_slice(&self.incident_start[..n]);
-        for (p, &(i, j)) in self.pairs.iter().enumerate() {
-            for (k, side) in [(i, Side::I), (j, Side::J)] {
-                let at = &mut self.cell_of[k as usize];
-                self.incident[*at as usize] = (p as u32, side);
-                *at += 1;
-            }
         }
     }
 }
@@ -421,21 +385,13 @@ mod tests {
     }
 
     #[test]
-    fn incidence_lists_every_pair_twice_in_pair_order() {
+    fn every_build_cuts_its_pairs_into_blocks() {
         let (x, r) = cloud(400, 7);
         let mut list = NeighborList::new();
         list.update(&x, &r, 3e-5, &mut Vec::<u8>::new());
-        let mut seen = 0;
-        for k in 0..x.len() {
-            let inc = list.incident(k);
-            assert!(inc.windows(2).all(|w| w[0].0 < w[1].0), "pair order of {k}");
-            for &(p, side) in inc {
-                let (i, j) = list.pairs()[p as usize];
-                assert_eq!(k as u32, if side == Side::I { i } else { j });
-                seen += 1;
-            }
-        }
-        assert_eq!(seen, 2 * list.pairs().len());
+        let blocks = list.blocks().blocks();
+        assert_eq!(blocks.iter().map(|b| b.pairs.len()).sum::<usize>(), list.pairs().len());
+        assert_eq!(blocks.iter().map(|b| b.particles.len()).sum::<usize>(), x.len());
     }
 
     #[test]

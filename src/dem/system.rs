@@ -4,16 +4,16 @@
 //! forces → `nve/sphere` final).
 //!
 //! Particle pairs come from a Verlet list ([`NeighborList`]). Their forces
-//! are evaluated in parallel, one slot per listed pair, and then summed per
-//! particle in pair order: the result is the same for any thread count, and
-//! the same as a sequential loop over the pairs in (i, j) order.
+//! are evaluated block by block, blocks side by side on the threads, and
+//! each particle sums them in pair order ([`crate::dem::pair_blocks`]):
+//! the result is the same for any thread count, and the same as a
+//! sequential loop over the pairs in (i, j) order.
 
-use rayon::prelude::*;
-
-use super::contact::{ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
+use super::contact::{BodyState, ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
 use super::integrate::NveSphere;
 use super::model::cohesion::Cohesion;
-use super::neighbor::{NeighborList, Side};
+use super::neighbor::NeighborList;
+use super::pair_blocks::{Block, Cut, Kind, run_blocks};
 use super::particles::{ParticleInit, Particles};
 use super::walls::Wall;
 use super::{DemError, Vec3, positive};
@@ -70,21 +70,14 @@ pub struct ContactSample {
     pub force_i: Vec3,
 }
 
-/// What the force pass leaves in a listed pair's slot (meaningful when
-/// the pair touches: see `System::pair_touching`). Kept small (72 bytes,
-/// `size_of`; 192 with the recorded contact it used to carry): the slots
-/// are written every step, and the recorded contacts, when asked for, go
-/// to a buffer of their own.
-#[derive(Debug, Clone, Copy, Default)]
+/// What the first pass of the pair loop leaves for a touching cross pair
+/// (see [`crate::dem::pair_blocks`]): the force on i and both torques.
+#[derive(Debug, Clone, Copy)]
 struct PairOutcome {
     force_i: Vec3,
     torque_i: Vec3,
     torque_j: Vec3,
 }
-
-/// Pairs per parallel task: below this, splitting costs more than it saves.
-const PAIRS_PER_TASK: usize = 512;
-const PARTICLES_PER_TASK: usize = 256;
 
 /// Particles, walls and laws, generic over the cohesion model `C`.
 #[derive(Debug, Clone)]
@@ -109,13 +102,13 @@ pub struct System<C: Cohesion> {
     /// decks' default `skin_fraction`).
     pub skin_m: Option<f64>,
     neighbors: NeighborList,
-    /// History and outcome of each listed pair, aligned with the list.
+    /// History of each listed pair, aligned with the list.
     pair_history: Vec<ContactHistory<C::History>>,
-    pair_out: Vec<PairOutcome>,
+    /// The outcome of each cross pair (`None`: it does not touch).
+    cross_out: Vec<Option<PairOutcome>>,
     /// Each listed pair's recorded contact (only while contacts are recorded).
     pair_samples: Vec<Option<ContactSample>>,
-    /// Which listed pairs touched in the last force pass: a compact array,
-    /// so the sum per particle reads the slots of touching pairs only.
+    /// Which listed pairs touched in the last force pass.
     pair_touching: Vec<bool>,
     set_up: bool,
 }
@@ -138,7 +131,7 @@ impl<C: Cohesion> System<C> {
             skin_m: None,
             neighbors: NeighborList::new(),
             pair_history: Vec::new(),
-            pair_out: Vec::new(),
+            cross_out: Vec::new(),
             pair_samples: Vec::new(),
             pair_touching: Vec::new(),
             set_up: false,
@@ -330,54 +323,106 @@ impl<C: Cohesion> System<C> {
             wall.rebuild(p, skin);
         }
         let pairs = self.neighbors.pairs();
-        self.pair_out.resize(pairs.len(), PairOutcome::default());
         self.pair_touching.resize(pairs.len(), false);
-        let (law, state) = (&self.pair_law, &*p);
-        // One pair's forces and, when recorded, its contact; a pair that
-        // does not touch starts afresh.
-        let evaluate = |&(i, j): &(u32, u32), history: &mut ContactHistory<C::History>, out: &mut PairOutcome, touching: &mut bool| {
-            let (i, j) = (i as usize, j as usize);
-            let Some(g) = sphere_sphere::geometry(state.x[i], state.radius[i], state.x[j], state.radius[j]) else {
-                *history = ContactHistory::default();
-                *touching = false;
-                return None;
-            };
-            *touching = true;
-            let c = law.evaluate(&g, &state.body(i), &Partner::Particle(state.body(j)), history, dt, update);
-            *out = PairOutcome { force_i: c.force_i, torque_i: c.torque_i, torque_j: c.torque_j };
-            record.then(|| ContactSample::new(i, ContactPartner::Particle(j), &g, &c))
-        };
-        let slots = pairs.par_iter().zip(self.pair_history.par_iter_mut()).zip(self.pair_out.par_iter_mut()).zip(self.pair_touching.par_iter_mut());
+        self.pair_samples.clear();
         if record {
             self.pair_samples.resize(pairs.len(), None);
-            slots.zip(self.pair_samples.par_iter_mut()).with_min_len(PAIRS_PER_TASK).for_each(|((((pair, history), out), touching), sample)| {
-                *sample = evaluate(pair, history, out, touching);
-            });
-        } else {
-            self.pair_samples.clear();
-            slots.with_min_len(PAIRS_PER_TASK).for_each(|(((pair, history), out), touching)| {
-                evaluate(pair, history, out, touching);
-            });
         }
-        let (neighbors, outcomes, touching) = (&self.neighbors, &self.pair_out, &self.pair_touching);
-        p.f.par_iter_mut().zip(p.torque.par_iter_mut()).enumerate().with_min_len(PARTICLES_PER_TASK).for_each(|(k, (f, t))| {
-            for &(pair, side) in neighbors.incident(k) {
-                if !touching[pair as usize] {
-                    continue;
-                }
-                let o = &outcomes[pair as usize];
-                match side {
-                    Side::I => {
-                        *f += o.force_i;
-                        *t += o.torque_i;
-                    }
-                    Side::J => {
-                        *f -= o.force_i;
-                        *t += o.torque_j;
+        let Particles { x, v, omega, f, torque, radius, density, mass } = p;
+        let state = PairState { law: &self.pair_law, x, v, omega, radius, density, mass, dt, update };
+        let cut = self.neighbors.blocks();
+        let blocks = cut.blocks();
+        // Every slot is written by the first pass.
+        self.cross_out.resize(cut.cross_count(), None);
+        // Pass 1: the cross pairs, into their own slots.
+        let slots = (
+            Cut(Kind::Pair, &mut self.pair_history[..]),
+            Cut(Kind::Pair, &mut self.pair_touching[..]),
+            Cut(Kind::Pair, &mut self.pair_samples[..]),
+            Cut(Kind::Cross, &mut self.cross_out[..]),
+        );
+        run_blocks(blocks, slots, &|_, block: &Block, (Cut(_, history), Cut(_, touching), Cut(_, samples), Cut(_, out))| {
+            for (c, &p) in cut.cross_pairs(block).iter().enumerate() {
+                let k = p as usize - block.pairs.start;
+                out[c] = state.contact(pairs[p as usize], &mut history[k], &mut touching[k], samples.get_mut(k));
+            }
+        });
+        // Pass 2: each block's particles in pair order: the previous block's
+        // cross pairs (j side), then the block's own pairs.
+        let cross_out = &self.cross_out;
+        let slots = (
+            Cut(Kind::Particle, &mut f[..]),
+            Cut(Kind::Particle, &mut torque[..]),
+            Cut(Kind::Pair, &mut self.pair_history[..]),
+            Cut(Kind::Pair, &mut self.pair_touching[..]),
+            Cut(Kind::Pair, &mut self.pair_samples[..]),
+        );
+        run_blocks(blocks, slots, &|b, block: &Block, (Cut(_, f), Cut(_, t), Cut(_, history), Cut(_, touching), Cut(_, samples))| {
+            let base = block.particles.start;
+            if let Some(prev) = b.checked_sub(1).map(|a| &blocks[a]) {
+                for (&p, out) in cut.cross_pairs(prev).iter().zip(&cross_out[prev.cross.clone()]) {
+                    if let Some(o) = out {
+                        let j = pairs[p as usize].1 as usize - base;
+                        f[j] -= o.force_i;
+                        t[j] += o.torque_j;
                     }
                 }
             }
+            let mut cross = block.cross.start;
+            for (k, &(i, j)) in pairs[block.pairs.clone()].iter().enumerate() {
+                let (li, lj) = (i as usize - base, j as usize - base);
+                if j as usize >= block.particles.end {
+                    if let Some(o) = &cross_out[cross] {
+                        f[li] += o.force_i;
+                        t[li] += o.torque_i;
+                    }
+                    cross += 1;
+                } else if let Some(o) = state.contact((i, j), &mut history[k], &mut touching[k], samples.get_mut(k)) {
+                    f[li] += o.force_i;
+                    t[li] += o.torque_i;
+                    f[lj] -= o.force_i;
+                    t[lj] += o.torque_j;
+                }
+            }
         });
+    }
+}
+
+/// What the pair loop reads: the law and the particles' state.
+struct PairState<'a, C: Cohesion> {
+    law: &'a ContactLaw<C>,
+    x: &'a [Vec3],
+    v: &'a [Vec3],
+    omega: &'a [Vec3],
+    radius: &'a [f64],
+    density: &'a [f64],
+    mass: &'a [f64],
+    dt: f64,
+    update: bool,
+}
+
+impl<C: Cohesion> PairState<'_, C> {
+    #[inline(always)]
+    fn body(&self, k: usize) -> BodyState {
+        BodyState { v: self.v[k], omega: self.omega[k], radius: self.radius[k], mass: self.mass[k], density: self.density[k] }
+    }
+
+    /// One pair's forces, its touching flag and, when recorded, its
+    /// contact; a pair that does not touch starts afresh.
+    #[inline(always)]
+    fn contact(&self, (i, j): (u32, u32), history: &mut ContactHistory<C::History>, touching: &mut bool, sample: Option<&mut Option<ContactSample>>) -> Option<PairOutcome> {
+        let (i, j) = (i as usize, j as usize);
+        let Some(g) = sphere_sphere::geometry(self.x[i], self.radius[i], self.x[j], self.radius[j]) else {
+            *history = ContactHistory::default();
+            *touching = false;
+            return None;
+        };
+        *touching = true;
+        let c = self.law.evaluate(&g, &self.body(i), &Partner::Particle(self.body(j)), history, self.dt, self.update);
+        if let Some(sample) = sample {
+            *sample = Some(ContactSample::new(i, ContactPartner::Particle(j), &g, &c));
+        }
+        Some(PairOutcome { force_i: c.force_i, torque_i: c.torque_i, torque_j: c.torque_j })
     }
 }
 
@@ -568,6 +613,40 @@ mod tests {
         assert_eq!(sorted.added_forces[0].particle, order.iter().position(|&o| o == 5).unwrap());
     }
 
+    /// The blocked two-pass pair loop sums each particle's forces in pair
+    /// order: the bits of one sequential loop over the listed pairs.
+    #[test]
+    fn the_blocked_pair_loop_gives_the_bits_of_a_sequential_one() {
+        let mut sys = bed(3000, None);
+        for _ in 0..50 {
+            sys.step();
+        }
+        let cut = sys.neighbors.blocks();
+        assert!(cut.blocks().len() >= 4 && cut.cross_count() > 100, "several blocks and cross pairs");
+        let mut reference = sys.clone();
+        sys.particles.clear_forces();
+        sys.pair_forces(true);
+        // The sequential loop, on the same list and histories.
+        let p = &mut reference.particles;
+        p.clear_forces();
+        for (k, &(i, j)) in reference.neighbors.pairs().iter().enumerate() {
+            let (i, j) = (i as usize, j as usize);
+            let history = &mut reference.pair_history[k];
+            let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j]) else {
+                *history = ContactHistory::default();
+                continue;
+            };
+            let c = reference.pair_law.evaluate(&g, &p.body(i), &Partner::Particle(p.body(j)), history, reference.integrator.dt, true);
+            p.f[i] += c.force_i;
+            p.torque[i] += c.torque_i;
+            p.f[j] -= c.force_i;
+            p.torque[j] += c.torque_j;
+        }
+        assert_eq!(sys.particles.f, p.f);
+        assert_eq!(sys.particles.torque, p.torque);
+        assert_eq!(sys.pair_history, reference.pair_history);
+    }
+
     /// Forces are summed per particle in pair order, so the thread count
     /// changes nothing.
     #[test]
@@ -579,7 +658,7 @@ mod tests {
                 for _ in 0..100 {
                     sys.step();
                 }
-                assert!(sys.pair_out.len() > 4 * PAIRS_PER_TASK, "the pairs split into tasks");
+                assert!(sys.neighbors.blocks().blocks().len() >= 4, "the pairs split into several blocks");
                 state(&sys)
             })
         };

@@ -25,9 +25,6 @@ use super::neighbor::{carry_over, new_indices, sort_keyed};
 use super::particles::Particles;
 use super::system::{ContactPartner, ContactSample};
 
-/// Particles per parallel task.
-const PARTICLES_PER_TASK: usize = 128;
-
 /// The shape of a wall.
 #[derive(Debug, Clone, PartialEq)]
 pub enum WallShape {
@@ -61,7 +58,7 @@ impl WallShape {
     }
 }
 
-/// What one candidate's evaluation leaves for the sum per particle.
+/// What one candidate's evaluation leaves for the sum into its particle.
 #[derive(Debug, Clone, Copy, Default)]
 struct WallOutcome {
     touching: bool,
@@ -306,20 +303,16 @@ impl<C: Cohesion> Wall<C> {
                 s.out = WallOutcome { touching: true, force: c.force_i, torque: c.torque_i, point, sample };
             }
         });
-        let (start, slots) = (&self.start, &self.slots);
-        p.f.par_iter_mut().zip(p.torque.par_iter_mut()).enumerate().with_min_len(PARTICLES_PER_TASK).for_each(|(k, (f, t))| {
-            for s in &slots[start[k] as usize..start[k + 1] as usize] {
-                if s.out.touching {
-                    *f += s.out.force;
-                    *t += s.out.torque;
-                }
-            }
-        });
-        self.load = self.slots.iter().filter(|s| s.out.touching).fold(WallLoad::default(), |l, s| WallLoad {
-            force_n: l.force_n - s.out.force,
-            torque_n_m: l.torque_n_m + s.out.point.cross(-s.out.force),
-            contacts: l.contacts + 1,
-        });
+        // The touching candidates' forces, in candidate order (each
+        // particle's in its own order), and the wall's load.
+        let mut load = WallLoad::default();
+        for s in self.slots.iter().filter(|s| s.out.touching) {
+            let k = s.particle as usize;
+            p.f[k] += s.out.force;
+            p.torque[k] += s.out.torque;
+            load = WallLoad { force_n: load.force_n - s.out.force, torque_n_m: load.torque_n_m + s.out.point.cross(-s.out.force), contacts: load.contacts + 1 };
+        }
+        self.load = load;
         if let Some(contacts) = contacts {
             contacts.extend(self.slots.iter().filter_map(|s| s.out.sample));
         }

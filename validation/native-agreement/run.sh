@@ -1,9 +1,12 @@
 #!/bin/bash
 # Native engine against LIGGGHTS on the same scene: K seeds per engine, the
 # scene's tests (or EXTRA `--tests …`), one core each, one run at a time,
-# alternating the engines.
+# alternating the engines (one core each unless RANKS says otherwise).
 #
 #   validation/native-agreement/run.sh SCENE K OUT [EXTRA ft4cal run ARGS...]
+#
+# RANKS=N (default 1) gives each run N cores: LIGGGHTS N MPI ranks per
+# stage, the native engine N threads.
 #
 # writes OUT/<engine>-seed<S>/ (each a whole `ft4cal run` folder) and
 # OUT/runs.tsv (engine, seed, status, the six responses, particles, wall
@@ -32,7 +35,7 @@ for i in $(seq 0 $((k - 1))); do
     # The scene with its seed replaced, next to the original so relative paths still resolve.
     s=$(dirname "$scene")/.agreement-seed$seed.toml
     sed -E "s/^seed *=.*/seed = $seed/" "$scene" > "$s"
-    "$ft4cal" run --scene "$s" --runner "$engine" --jobs 1 --ranks 1 --quiet --out "$dir" "$@" >/dev/null 2>"$dir.log" || true
+    "$ft4cal" run --scene "$s" --runner "$engine" --jobs "${RANKS:-1}" --ranks "${RANKS:-1}" --quiet --out "$dir" "$@" >/dev/null 2>"$dir.log" || true
     rm -f "$s"
     python3 - "$dir/responses.json" "$engine" "$seed" "$responses" "$stages" >> "$tsv" <<'PY'
 import json, sys

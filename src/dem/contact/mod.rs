@@ -123,7 +123,7 @@ impl<C: Cohesion> ContactLaw<C> {
 
     /// Forces of one contact between particle i and `partner`, as LIGGGHTS
     /// computes them. `update` advances the history (false in the set-up pass).
-    #[inline]
+    #[inline(always)]
     pub fn evaluate(
         &self,
         g: &ContactGeometry,

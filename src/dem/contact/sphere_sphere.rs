@@ -6,7 +6,7 @@ use crate::dem::Vec3;
 /// Contact of sphere i (centre `xi`, radius `ri` [m]) with sphere j, or
 /// `None` when |x_i - x_j| ≥ r_i + r_j. δn = r_i + r_j - |x_i - x_j|,
 /// e_n = (x_i - x_j)/|x_i - x_j|.
-#[inline]
+#[inline(always)]
 pub fn geometry(xi: Vec3, ri: f64, xj: Vec3, rj: f64) -> Option<ContactGeometry> {
     let delta = Vec3::new(xi.x - xj.x, xi.y - xj.y, xi.z - xj.z);
     let rsq = delta.x * delta.x + delta.y * delta.y + delta.z * delta.z;

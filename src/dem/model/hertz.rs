@@ -53,7 +53,7 @@ pub struct NormalForce {
 
 impl HertzNormal {
     /// The normal force of one contact.
-    #[inline]
+    #[inline(always)]
     pub fn force(
         &self,
         p: &PairCoefficients,

@@ -39,7 +39,7 @@ pub struct TangentialInput {
 
 impl TangentialHistory {
     /// Tangential force on particle i [N]; `shear` is the contact's ξ.
-    #[inline]
+    #[inline(always)]
     pub fn force(&self, input: &TangentialInput, shear: &mut Vec3, update: bool) -> Vec3 {
         let en = input.en;
         if update {

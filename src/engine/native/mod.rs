@@ -246,6 +246,10 @@ impl Job<'_> {
         let path = self.dir.parent().unwrap_or(Path::new(".")).join(&from.name).join(restart);
         let state = SavedState::read(&path).map_err(Stop::Error)?;
         state.load_into(sys).map_err(Stop::Error)?;
+        // Neighbours next to each other in memory, as LIGGGHTS' `atom_modify
+        // sort` keeps them: the pair loop reads them faster and cuts them
+        // into short blocks (for the threads).
+        sys.sort_spatially();
         Ok(state)
     }
 
@@ -259,11 +263,20 @@ impl Job<'_> {
     }
 }
 
-/// The stage's counts for its report: steps, atoms, loop time (`counts.json`).
+/// The stage's counts for its report: steps, atoms, loop time, and for a
+/// look at the engine, neighbour builds and the pairs at the end (`counts.json`).
 const COUNTS: &str = "counts.json";
 
 fn write_counts<C: Cohesion>(dir: &Path, run: &StageRun<C>) -> Result<(), Stop> {
-    let counts = serde_json::json!({"steps": run.steps_run, "atoms": run.sys.particles.len(), "loop_wall_s": run.loop_wall_s});
+    let (listed, touching) = run.sys.pair_counts();
+    let counts = serde_json::json!({
+        "steps": run.steps_run,
+        "atoms": run.sys.particles.len(),
+        "loop_wall_s": run.loop_wall_s,
+        "neighbor_builds": run.sys.neighbor_builds(),
+        "pairs_listed": listed,
+        "pairs_touching": touching,
+    });
     crate::util::write_atomic(&dir.join(COUNTS), counts.to_string().as_bytes()).map_err(|e| Stop::Error(format!("{}: {e}", dir.display())))
 }
 

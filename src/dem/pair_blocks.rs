@@ -1,0 +1,226 @@
+//! Blocks of the pair loop: the listed pairs split so that each pair's
+//! force is added to both its particles where it is computed, on several
+//! threads, and every particle still sums its forces in pair order, the
+//! order of one sequential loop over the pairs (i, j). The sums are then
+//! the same, bit for bit, for any thread count and any cut.
+//!
+//! The particles are cut into consecutive index ranges, the blocks. Block b
+//! owns the pairs (i, j) whose i lies in it. Because j > i, such a pair's j
+//! lies in block b or later; the blocks are cut so that it always lies in
+//! b or b + 1: block b + 1 ends no earlier than the largest j + 1 of block
+//! b's pairs. A pair whose j lies in the next block is a *cross* pair.
+//!
+//! The loop runs in two passes, each over all blocks side by side:
+//! 1. every block evaluates its cross pairs into slots of their own;
+//! 2. every block adds to its own particles, in pair order: first the j
+//!    side of the previous block's cross pairs (which precede all of its
+//!    own pairs), then its own pairs, evaluating those that are not cross
+//!    pairs and adding both their sides, and the i side of the cross ones.
+//!
+//! So a block writes only its own particles and its own pairs' slots.
+
+use std::ops::Range;
+
+/// Fewest particles in a block: below this, a task costs more than it does.
+const MIN_BLOCK: usize = 256;
+
+/// One block: its particles, the pairs whose i lies in it, and where its
+/// cross pairs sit in the list of all cross pairs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Block {
+    pub particles: Range<usize>,
+    pub pairs: Range<usize>,
+    pub cross: Range<usize>,
+}
+
+/// The blocks of one neighbour build and their cross pairs.
+#[derive(Debug, Clone, Default)]
+pub struct PairBlocks {
+    blocks: Vec<Block>,
+    /// Indices of the cross pairs, block by block, in pair order.
+    cross: Vec<u32>,
+}
+
+impl PairBlocks {
+    /// Cut `n` particles into blocks for `pairs` ((i, j), i < j, sorted).
+    pub fn build(&mut self, pairs: &[(u32, u32)], n: usize) {
+        self.blocks.clear();
+        self.cross.clear();
+        let (mut start, mut first_pair, mut reach) = (0usize, 0usize, 0usize);
+        while start < n {
+            let end = (start + MIN_BLOCK).max(reach).min(n);
+            let mut last_pair = first_pair;
+            let mut next_reach = end;
+            let first_cross = self.cross.len();
+            while last_pair < pairs.len() && (pairs[last_pair].0 as usize) < end {
+                let j = pairs[last_pair].1 as usize;
+                next_reach = next_reach.max(j + 1);
+                if j >= end {
+                    self.cross.push(last_pair as u32);
+                }
+                last_pair += 1;
+            }
+            self.blocks.push(Block { particles: start..end, pairs: first_pair..last_pair, cross: first_cross..self.cross.len() });
+            (start, first_pair, reach) = (end, last_pair, next_reach);
+        }
+    }
+
+    pub fn blocks(&self) -> &[Block] {
+        &self.blocks
+    }
+
+    /// The cross pairs of `block`, in pair order.
+    pub fn cross_pairs(&self, block: &Block) -> &[u32] {
+        &self.cross[block.cross.clone()]
+    }
+
+    /// Cross pairs of all blocks.
+    pub fn cross_count(&self) -> usize {
+        self.cross.len()
+    }
+}
+
+/// The three kinds of index a block's slices are cut by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Particle,
+    Pair,
+    Cross,
+}
+
+/// A mutable slice cut by one kind of index, handed to blocks; an empty
+/// slice (a buffer not in use) stays empty in every part.
+pub struct Cut<'a, T>(pub Kind, pub &'a mut [T]);
+
+/// Slices that can be cut at a block's start.
+pub trait SplitSlots: Sized + Send {
+    /// Split at `block`'s start, `base` being the block the slices begin at.
+    fn split_at(self, base: &Block, block: &Block) -> (Self, Self);
+}
+
+impl<T: Send> SplitSlots for Cut<'_, T> {
+    fn split_at(self, base: &Block, block: &Block) -> (Self, Self) {
+        let Cut(kind, slice) = self;
+        let at = match kind {
+            Kind::Particle => block.particles.start - base.particles.start,
+            Kind::Pair => block.pairs.start - base.pairs.start,
+            Kind::Cross => block.cross.start - base.cross.start,
+        };
+        let (a, b) = if slice.is_empty() { (slice, &mut [][..]) } else { slice.split_at_mut(at) };
+        (Cut(kind, a), Cut(kind, b))
+    }
+}
+
+macro_rules! split_tuple {
+    ($($t:ident $a:ident $b:ident),+) => {
+        impl<$($t: SplitSlots),+> SplitSlots for ($($t,)+) {
+            fn split_at(self, base: &Block, block: &Block) -> (Self, Self) {
+                let ($($a,)+) = self;
+                $(let ($a, $b) = $a.split_at(base, block);)+
+                (($($a,)+), ($($b,)+))
+            }
+        }
+    };
+}
+split_tuple!(A a0 a1, B b0 b1);
+split_tuple!(A a0 a1, B b0 b1, C c0 c1);
+split_tuple!(A a0 a1, B b0 b1, C c0 c1, D d0 d1);
+split_tuple!(A a0 a1, B b0 b1, C c0 c1, D d0 d1, E e0 e1);
+
+/// Run `work(b, block, slots)` on every block b side by side (rayon), each
+/// with the slots cut at its start: a slice's element 0 is the block's
+/// first particle, pair or cross pair. `slots` begin at `blocks[0]`.
+pub fn run_blocks<S: SplitSlots, W>(blocks: &[Block], slots: S, work: &W)
+where
+    W: Fn(usize, &Block, S) + Sync,
+{
+    run_from(0, blocks, slots, work);
+}
+
+fn run_from<S: SplitSlots, W>(first: usize, blocks: &[Block], slots: S, work: &W)
+where
+    W: Fn(usize, &Block, S) + Sync,
+{
+    match blocks {
+        [] => {}
+        [block] => work(first, block, slots),
+        _ => {
+            let mid = blocks.len() / 2;
+            let (left, right) = slots.split_at(&blocks[0], &blocks[mid]);
+            rayon::join(|| run_from(first, &blocks[..mid], left, work), || run_from(first + mid, &blocks[mid..], right, work));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pairs of a chain i–(i+1) and i–(i+span).
+    fn chain(n: u32, span: u32) -> Vec<(u32, u32)> {
+        let mut pairs: Vec<(u32, u32)> = (0..n).flat_map(|i| [(i, i + 1), (i, i + span)]).filter(|&(_, j)| j < n).collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        pairs
+    }
+
+    fn check(pairs: &[(u32, u32)], n: usize) -> PairBlocks {
+        let mut cut = PairBlocks::default();
+        cut.build(pairs, n);
+        let blocks = cut.blocks();
+        // The blocks tile the particles and the pairs.
+        assert_eq!(blocks.iter().map(|b| b.particles.len()).sum::<usize>(), n);
+        assert_eq!(blocks.iter().map(|b| b.pairs.len()).sum::<usize>(), pairs.len());
+        for (k, b) in blocks.iter().enumerate() {
+            let next_end = blocks.get(k + 1).map_or(b.particles.end, |n| n.particles.end);
+            for (p, &(i, j)) in pairs.iter().enumerate().take(b.pairs.end).skip(b.pairs.start) {
+                let (i, j) = (i as usize, j as usize);
+                assert!(b.particles.contains(&i), "{b:?} ({i}, {j})");
+                // j in this block or the next; cross pairs are exactly those in the next.
+                assert!(j < next_end, "{b:?} ({i}, {j})");
+                assert_eq!(j >= b.particles.end, cut.cross_pairs(b).contains(&(p as u32)));
+            }
+        }
+        cut
+    }
+
+    #[test]
+    fn every_pair_lies_in_its_block_or_reaches_the_next_one_only() {
+        let n = 4000;
+        let short = check(&chain(n, 30), n as usize);
+        assert!(short.blocks().len() >= 10, "{:?}", short.blocks());
+        // A long reach makes the blocks longer, never wrong.
+        let long = check(&chain(n, 900), n as usize);
+        assert!(long.blocks().len() < short.blocks().len());
+        check(&chain(n, 3999), n as usize);
+        check(&[], 10);
+        check(&[], 0);
+    }
+
+    #[test]
+    fn each_block_gets_its_own_slots_from_its_start() {
+        let n = 3000usize;
+        let pairs = chain(n as u32, 40);
+        let mut cut = PairBlocks::default();
+        cut.build(&pairs, n);
+        let mut owner = vec![usize::MAX; n];
+        let mut seen = vec![0u32; pairs.len()];
+        let mut cross = vec![u32::MAX; cut.cross_count()];
+        let slots = (Cut(Kind::Particle, &mut owner[..]), Cut(Kind::Pair, &mut seen[..]), Cut(Kind::Cross, &mut cross[..]));
+        run_blocks(cut.blocks(), slots, &|_, block: &Block, (Cut(_, own), Cut(_, seen), Cut(_, cross))| {
+            for (k, o) in own.iter_mut().take(block.particles.len()).enumerate() {
+                *o = block.particles.start + k;
+            }
+            for s in seen.iter_mut().take(block.pairs.len()) {
+                *s += 1;
+            }
+            for (c, &p) in cut.cross_pairs(block).iter().enumerate() {
+                cross[c] = p;
+            }
+        });
+        // Every slot was reached at its own global index, every pair once.
+        assert!(owner.iter().enumerate().all(|(k, &o)| o == k));
+        assert!(seen.iter().all(|&s| s == 1));
+        assert_eq!(cross, cut.cross);
+    }
+}
