@@ -305,6 +305,12 @@ impl<C: Cohesion> System<C> {
         (self.neighbors.pairs().len(), self.pair_touching.iter().filter(|&&t| t).count())
     }
 
+    /// Blocks the pair loop is cut into (see [`crate::dem::pair_blocks`]):
+    /// at most this many threads share it.
+    pub fn pair_blocks(&self) -> usize {
+        self.neighbors.blocks().blocks().len()
+    }
+
     /// Neighbour list rebuilds so far.
     pub fn neighbor_builds(&self) -> u64 {
         self.neighbors.builds()

@@ -276,6 +276,7 @@ fn write_counts<C: Cohesion>(dir: &Path, run: &StageRun<C>) -> Result<(), Stop> 
         "neighbor_builds": run.sys.neighbor_builds(),
         "pairs_listed": listed,
         "pairs_touching": touching,
+        "pair_blocks": run.sys.pair_blocks(),
     });
     crate::util::write_atomic(&dir.join(COUNTS), counts.to_string().as_bytes()).map_err(|e| Stop::Error(format!("{}: {e}", dir.display())))
 }
