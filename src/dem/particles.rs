@@ -36,6 +36,26 @@ pub struct ParticleInit {
     pub density_kg_m3: f64,
 }
 
+/// The particles' positions, velocities and properties, read-only (the
+/// part of [`Particles`] a force loop reads).
+#[derive(Debug, Clone, Copy)]
+pub struct ParticleState<'a> {
+    pub x: &'a [Vec3],
+    pub v: &'a [Vec3],
+    pub omega: &'a [Vec3],
+    pub radius: &'a [f64],
+    pub density: &'a [f64],
+    pub mass: &'a [f64],
+}
+
+impl ParticleState<'_> {
+    /// The state of particle `k` a contact needs.
+    #[inline(always)]
+    pub fn body(&self, k: usize) -> BodyState {
+        BodyState { v: self.v[k], omega: self.omega[k], radius: self.radius[k], mass: self.mass[k], density: self.density[k] }
+    }
+}
+
 impl Particles {
     /// Number of particles.
     pub fn len(&self) -> usize {
@@ -77,13 +97,19 @@ impl Particles {
     /// The state of particle `k` a contact needs.
     #[inline]
     pub fn body(&self, k: usize) -> BodyState {
-        BodyState {
-            v: self.v[k],
-            omega: self.omega[k],
-            radius: self.radius[k],
-            mass: self.mass[k],
-            density: self.density[k],
-        }
+        self.state().body(k)
+    }
+
+    /// Everything but the forces, read-only.
+    pub fn state(&self) -> ParticleState<'_> {
+        ParticleState { x: &self.x, v: &self.v, omega: &self.omega, radius: &self.radius, density: &self.density, mass: &self.mass }
+    }
+
+    /// The state read-only beside the forces and torques to add to, for a
+    /// force loop that reads the one and writes the others.
+    pub fn state_and_forces(&mut self) -> (ParticleState<'_>, &mut [Vec3], &mut [Vec3]) {
+        let state = ParticleState { x: &self.x, v: &self.v, omega: &self.omega, radius: &self.radius, density: &self.density, mass: &self.mass };
+        (state, &mut self.f, &mut self.torque)
     }
 
     /// Reorder the particles: particle `order[k]` becomes particle `k`

@@ -9,12 +9,12 @@
 //! the result is the same for any thread count, and the same as a
 //! sequential loop over the pairs in (i, j) order.
 
-use super::contact::{BodyState, ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
+use super::contact::{ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
 use super::integrate::NveSphere;
 use super::model::cohesion::Cohesion;
 use super::neighbor::NeighborList;
 use super::pair_blocks::{Block, Cut, Kind, run_blocks};
-use super::particles::{ParticleInit, Particles};
+use super::particles::{ParticleInit, ParticleState, Particles};
 use super::walls::Wall;
 use super::{DemError, Vec3, positive};
 
@@ -334,8 +334,8 @@ impl<C: Cohesion> System<C> {
         if record {
             self.pair_samples.resize(pairs.len(), None);
         }
-        let Particles { x, v, omega, f, torque, radius, density, mass } = p;
-        let state = PairState { law: &self.pair_law, x, v, omega, radius, density, mass, dt, update };
+        let (particles, f, torque) = p.state_and_forces();
+        let state = PairState { law: &self.pair_law, particles, dt, update };
         let cut = self.neighbors.blocks();
         let blocks = cut.blocks();
         // Every slot is written by the first pass.
@@ -397,34 +397,25 @@ impl<C: Cohesion> System<C> {
 /// What the pair loop reads: the law and the particles' state.
 struct PairState<'a, C: Cohesion> {
     law: &'a ContactLaw<C>,
-    x: &'a [Vec3],
-    v: &'a [Vec3],
-    omega: &'a [Vec3],
-    radius: &'a [f64],
-    density: &'a [f64],
-    mass: &'a [f64],
+    particles: ParticleState<'a>,
     dt: f64,
     update: bool,
 }
 
 impl<C: Cohesion> PairState<'_, C> {
-    #[inline(always)]
-    fn body(&self, k: usize) -> BodyState {
-        BodyState { v: self.v[k], omega: self.omega[k], radius: self.radius[k], mass: self.mass[k], density: self.density[k] }
-    }
-
     /// One pair's forces, its touching flag and, when recorded, its
     /// contact; a pair that does not touch starts afresh.
     #[inline(always)]
     fn contact(&self, (i, j): (u32, u32), history: &mut ContactHistory<C::History>, touching: &mut bool, sample: Option<&mut Option<ContactSample>>) -> Option<PairOutcome> {
         let (i, j) = (i as usize, j as usize);
-        let Some(g) = sphere_sphere::geometry(self.x[i], self.radius[i], self.x[j], self.radius[j]) else {
+        let p = &self.particles;
+        let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j]) else {
             *history = ContactHistory::default();
             *touching = false;
             return None;
         };
         *touching = true;
-        let c = self.law.evaluate(&g, &self.body(i), &Partner::Particle(self.body(j)), history, self.dt, self.update);
+        let c = self.law.evaluate(&g, &p.body(i), &Partner::Particle(p.body(j)), history, self.dt, self.update);
         if let Some(sample) = sample {
             *sample = Some(ContactSample::new(i, ContactPartner::Particle(j), &g, &c));
         }

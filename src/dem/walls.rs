@@ -133,10 +133,11 @@ pub struct Wall<C: Cohesion> {
     /// A bound on how far any node has moved since the candidates were built [m].
     moved_m: f64,
     load: WallLoad,
-    /// (particle, element), sorted; `start[k]..start[k + 1]` are particle k's.
+    /// (particle, element), sorted by particle.
     candidates: Vec<(u32, u32)>,
     old_candidates: Vec<(u32, u32)>,
-    start: Vec<u32>,
+    /// The particle count the candidates were built for (`None`: to build).
+    built_for: Option<usize>,
     slots: Vec<Slot<C::History>>,
     /// A mesh's triangles binned for the candidate search.
     bins: TriangleBins,
@@ -154,7 +155,7 @@ impl<C: Cohesion> Wall<C> {
             load: WallLoad::default(),
             candidates: Vec::new(),
             old_candidates: Vec::new(),
-            start: Vec::new(),
+            built_for: None,
             slots: Vec::new(),
             bins: TriangleBins::default(),
         }
@@ -200,7 +201,7 @@ impl<C: Cohesion> Wall<C> {
     /// than skin/2 since (a particle within skin/2 of its place then cannot
     /// have come within reach unseen).
     pub(crate) fn needs_rebuild(&self, n: usize, skin: f64) -> bool {
-        self.start.len() != n + 1 || self.moved_m > 0.5 * skin
+        self.built_for != Some(n) || self.moved_m > 0.5 * skin
     }
 
     /// Renumber the particles (new index k = old index `order[k]`): the
@@ -213,7 +214,7 @@ impl<C: Cohesion> Wall<C> {
             slot.particle = key.0;
         }
         sort_keyed(&mut self.candidates, &mut self.slots);
-        self.start.clear();
+        self.built_for = None;
     }
 
     /// Forget the candidates of particles at index `n` or above (after
@@ -222,7 +223,7 @@ impl<C: Cohesion> Wall<C> {
         let keep = self.candidates.partition_point(|&(k, _)| (k as usize) < n);
         self.candidates.truncate(keep);
         self.slots.truncate(keep);
-        self.start.clear();
+        self.built_for = None;
     }
 
     /// The deepest overlap of a particle with this wall in the last force
@@ -237,8 +238,7 @@ impl<C: Cohesion> Wall<C> {
         self.moved_m = 0.0;
         std::mem::swap(&mut self.candidates, &mut self.old_candidates);
         self.candidates.clear();
-        self.start.clear();
-        self.start.push(0);
+        self.built_for = Some(p.len());
         if let WallShape::Mesh(m) = &self.shape {
             // Only the triangles binned near the particle can be within its reach.
             let r_max = p.radius.iter().fold(0.0f64, |a, &r| a.max(r));
@@ -249,14 +249,12 @@ impl<C: Cohesion> Wall<C> {
                         self.candidates.push((k as u32, e));
                     }
                 }
-                self.start.push(self.candidates.len() as u32);
             }
         } else {
             for k in 0..p.len() {
                 if self.shape.near(0, p.x[k], p.radius[k] + skin) {
                     self.candidates.push((k as u32, 0));
                 }
-                self.start.push(self.candidates.len() as u32);
             }
         }
         carry_over(&self.old_candidates, &self.candidates, &mut self.slots);
