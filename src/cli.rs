@@ -261,6 +261,10 @@ pub struct RunArgs {
     /// from) is reused, so an interrupted run resumes where it stopped.
     #[arg(long)]
     pub fresh: bool,
+    /// Seed of this run instead of the scene's `seed` (or the design
+    /// point's): a replicate without editing the scene.
+    #[arg(long)]
+    pub seed: Option<u64>,
 }
 
 #[derive(Debug, Args)]

@@ -25,7 +25,10 @@ fn scene_of(args: &RunArgs) -> anyhow::Result<(Scene, String)> {
 }
 
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
-    let (scene, label) = scene_of(args)?;
+    let (mut scene, label) = scene_of(args)?;
+    if let Some(seed) = args.seed {
+        scene.seed = seed;
+    }
     let runner = Runner::from(args.runner);
     let opts = RunOptions { reuse_stages: !args.fresh, progress: ft4cal::progress::ProgressMode::from_quiet(args.stages.quiet), ..super::stage_options(&args.stages, &scene) };
     let out = ft4cal::pipeline::run_scene(&scene, runner, &opts, &args.out)

@@ -68,6 +68,12 @@ fn the_native_engine_runs_every_test_without_liggghts_the_same_on_any_thread_cou
             assert!(a == b, "{stage}/{file} differs between 1 and 2 threads");
         }
     }
+    // `--seed` replaces the scene's seed: another realisation, recorded as such.
+    let seeded = dir.path().join("seeded");
+    run_native(&scene, &seeded, "1", &["--jobs", "1", "--tests", "compress", "--seed", "8"]).success();
+    assert_eq!(read_json(&seeded.join("responses.json"))["provenance"]["seed"], 8);
+    assert_eq!(r["provenance"]["seed"], 7);
+    assert!(std::fs::read(seeded.join("fill/series.txt")).unwrap() != std::fs::read(one.join("fill/series.txt")).unwrap(), "seed 8 filled as seed 7 did");
     // The stages report their figures as LIGGGHTS' do.
     let figures = &r["stages"].as_array().unwrap().iter().find(|s| s["name"] == "compress").unwrap()["figures"];
     assert!(figures["max_overlap_d"].as_f64().unwrap() > 0.0 && figures["lost_particles"] == 0, "{figures:#}");

@@ -32,11 +32,7 @@ for i in $(seq 0 $((k - 1))); do
   for engine in liggghts native; do
     dir=$out/$engine-seed$seed
     if grep -q "^$engine	$seed	" "$tsv"; then continue; fi
-    # The scene with its seed replaced, next to the original so relative paths still resolve.
-    s=$(dirname "$scene")/.agreement-seed$seed.toml
-    sed -E "s/^seed *=.*/seed = $seed/" "$scene" > "$s"
-    "$ft4cal" run --scene "$s" --runner "$engine" --jobs "${RANKS:-1}" --ranks "${RANKS:-1}" --quiet --out "$dir" "$@" >/dev/null 2>"$dir.log" || true
-    rm -f "$s"
+    "$ft4cal" run --scene "$scene" --seed "$seed" --runner "$engine" --jobs "${RANKS:-1}" --ranks "${RANKS:-1}" --quiet --out "$dir" "$@" >/dev/null 2>"$dir.log" || true
     python3 - "$dir/responses.json" "$engine" "$seed" "$responses" "$stages" >> "$tsv" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
