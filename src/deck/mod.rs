@@ -63,23 +63,36 @@ pub struct AboveStableLimit {
     pub stage: String,
     pub kind: String,
     pub fraction: f64,
-    pub limit: f64,
-    pub measured: f64,
+    /// The limit carried to this stage ([`limits::StageLimit`]).
+    pub limit: limits::StageLimit,
     /// "and blew up at X", or that the measured fraction was the largest tried.
     pub beyond: String,
-    pub measured_young: f64,
-    pub measured_stress: f64,
-    pub young: f64,
-    pub stress: f64,
     pub origin: &'static str,
 }
 
 impl std::fmt::Display for AboveStableLimit {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (l, m) = (&self.limit, &self.limit.measured);
+        let (gm, gs) = l.governing;
         write!(
             f,
-            "stage `{}`: time step {:.3} of the Rayleigh time is above its stable limit {:.3} (measured by ft4cal stability: {} ran at {} {} with E = {:.3e} Pa and σ = {:.0} Pa, scaled as (E/σ)^(1/6) to this scene's E = {:.3e} Pa, σ = {:.0} Pa; {}); lower numerics.dt_fraction or numerics.stage_dt_fraction.{}, or set numerics.check_dt_limits = false to run it anyway",
-            self.stage, self.fraction, self.limit, self.kind, self.measured, self.beyond, self.measured_young, self.measured_stress, self.young, self.stress, self.origin, self.kind
+            "stage `{}`: time step {:.3} of the Rayleigh time is above its stable limit {:.3} (measured by ft4cal stability: {} ran at {} {} with E = {:.3e} Pa, σ = {:.0} Pa and particles striking at {:.3} m/s, where {} set the stiffest contact; carried to this stage's E = {:.3e} Pa, σ = {:.0} Pa, {:.3} m/s, where {} set it, by that contact's ω·t_R, docs/numerics.md#time-step-limits; {}); lower numerics.dt_fraction or numerics.stage_dt_fraction.{}, or set numerics.check_dt_limits = false to run it anyway",
+            self.stage,
+            self.fraction,
+            l.stable_fraction,
+            self.kind,
+            m.stable_fraction,
+            self.beyond,
+            m.load.young_pa,
+            m.load.stress_pa,
+            m.load.impact_speed_m_s,
+            gm.as_str(),
+            l.load.young_pa,
+            l.load.stress_pa,
+            l.load.impact_speed_m_s,
+            gs.as_str(),
+            self.origin,
+            self.kind
         )
     }
 }

@@ -462,19 +462,14 @@ impl<'a> Planner<'a> {
             ctx.insert("dt", &ts.dt_s);
             ctx.insert("dt_fraction", &ts.fraction);
         }
-        let limit = if n.check_dt_limits { super::limits::for_stage(&spec.kind, self.scene, self.geometry.vessel_height_m, super::limits::MEASURED) } else { None };
+        let limit = if n.check_dt_limits { super::limits::for_stage(&spec.kind, spec.reference_speed_m_s, self.scene, self.geometry.vessel_height_m, super::limits::MEASURED) } else { None };
         if let Some(l) = limit.filter(|l| fraction > l.stable_fraction) {
             return Err(DeckError::AboveStableLimit(Box::new(super::AboveStableLimit {
                 stage: spec.name.clone(),
                 kind: spec.kind.as_str().to_string(),
                 fraction,
-                limit: l.stable_fraction,
-                measured: l.measured.stable_fraction,
                 beyond: l.measured.blew_up_at.map_or("(the largest fraction tried: above it nothing is known)".into(), |b| format!("and blew up at {b}")),
-                measured_young: l.measured.young_pa,
-                measured_stress: l.measured.stress_pa,
-                young: self.scene.material.young_pa,
-                stress: l.stress_pa,
+                limit: l,
                 origin: super::limits::SOURCE,
             })));
         }

@@ -8,10 +8,13 @@
 //! Rayleigh time given, on the reference's first seed; every other stage
 //! is the reference's own (its folders are copied so the run reuses them),
 //! so a difference comes from the swept stage only. Each fraction is
-//! - `unstable`: the swept stage failed (lost atoms, NaN, an engine error,
-//!   a time-out); the sweep of that stage stops there;
-//! - `drift`: it ran, but a response it decides left the reference's noise
-//!   band, |x − mean| > max(2·SD, tolerance·|mean|);
+//! - `unstable`: the engine failed on the swept stage or one after it
+//!   (lost atoms, NaN, an engine error, a time-out); the sweep of that
+//!   stage stops there;
+//! - `drift`: the engine ran every stage, but a response it decides left
+//!   the reference's noise band, |x − mean| > max(2·SD, tolerance·|mean|),
+//!   or could not be derived at all (an extraction failure, e.g. a τ that
+//!   never held steady: the response is off, the integration is not);
 //! - `ok`.
 //!
 //! The stable limit is the largest fraction below the first unstable one;
@@ -20,7 +23,7 @@
 //! `DIR/stability.json`, `DIR/stability-<stage>.svg`.
 
 use crate::config::scene::{Scene, TestKind};
-use crate::engine::{RunOptions, Runner};
+use crate::engine::{Failure, FailureKind, RunOptions, Runner};
 use crate::pipeline::run_scene;
 use crate::responses::ResponseKey;
 use serde::Serialize;
@@ -112,6 +115,23 @@ pub enum FractionStatus {
     Ok,
     Drift,
     Unstable,
+}
+
+impl FractionStatus {
+    /// The verdict on a run with `failures` whose judged responses did
+    /// (`drift`) or did not leave the noise band: an engine failure of any
+    /// stage (the swept one, or one after it that its blow-up broke) is
+    /// `Unstable`; responses that could not be derived from stages that all
+    /// ran are `Drift`.
+    pub fn of(failures: &[Failure], drift: bool) -> FractionStatus {
+        if failures.iter().any(|f| f.kind != FailureKind::Extraction) {
+            FractionStatus::Unstable
+        } else if drift || !failures.is_empty() {
+            FractionStatus::Drift
+        } else {
+            FractionStatus::Ok
+        }
+    }
 }
 
 /// The reference: mean and seed standard deviation per response.
@@ -288,14 +308,7 @@ pub fn run(scene: &Scene, o: &StabilityOptions, runner: Runner, opts: &RunOption
                 drift |= matches!((e, r.noise_band.get(k)), (Some(e), Some(b)) if e.abs() > *b);
                 errs.push(e);
             }
-            // Any failed stage: the swept one, or one after it that its blow-up broke.
-            let status = if !out.is_complete() {
-                FractionStatus::Unstable
-            } else if drift {
-                FractionStatus::Drift
-            } else {
-                FractionStatus::Ok
-            };
+            let status = FractionStatus::of(&out.failures, drift);
             progress.finished(&format!("{label}: {status:?}"), 1.0, t0.elapsed().as_secs_f64(), status != FractionStatus::Unstable);
             r.dt_fractions.push(f);
             r.status.push(status);
@@ -347,6 +360,21 @@ mod tests {
 
     /// Hand values: three seeds 1.0, 1.2, 1.4 → mean 1.2, SD 0.2, band
     /// max(2·0.2/1.2, 0.05) = 1/3; one seed → the tolerance.
+    /// A τ that never held steady is a response off, not a blow-up: the
+    /// sweep goes on; lost atoms anywhere stop it. (Measured: the smoke
+    /// scene at E = 100 MPa failed its pre-shear's steadiness at 0.8 t_R
+    /// with every overlap below 2 % of d: `validation/stability/second-e/`.)
+    #[test]
+    fn an_extraction_failure_is_drift_and_an_engine_failure_is_unstable() {
+        let extraction = Failure::extraction("shear", "no steady window".into());
+        let lost = Failure { kind: FailureKind::LostAtoms, ..Failure::extraction("shear_pre", "Lost atoms".into()) };
+        assert_eq!(FractionStatus::of(&[], false), FractionStatus::Ok);
+        assert_eq!(FractionStatus::of(&[], true), FractionStatus::Drift);
+        assert_eq!(FractionStatus::of(std::slice::from_ref(&extraction), false), FractionStatus::Drift);
+        assert_eq!(FractionStatus::of(&[extraction, lost.clone()], false), FractionStatus::Unstable);
+        assert_eq!(FractionStatus::of(&[lost], false), FractionStatus::Unstable);
+    }
+
     #[test]
     fn the_noise_band_is_twice_the_seed_scatter_or_the_tolerance() {
         let run = |v: f64| BTreeMap::from([(ResponseKey::Compressibility, v)]);

@@ -9,6 +9,8 @@
 //! - Damped (e = 0.1, 0.5, 0.9 at 1 000 steps per contact): the restitution
 //!   returned within 0.5 % of the one asked for (the discretisation error is
 //!   first order in dt: −0.85 % at e = 0.1 and 200 steps, 10× less at 2 000).
+//! - The deepest overlap of the elastic collision at 200 steps per contact
+//!   is the energy balance's δ_max within 2e-4.
 //! - Both engines agree on every figure to 1e-6 relative (they agree on
 //!   forces to 1e-9; the figures are differences of nearly equal energies).
 
@@ -48,6 +50,14 @@ fn elastic_collisions_conserve_energy_to_second_order_in_liggghts_and_native() {
             );
             agree(&format!("{} n={} energy error", collider.as_str(), c.steps_per_contact), l.max_energy_error, n.max_energy_error);
             assert_eq!(l.contact_steps, n.contact_steps);
+            if c.steps_per_contact == 200.0 {
+                // The deepest overlap against the energy balance (the time-step
+                // limits' impact term): bound 2e-4, see the native unit test
+                // `physics_elastic_collision_reaches_the_hertz_impact_overlap`.
+                let rel = l.max_overlap_m / c.impact_overlap_m() - 1.0;
+                eprintln!("{}: LIGGGHTS deepest overlap {:.6e} m against {:.6e} ({rel:+.2e})", collider.as_str(), l.max_overlap_m, c.impact_overlap_m());
+                assert!(rel.abs() < 2e-4, "{}: deepest overlap {rel:+e} off", collider.as_str());
+            }
             pts.push((c.dt_s(), l.max_energy_error));
         }
         let p = collision::convergence_order(&pts).unwrap();

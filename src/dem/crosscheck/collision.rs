@@ -87,6 +87,8 @@ pub struct CollisionFigures {
     pub energy_change: f64,
     /// Steps with δ > 0.
     pub contact_steps: usize,
+    /// The deepest overlap of a frame [m].
+    pub max_overlap_m: f64,
 }
 
 impl CollisionCase {
@@ -104,13 +106,16 @@ impl CollisionCase {
         PairCoefficients::new(e, e, 1.0, 0.0).expect("valid constants").young_eff_pa
     }
 
-    /// Hertz contact time of the elastic collision, t_c = 2.943 δ_max/v with
-    /// δ_max = (15 m* v² / (16 E* √R*))^{2/5} [s].
-    pub fn contact_time_s(&self) -> f64 {
+    /// Deepest overlap of the elastic collision, δ_max = (15 m* v² / (16 E* √R*))^{2/5}
+    /// ([`crate::dem::model::hertz::impact_overlap`]) [m].
+    pub fn impact_overlap_m(&self) -> f64 {
         let (r, m) = self.reduced();
-        let v = self.speed_m_s;
-        let delta_max = (15.0 * m * v * v / (16.0 * Self::young_eff_pa() * r.sqrt())).powf(0.4);
-        HERTZ_DURATION * delta_max / v
+        crate::dem::model::hertz::impact_overlap(Self::young_eff_pa(), r, m, self.speed_m_s)
+    }
+
+    /// Hertz contact time of the elastic collision, t_c = 2.943 δ_max/v [s].
+    pub fn contact_time_s(&self) -> f64 {
+        HERTZ_DURATION * self.impact_overlap_m() / self.speed_m_s
     }
 
     /// The time step [s].
@@ -195,15 +200,16 @@ pub fn measure(case: &CollisionCase, frames: &[Frame]) -> Result<CollisionFigure
         return Err("the spheres touch in the first frame".into());
     }
     let e0 = case.energy(first, d0);
-    let (mut touched, mut steps, mut max_err) = (false, 0usize, 0.0f64);
+    let (mut touched, mut steps, mut max_err, mut deepest) = (false, 0usize, 0.0f64, 0.0f64);
     for f in frames {
         let (d, vn) = case.overlap_and_normal_speed(f).ok_or_else(|| format!("frame of step {} lacks the particles", f.step))?;
         if d > 0.0 {
             touched = true;
             steps += 1;
             max_err = max_err.max((case.energy(f, d) - e0).abs() / e0);
+            deepest = deepest.max(d);
         } else if touched {
-            return Ok(CollisionFigures { restitution: -vn / vn0, max_energy_error: max_err, energy_change: case.energy(f, d) / e0 - 1.0, contact_steps: steps });
+            return Ok(CollisionFigures { restitution: -vn / vn0, max_energy_error: max_err, energy_change: case.energy(f, d) / e0 - 1.0, contact_steps: steps, max_overlap_m: deepest });
         }
     }
     Err(if touched { "the contact had not ended by the last frame".into() } else { "the spheres never touched".into() })
@@ -266,6 +272,23 @@ mod tests {
             eprintln!("native {}: order {p:.3}", collider.as_str());
             assert!((p - 2.0).abs() < 0.2, "{}: order {p}", collider.as_str());
             assert!(pts[3].1 < 1e-4, "{}: {:?}", collider.as_str(), pts);
+        }
+    }
+
+    /// The deepest overlap of an elastic collision is the one the energy
+    /// balance gives, δ_max = (15 m* v²/(16 E*√R*))^{2/5} (used by the
+    /// time-step limits' impact term). At 200 steps per contact the frames
+    /// sample the peak within half a step, 3.4e-5 δ_max (δ'' = −1.25 v²/δ_max
+    /// at the peak), and Verlet's energy error there is 3.5e-5 (→ 1.4e-5 in
+    /// δ): bound 2e-4. A wrong exponent or factor misses it by far more.
+    #[test]
+    fn physics_elastic_collision_reaches_the_hertz_impact_overlap() {
+        for collider in Collider::ALL {
+            let c = convergence_cases(collider).into_iter().find(|c| c.steps_per_contact == 200.0).unwrap();
+            let f = native(&c);
+            let rel = f.max_overlap_m / c.impact_overlap_m() - 1.0;
+            eprintln!("native {}: deepest overlap {:.6e} m against {:.6e} ({rel:+.2e})", collider.as_str(), f.max_overlap_m, c.impact_overlap_m());
+            assert!(rel.abs() < 2e-4, "{}: {rel}", collider.as_str());
         }
     }
 

@@ -96,6 +96,13 @@ pub fn elastic_energy(young_eff_pa: f64, reff: f64, deltan: f64) -> f64 {
     8.0 / 15.0 * young_eff_pa * reff.sqrt() * deltan.powf(2.5)
 }
 
+/// Deepest overlap of an elastic head-on Hertz impact at the relative
+/// normal speed `speed_m_s` [m]: the kinetic energy ½ m* v² all stored as
+/// [`elastic_energy`], δ_max = (15 m* v² / (16 E* √R*))^{2/5}.
+pub fn impact_overlap(young_eff_pa: f64, reff: f64, meff: f64, speed_m_s: f64) -> f64 {
+    (15.0 * meff * speed_m_s * speed_m_s / (16.0 * young_eff_pa * reff.sqrt())).powf(0.4)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
