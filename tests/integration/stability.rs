@@ -73,3 +73,41 @@ fn a_stage_above_its_measured_stable_limit_is_refused_with_the_source() {
     let o = ft4cal().args(["gen-deck", "--scene", allowed.to_str().unwrap(), "--out", dir.path().join("b").to_str().unwrap()]).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// The limits `gen-deck` carries to a scene with another load bracket what
+/// `ft4cal stability` measured on it (`validation/stability/second-e/`,
+/// `speed/`): for each stage, the measured interval between the last
+/// fraction that ran and the first that lost atoms overlaps the carried one
+/// between the stable limit and the blow-up (the measured blow-up carried by
+/// the same factor). A constant fraction fails this at 4× E (the pre-shear
+/// ran at 1.25 where the smoke scene's lost atoms at 1.2); the first speed
+/// rule (impact speed in proportion to the tool) failed it at 20× the tip
+/// speed (carried blow-up 0.70; 0.75 ran).
+#[test]
+fn the_carried_limits_bracket_the_measured_ones_at_another_stiffness_and_speed() {
+    let cases = [
+        ("second-e/smoke-e1e8.toml", "condition", "second-e/stability.json", 1.8 / 1.2),
+        ("second-e/smoke-e1e8.toml", "shear_pre", "second-e/continued-shear_pre/stability.json", 1.2 / 0.8),
+        ("second-e/smoke-e1e8.toml", "compress", "second-e/stability.json", 1.2 / 0.8),
+        ("second-e/smoke-e1e8.toml", "wallfric", "second-e/continued-wallfric/stability.json", 1.2 / 0.8),
+        ("speed/smoke-fast-shear.toml", "shear_pre", "speed/stability.json", 1.2 / 0.8),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (scene, kind, sweep, blow_over_stable) in cases {
+        let text = std::fs::read_to_string(crate::helpers::repo(&format!("validation/stability/{scene}"))).unwrap();
+        let text = text.replacen("[numerics]", &format!("[numerics]\nmax_dt_fraction = 9.0\nstage_dt_fraction = {{ {kind} = 8.0 }}"), 1);
+        let path = dir.path().join(format!("{kind}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let o = ft4cal().args(["gen-deck", "--scene", path.to_str().unwrap(), "--out", dir.path().join(kind).to_str().unwrap()]).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        let stable: f64 = err.split("above its stable limit ").nth(1).and_then(|t| t.split(' ').next()).and_then(|x| x.parse().ok()).unwrap_or_else(|| panic!("{scene} {kind}: {err}"));
+        let blow = stable * blow_over_stable;
+        let st = read_json(&crate::helpers::repo(&format!("validation/stability/{sweep}")));
+        let st = st["stages"].as_array().unwrap().iter().find(|s| s["stage"] == kind).unwrap().clone();
+        let (f, status) = (st["dt_fractions"].as_array().unwrap(), st["status"].as_array().unwrap());
+        let ran = f.iter().zip(status).filter(|(_, s)| *s != "unstable").map(|(f, _)| f.as_f64().unwrap()).fold(0.0, f64::max);
+        let lost = f.iter().zip(status).find(|(_, s)| *s == "unstable").map_or(f64::INFINITY, |(f, _)| f.as_f64().unwrap());
+        eprintln!("{scene} {kind}: carried {stable:.3}–{blow:.3}, measured {ran}–{lost}");
+        assert!(ran < blow && lost > stable, "{scene} {kind}: carried {stable}–{blow}, measured ran {ran}, lost atoms at {lost}");
+    }
+}
