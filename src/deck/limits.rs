@@ -33,8 +33,9 @@
 //!
 //! Measured against this (`validation/stability/README.md`): 20× the shear
 //! tip speed ran at 0.75 t_R and lost atoms at 0.9, inside the carried range
-//! (stable 0.65, blow-up 0.97); 4× E ran the compression at 1.0 and lost atoms
-//! at 1.25 (carried: 1.01, 1.51).
+//! (stable 0.66, blow-up 0.99); 4× E ran the pre-shear at 1.25 and lost
+//! atoms at 1.5 (carried 0.92, 1.38), the compression at 1.0 and 1.25
+//! (carried 1.01, 1.51).
 
 use super::StageKind;
 use crate::config::scene::{GRAVITY_M_S2, Scene};
