@@ -23,9 +23,10 @@
 //! The impact speed of a stage is not known before it runs. It is the
 //! larger of two measured speeds ([`MeasuredLimit::impact_speed_m_s`]):
 //! - the fastest particle the measurement's reference runs showed, a floor
-//!   that slow tools do not lower (0.28 m/s under a pre-shear blade at
-//!   0.014 m/s: particles snapping out of loaded force chains, whose
-//!   speed ωδ is that of the static contacts);
+//!   that slow tools do not lower (0.28 m/s in the smoke pre-shear, whose
+//!   head approaches at 0.014 m/s and whose blade tip turns at 0.01 m/s:
+//!   particles snapping out of loaded force chains, ωδ of a static
+//!   contact at 3 kPa being about 0.5 m/s by hand);
 //! - the stage's imposed speed (tool tip or approach speed, the fill's
 //!   terminal velocity) times the ratio of the fastest particle to it where
 //!   the tool sets it (3.7 under a pre-shear blade at 0.2 m/s, 3.1 under
@@ -39,7 +40,7 @@
 
 use super::StageKind;
 use crate::config::scene::{GRAVITY_M_S2, Scene};
-use crate::dem::material::{Elastic, rayleigh_time};
+use crate::dem::material::{Elastic, rayleigh_time, sphere_mass};
 use serde::Serialize;
 
 /// What the stiffest contact of a stage sees: the material, the stage's
@@ -120,6 +121,11 @@ const fn smoke(stress_pa: f64, fastest_m_s: f64) -> ContactLoad {
     ContactLoad { young_pa: 25e6, poisson: 0.3, density_kg_m3: 1540.0, stress_pa, impact_speed_m_s: fastest_m_s }
 }
 
+/// The pre-shear blade's tool ratio, taken for the piston and the
+/// wall-friction disc, whose ratio was not measured at a fast approach.
+const BLADE_RATIO: f64 = 3.68;
+
+
 /// The measured limits, per stage kind (a kind not listed has none):
 /// `ft4cal stability` on the smoke scene (1 234 particles, SJKR2 60 kJ/m³),
 /// 3 reference seeds at 0.2 t_R, fractions 0.3, 0.5, 0.8, 1.2
@@ -139,10 +145,6 @@ const fn smoke(stress_pa: f64, fastest_m_s: f64) -> ContactLoad {
 /// their own. With them impacts set the stiffest contact of the fill, the
 /// conditioning and the shear, static contacts that of the compression and
 /// the wall friction.
-/// The pre-shear blade's tool ratio, taken for the piston and the
-/// wall-friction disc, whose ratio was not measured at a fast approach.
-const BLADE_RATIO: f64 = 3.68;
-
 pub const MEASURED: &[MeasuredLimit] = &[
     // Bulk density and compressibility within the seed band up to 1.2;
     // 2.6 flung the bed out of the vessel. Fastest 0.1006, 0.1017, 0.1031 m/s
@@ -201,9 +203,19 @@ pub fn stage_stress_pa(kind: &StageKind, scene: &Scene, vessel_height_m: f64) ->
 pub fn static_hertz_overlap_m(stress_pa: f64, young_pa: f64, poisson: f64, diameter_m: f64) -> f64 {
     const PHI_Z: f64 = 0.6 * 6.0;
     let force = std::f64::consts::PI * stress_pa * diameter_m * diameter_m / PHI_Z;
-    let e_star = young_pa / (2.0 * (1.0 - poisson * poisson));
-    let r_star = diameter_m / 4.0;
+    let (e_star, r_star) = (equal_young_eff(young_pa, poisson), diameter_m / 4.0);
     (3.0 * force / (4.0 * e_star * r_star.sqrt())).powf(2.0 / 3.0)
+}
+
+/// E* = E / (2 (1 − ν²)) of two spheres of one material [Pa]
+/// ([`crate::dem::material::PairCoefficients`]'s E* for a = b).
+fn equal_young_eff(young_pa: f64, poisson: f64) -> f64 {
+    young_pa / (2.0 * (1.0 - poisson * poisson))
+}
+
+/// m* = m/2 of two equal spheres of diameter d [kg].
+fn equal_mass_eff(density_kg_m3: f64, diameter_m: f64) -> f64 {
+    0.5 * sphere_mass(diameter_m / 2.0, density_kg_m3)
 }
 
 /// The deepest overlap of a head-on Hertz impact of two equal spheres of
@@ -211,20 +223,16 @@ pub fn static_hertz_overlap_m(stress_pa: f64, young_pa: f64, poisson: f64, diame
 /// ([`crate::dem::model::hertz::impact_overlap`] with m* = m/2, R* = d/4
 /// and E* = E / (2 (1 − ν²))).
 pub fn impact_hertz_overlap_m(speed_m_s: f64, young_pa: f64, poisson: f64, density_kg_m3: f64, diameter_m: f64) -> f64 {
-    let m_star = density_kg_m3 * std::f64::consts::PI * diameter_m.powi(3) / 12.0;
-    let e_star = young_pa / (2.0 * (1.0 - poisson * poisson));
-    crate::dem::model::hertz::impact_overlap(e_star, diameter_m / 4.0, m_star, speed_m_s)
+    crate::dem::model::hertz::impact_overlap(equal_young_eff(young_pa, poisson), diameter_m / 4.0, equal_mass_eff(density_kg_m3, diameter_m), speed_m_s)
 }
 
 /// ω·t_R of a Hertz contact between two equal spheres of diameter d at the
 /// overlap `overlap_m` [-]: ω = √(k_n/m*) with k_n = 2E*√(R*δ), t_R the
 /// Rayleigh time of the sphere.
 fn rate_at_overlap(overlap_m: f64, load: &ContactLoad, diameter_m: f64) -> f64 {
-    let m_star = load.density_kg_m3 * std::f64::consts::PI * diameter_m.powi(3) / 12.0;
-    let e_star = load.young_pa / (2.0 * (1.0 - load.poisson * load.poisson));
-    let k = 2.0 * e_star * (diameter_m / 4.0 * overlap_m).sqrt();
+    let k = 2.0 * equal_young_eff(load.young_pa, load.poisson) * (diameter_m / 4.0 * overlap_m).sqrt();
     let t_r = rayleigh_time(diameter_m / 2.0, load.density_kg_m3, Elastic { young_pa: load.young_pa, poisson: load.poisson });
-    (k / m_star).sqrt() * t_r
+    (k / equal_mass_eff(load.density_kg_m3, diameter_m)).sqrt() * t_r
 }
 
 /// The stiffest contact of a stage, ω·t_R [-] (size-free; evaluated at a
@@ -238,10 +246,13 @@ pub fn stiffest_rate(load: &ContactLoad) -> (f64, Governing) {
     if i > s { (i, Governing::Impact) } else { (s, Governing::Static) }
 }
 
-/// Carry a measured fraction to a stage of load `load`: f · r_m / r, with
-/// r the stiffest rate ([`stiffest_rate`]).
-pub fn scaled(fraction: f64, m: &MeasuredLimit, load: &ContactLoad) -> f64 {
-    fraction * stiffest_rate(&m.own_load()).0 / stiffest_rate(load).0
+/// Carry measured limit `m` to a stage of load `load`: every fraction times
+/// r_m / r, with r the stiffest rate ([`stiffest_rate`]) of the stage and
+/// r_m that of the measurement's own load ([`MeasuredLimit::own_load`]).
+pub fn carried(m: &MeasuredLimit, load: ContactLoad) -> StageLimit {
+    let ((r_m, g_m), (r, g)) = (stiffest_rate(&m.own_load()), stiffest_rate(&load));
+    let factor = r_m / r;
+    StageLimit { measured: *m, stable_fraction: m.stable_fraction * factor, accurate_fraction: m.accurate_fraction.map(|a| a * factor), load, governing: (g_m, g) }
 }
 
 /// The limits that apply to a stage, scaled to its scene.
@@ -272,13 +283,7 @@ pub fn for_stage(kind: &StageKind, imposed_speed_m_s: f64, scene: &Scene, vessel
         stress_pa: stage_stress_pa(kind, scene, vessel_height_m),
         impact_speed_m_s: m.impact_speed_m_s(imposed_speed_m_s),
     };
-    Some(StageLimit {
-        measured: m,
-        stable_fraction: scaled(m.stable_fraction, &m, &load),
-        accurate_fraction: m.accurate_fraction.map(|a| scaled(a, &m, &load)),
-        load,
-        governing: (stiffest_rate(&m.own_load()).1, stiffest_rate(&load).1),
-    })
+    Some(carried(&m, load))
 }
 
 #[cfg(test)]
@@ -312,9 +317,9 @@ mod tests {
     /// 64^{1/6} = 2× the fraction; 64× the stress at the same stiffness half of it.
     #[test]
     fn static_limits_scale_as_the_sixth_root_of_stiffness_over_stress() {
-        approx::assert_relative_eq!(scaled(0.6, &M, &with(M.load, 64.0 * 25e6, 15e3, 0.0)), 1.2, max_relative = 1e-12);
-        approx::assert_relative_eq!(scaled(0.6, &M, &with(M.load, 25e6, 64.0 * 15e3, 0.0)), 0.3, max_relative = 1e-12);
-        approx::assert_relative_eq!(scaled(0.6, &M, &M.load), 0.6, max_relative = 1e-12);
+        approx::assert_relative_eq!(carried(&M, with(M.load, 64.0 * 25e6, 15e3, 0.0)).stable_fraction, 1.2, max_relative = 1e-12);
+        approx::assert_relative_eq!(carried(&M, with(M.load, 25e6, 64.0 * 15e3, 0.0)).stable_fraction, 0.3, max_relative = 1e-12);
+        approx::assert_relative_eq!(carried(&M, M.load).stable_fraction, 0.6, max_relative = 1e-12);
     }
 
     /// Impacts governing: 32× the speed allows 32^{-1/5} = half the
@@ -322,8 +327,8 @@ mod tests {
     #[test]
     fn impact_limits_scale_as_the_fifth_root_of_wave_speed_over_impact_speed() {
         let m = MeasuredLimit { load: with(M.load, 25e6, 0.0, 0.1), ..M };
-        approx::assert_relative_eq!(scaled(0.6, &m, &with(m.load, 25e6, 0.0, 3.2)), 0.3, max_relative = 1e-12);
-        approx::assert_relative_eq!(scaled(0.6, &m, &with(m.load, 1024.0 * 25e6, 0.0, 0.1)), 1.2, max_relative = 1e-12);
+        approx::assert_relative_eq!(carried(&m, with(m.load, 25e6, 0.0, 3.2)).stable_fraction, 0.3, max_relative = 1e-12);
+        approx::assert_relative_eq!(carried(&m, with(m.load, 1024.0 * 25e6, 0.0, 0.1)).stable_fraction, 1.2, max_relative = 1e-12);
     }
 
     #[test]

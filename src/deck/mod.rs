@@ -61,12 +61,9 @@ pub enum DeckError {
 #[derive(Debug)]
 pub struct AboveStableLimit {
     pub stage: String,
-    pub kind: String,
     pub fraction: f64,
     /// The limit carried to this stage ([`limits::StageLimit`]).
     pub limit: limits::StageLimit,
-    /// "and blew up at X", or that the measured fraction was the largest tried.
-    pub beyond: String,
     pub origin: &'static str,
 }
 
@@ -74,15 +71,16 @@ impl std::fmt::Display for AboveStableLimit {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let (l, m) = (&self.limit, &self.limit.measured);
         let (gm, gs) = l.governing;
+        let beyond = m.blew_up_at.map_or("(the largest fraction tried: above it nothing is known)".into(), |b| format!("and blew up at {b}"));
         write!(
             f,
             "stage `{}`: time step {:.3} of the Rayleigh time is above its stable limit {:.3} (measured by ft4cal stability: {} ran at {} {} with E = {:.3e} Pa, σ = {:.0} Pa and particles striking at {:.3} m/s, where {} set the stiffest contact; carried to this stage's E = {:.3e} Pa, σ = {:.0} Pa, {:.3} m/s, where {} set it, by that contact's ω·t_R, docs/numerics.md#time-step-limits; {}); lower numerics.dt_fraction or numerics.stage_dt_fraction.{}, or set numerics.check_dt_limits = false to run it anyway",
             self.stage,
             self.fraction,
             l.stable_fraction,
-            self.kind,
+            m.kind,
             m.stable_fraction,
-            self.beyond,
+            beyond,
             m.load.young_pa,
             m.load.stress_pa,
             m.load.impact_speed_m_s,
@@ -92,7 +90,7 @@ impl std::fmt::Display for AboveStableLimit {
             l.load.impact_speed_m_s,
             gs.as_str(),
             self.origin,
-            self.kind
+            m.kind
         )
     }
 }

@@ -466,9 +466,7 @@ impl<'a> Planner<'a> {
         if let Some(l) = limit.filter(|l| fraction > l.stable_fraction) {
             return Err(DeckError::AboveStableLimit(Box::new(super::AboveStableLimit {
                 stage: spec.name.clone(),
-                kind: spec.kind.as_str().to_string(),
                 fraction,
-                beyond: l.measured.blew_up_at.map_or("(the largest fraction tried: above it nothing is known)".into(), |b| format!("and blew up at {b}")),
                 limit: l,
                 origin: super::limits::SOURCE,
             })));

@@ -358,8 +358,6 @@ fn write_outputs(out_dir: &Path, s: &Stability) -> Result<(), StabilityError> {
 mod tests {
     use super::*;
 
-    /// Hand values: three seeds 1.0, 1.2, 1.4 → mean 1.2, SD 0.2, band
-    /// max(2·0.2/1.2, 0.05) = 1/3; one seed → the tolerance.
     /// A τ that never held steady is a response off, not a blow-up: the
     /// sweep goes on; lost atoms anywhere stop it. (Measured: the smoke
     /// scene at E = 100 MPa failed its pre-shear's steadiness at 0.8 t_R
@@ -375,6 +373,8 @@ mod tests {
         assert_eq!(FractionStatus::of(&[lost], false), FractionStatus::Unstable);
     }
 
+    /// Hand values: three seeds 1.0, 1.2, 1.4 → mean 1.2, SD 0.2, band
+    /// max(2·0.2/1.2, 0.05) = 1/3; one seed → the tolerance.
     #[test]
     fn the_noise_band_is_twice_the_seed_scatter_or_the_tolerance() {
         let run = |v: f64| BTreeMap::from([(ResponseKey::Compressibility, v)]);

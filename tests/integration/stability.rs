@@ -86,22 +86,26 @@ fn a_stage_above_its_measured_stable_limit_is_refused_with_the_source() {
 #[test]
 fn the_carried_limits_bracket_the_measured_ones_at_another_stiffness_and_speed() {
     let cases = [
-        ("second-e/smoke-e1e8.toml", "condition", "second-e/stability.json", 1.8 / 1.2),
-        ("second-e/smoke-e1e8.toml", "shear_pre", "second-e/continued-shear_pre/stability.json", 1.2 / 0.8),
-        ("second-e/smoke-e1e8.toml", "compress", "second-e/stability.json", 1.2 / 0.8),
-        ("second-e/smoke-e1e8.toml", "wallfric", "second-e/continued-wallfric/stability.json", 1.2 / 0.8),
-        ("speed/smoke-fast-shear.toml", "shear_pre", "speed/stability.json", 1.2 / 0.8),
+        ("second-e/smoke-e1e8.toml", "condition", "second-e/stability.json"),
+        ("second-e/smoke-e1e8.toml", "shear_pre", "second-e/continued-shear_pre/stability.json"),
+        ("second-e/smoke-e1e8.toml", "compress", "second-e/stability.json"),
+        ("second-e/smoke-e1e8.toml", "wallfric", "second-e/continued-wallfric/stability.json"),
+        ("speed/smoke-fast-shear.toml", "shear_pre", "speed/stability.json"),
     ];
+    let number_after = |text: &str, key: &str| -> Option<f64> { text.split(key).nth(1)?.split([' ', ';', ',']).next()?.parse().ok() };
     let dir = tempfile::tempdir().unwrap();
-    for (scene, kind, sweep, blow_over_stable) in cases {
+    for (scene, kind, sweep) in cases {
         let text = std::fs::read_to_string(crate::helpers::repo(&format!("validation/stability/{scene}"))).unwrap();
         let text = text.replacen("[numerics]", &format!("[numerics]\nmax_dt_fraction = 9.0\nstage_dt_fraction = {{ {kind} = 8.0 }}"), 1);
         let path = dir.path().join(format!("{kind}.toml"));
         std::fs::write(&path, text).unwrap();
         let o = ft4cal().args(["gen-deck", "--scene", path.to_str().unwrap(), "--out", dir.path().join(kind).to_str().unwrap()]).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
-        let stable: f64 = err.split("above its stable limit ").nth(1).and_then(|t| t.split(' ').next()).and_then(|x| x.parse().ok()).unwrap_or_else(|| panic!("{scene} {kind}: {err}"));
-        let blow = stable * blow_over_stable;
+        // The refusal gives the carried limit and the measurement it came from
+        // ("<kind> ran at F and blew up at B"); the blow-up is carried by the same factor.
+        let parse = |key: &str| number_after(&err, key).unwrap_or_else(|| panic!("{scene} {kind}: no `{key}` in {err}"));
+        let (stable, ran_m, blew_m) = (parse("above its stable limit "), parse(&format!("{kind} ran at ")), parse("and blew up at "));
+        let blow = stable * blew_m / ran_m;
         let st = read_json(&crate::helpers::repo(&format!("validation/stability/{sweep}")));
         let st = st["stages"].as_array().unwrap().iter().find(|s| s["stage"] == kind).unwrap().clone();
         let (f, status) = (st["dt_fractions"].as_array().unwrap(), st["status"].as_array().unwrap());
