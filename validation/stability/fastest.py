@@ -10,7 +10,7 @@ reference_speed_m_s): the impact speeds of the time-step limits
 
 Writes one row per run and stage kind (the yields: the fastest of them, with
 the imposed speed of the first), then a `mean` row per kind."""
-import json, sys, collections
+import json, statistics, sys
 
 rows = []
 for arg in sys.argv[1:]:
@@ -18,7 +18,7 @@ for arg in sys.argv[1:]:
     label, _, only = label.partition(":")
     only = set(only.split(",")) if only else None
     stages = json.load(open(path))["stages"]
-    kinds = collections.OrderedDict()
+    kinds = {}
     for st in stages:
         f = st.get("figures") or {}
         if f.get("max_speed_m_s") is None:
@@ -36,10 +36,10 @@ for arg in sys.argv[1:]:
 print("run\tkind\tfastest_m_s\timposed_m_s\tratio")
 for label, kind, fastest, imposed in rows:
     print(f"{label}\t{kind}\t{fastest:.4f}\t{imposed:.4f}\t{fastest / imposed:.2f}")
-by_kind = collections.OrderedDict()
+by_kind = {}
 for _, kind, fastest, imposed in rows:
     by_kind.setdefault(kind, []).append((fastest, imposed))
 for kind, v in by_kind.items():
-    f = sum(x for x, _ in v) / len(v)
+    f = statistics.mean(x for x, _ in v)
     i = v[0][1]
     print(f"mean\t{kind}\t{f:.4f}\t{i:.4f}\t{f / i:.2f}")
