@@ -16,20 +16,21 @@
 //!   highest index among those sharing the node keeps it.
 //!
 //! A contact whose closest point lies on an inactive edge or corner does
-//! not count. Per particle and step ([`Mesh::resolve`]):
+//! not count. Per particle and step ([`Mesh::resolve`]), visiting the
+//! triangles in order as LIGGGHTS does:
 //! - a triangle that was in contact the step before keeps its contact while
 //!   it touches;
 //! - a new face contact is refused when a coplanar triangle sharing a node
-//!   with it is in contact already this step, and otherwise takes over the
-//!   history of such a triangle that was in contact the step before (the
+//!   with it, visited before it, is in contact this step, and otherwise
+//!   takes over the history of such a triangle among the partners (the
 //!   contact slid across the seam);
 //! - new edge and corner contacts are filtered by the active flags only.
 //!
-//! Two details of LIGGGHTS are deliberately not copied: its obtuse-corner
-//! projection flags only corner 2 (here the closest point is exact for
-//! every corner), and a new face contact can be taken alongside an earlier
-//! partner that comes later in the triangle loop (here the partners of the
-//! step before are settled first, so the seam never counts twice).
+//! So, as in LIGGGHTS, a sphere within the face tolerance of two coplanar
+//! triangles counts on both when its partner comes later in the order
+//! (checked against LIGGGHTS by `crosscheck`'s seam scenarios). One detail
+//! of LIGGGHTS is deliberately not copied: its obtuse-corner projection
+//! flags only corner 2 (here the closest point is exact for every corner).
 
 use std::borrow::BorrowMut;
 
@@ -39,9 +40,6 @@ use super::{DemError, Vec3};
 
 /// LIGGGHTS' node-matching tolerance, per coordinate [m].
 pub const PRECISION_M: f64 = 1e-8;
-/// How far outside a face, in its plane, a closest point still makes a
-/// face contact [m]: LIGGGHTS' barycentric tolerance, precision / 2.
-pub const FACE_TOLERANCE_M: f64 = 0.5 * PRECISION_M;
 /// LIGGGHTS' default coplanarity threshold: cos(0.256°) = 1 − 1e-5.
 pub const DEFAULT_CURVATURE: f64 = 1.0 - 1e-5;
 
@@ -58,6 +56,52 @@ pub struct Mesh {
     /// Per triangle, the coplanar triangles sharing at least one node with it
     /// (sorted).
     coplanar_neighbours: Vec<Vec<u32>>,
+    /// Per triangle, what its face test needs ([`FaceTest`]).
+    face_tests: Vec<FaceTest>,
+}
+
+/// LIGGGHTS' face test of a point against one triangle
+/// (`TriMesh::resolveTriSphereContactBary`): the point's barycentric
+/// coordinates λ₀, λ₁, λ₂ in the triangle's plane, each compared with
+/// −ε/(2 r_b), where ε is the mesh precision ([`PRECISION_M`]) and r_b the
+/// largest distance of a corner from the centroid. With every λ above it
+/// the contact is a face contact, on the plane through the triangle, even
+/// when the exact closest point lies a little past an edge.
+///
+/// With E₀ = n₁ − n₀, E₂ = n₀ − n₂ and p = x − n₀ (LIGGGHTS'
+/// `calcBaryTriCoords` on unit edges, written without their roots):
+/// λ₁ = (p·E₀ |E₂|² − (p·E₂)(E₀·E₂)) / D, λ₂ = ((p·E₀)(E₀·E₂) − p·E₂ |E₀|²) / D,
+/// D = |E₀|²|E₂|² − (E₀·E₂)², λ₀ = 1 − λ₁ − λ₂. All three stored
+/// quantities are unchanged by the mesh's rigid motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FaceTest {
+    e0_sq: f64,
+    e2_sq: f64,
+    e0_e2: f64,
+    /// −ε/(2 r_b).
+    lowest: f64,
+}
+
+impl FaceTest {
+    fn of(t: &Triangle) -> FaceTest {
+        let [n0, n1, n2] = t.corners;
+        let (e0, e2) = (n1 - n0, n0 - n2);
+        let centroid = (n0 + n1 + n2) * (1.0 / 3.0);
+        let r_bound = t.corners.iter().map(|&c| (c - centroid).norm()).fold(0.0, f64::max);
+        FaceTest { e0_sq: e0.norm2(), e2_sq: e2.norm2(), e0_e2: e0.dot(e2), lowest: -PRECISION_M / (2.0 * r_bound) }
+    }
+
+    /// Whether `x` projects onto the face of `t` (the triangle this test
+    /// was made for, in its current position), within the tolerance.
+    fn holds(&self, t: &Triangle, x: Vec3) -> bool {
+        let [n0, n1, n2] = t.corners;
+        let p = x - n0;
+        let (a, b) = (p.dot(n1 - n0), p.dot(n0 - n2));
+        let d = self.e0_sq * self.e2_sq - self.e0_e2 * self.e0_e2;
+        let l1 = (a * self.e2_sq - b * self.e0_e2) / d;
+        let l2 = (a * self.e0_e2 - b * self.e0_sq) / d;
+        l1 > self.lowest && l2 > self.lowest && 1.0 - l1 - l2 > self.lowest
+    }
 }
 
 /// One candidate's contact before the per-particle rules are applied.
@@ -114,7 +158,8 @@ impl Mesh {
         let active_corners = (0..n).map(|t| [0, 1, 2].map(|c| corner_is_active(&triangles, &active_edges, t, c, curvature))).collect();
         let coplanar_neighbours = (0..n).map(|a| (0..n).filter(|&b| b != a && coplanar(a, b) && shares_node(a, b)).map(|b| b as u32).collect()).collect();
         let axis_reach_m = triangles.iter().flat_map(|t| t.corners).map(|p| p.x.hypot(p.y)).fold(0.0, f64::max);
-        Ok(Mesh { triangles, axis_reach_m, active_edges, active_corners, coplanar_neighbours })
+        let face_tests = triangles.iter().map(FaceTest::of).collect();
+        Ok(Mesh { triangles, axis_reach_m, active_edges, active_corners, coplanar_neighbours, face_tests })
     }
 
     /// Move the mesh rigidly about the vessel axis (z through the origin):
@@ -159,26 +204,27 @@ impl Mesh {
     /// `t`, if it touches and its closest point is on the face or on an
     /// active edge or corner.
     ///
-    /// A closest point within [`FACE_TOLERANCE_M`] of the face, in its plane,
-    /// is a face contact (as LIGGGHTS' barycentric tolerance makes it): a
-    /// sphere exactly on a seam touches the faces on both sides, not two
-    /// inactive edges.
+    /// A centre that passes LIGGGHTS' face test ([`FaceTest`]) makes a face
+    /// contact with the plane of the triangle (`resolveFaceContactBary`):
+    /// its normal is the face normal, also when the exact closest point is
+    /// up to the tolerance past an edge. So a sphere exactly on a seam
+    /// touches the faces on both sides, not two inactive edges, and a
+    /// sphere rolling over a seam of a flat mesh keeps the face normal.
     pub fn contact(&self, t: usize, x: Vec3, r: f64) -> Option<RawContact> {
         let tri = &self.triangles[t];
-        let (geometry, feature) = sphere_triangle::geometry(x, r, tri)?;
-        let face = feature == Feature::Face || {
+        if self.face_tests[t].holds(tri, x) {
             let n = unit_normal(tri);
-            let closest = x - geometry.delta;
-            let in_plane = x - n * (x - tri.corners[0]).dot(n);
-            (closest - in_plane).norm() <= FACE_TOLERANCE_M
+            let delta = n * (x - tri.corners[0]).dot(n);
+            let dist = delta.norm();
+            return (dist < r && dist > 0.0).then(|| RawContact { geometry: ContactGeometry::wall(r, delta, r - dist), face: true });
+        }
+        let (geometry, feature) = sphere_triangle::geometry(x, r, tri)?;
+        let counts = match feature {
+            Feature::Edge(k) => self.active_edges[t][k],
+            Feature::Vertex(k) => self.active_corners[t][k],
+            Feature::Face => true,
         };
-        let counts = face
-            || match feature {
-                Feature::Edge(k) => self.active_edges[t][k],
-                Feature::Vertex(k) => self.active_corners[t][k],
-                Feature::Face => true,
-            };
-        counts.then_some(RawContact { geometry, face })
+        counts.then_some(RawContact { geometry, face: feature == Feature::Face })
     }
 
     /// Whether a sphere (centre `x`, radius `r` [m]) is within `r` of
@@ -190,29 +236,42 @@ impl Mesh {
     /// The per-particle rules over one particle's candidates (in triangle
     /// order), whose `triangle`, `raw` and `partner` are set: fills `counts`,
     /// and for a new face contact `history_from`.
+    ///
+    /// LIGGGHTS' `FixContactHistoryMesh::handleContact`, visiting the
+    /// triangles in order:
+    /// - a partner of the step before counts while it touches;
+    /// - a new face contact is refused when a coplanar neighbour visited
+    ///   before it counts this step; otherwise it counts, and takes the
+    ///   history of a coplanar neighbour among the partners (the step
+    ///   before's, or new ones visited before it).
+    ///
+    /// So a sphere within the face tolerance of two coplanar triangles,
+    /// whose partner comes later in the order than the other triangle,
+    /// counts on both, each with the spring handed over, until one of them
+    /// no longer touches: LIGGGHTS doubles the contact there
+    /// (`crosscheck`'s `none_wall_mesh_rolling_seam_inward`). Where several
+    /// neighbours could hand their history over, LIGGGHTS takes the last in
+    /// its partner slots; here the last in triangle order.
     pub fn resolve<S: BorrowMut<Candidate>>(&self, candidates: &mut [S]) {
         for c in candidates.iter_mut() {
             let c = c.borrow_mut();
-            // The partners of the step before are settled first.
-            c.counts = c.raw.is_some() && c.partner;
+            c.counts = false;
             c.history_from = None;
         }
         for i in 0..candidates.len() {
             let Candidate { triangle, raw, partner, .. } = *candidates[i].borrow();
             let Some(raw) = raw else { continue };
-            if partner {
-                continue;
-            }
-            if !raw.face {
+            if partner || !raw.face {
                 candidates[i].borrow_mut().counts = true;
                 continue;
             }
             let all = &*candidates;
             let neighbour = |j: usize| j != i && self.coplanar_neighbours(triangle as usize, all[j].borrow().triangle as usize);
-            if (0..all.len()).any(|j| neighbour(j) && all[j].borrow().counts) {
+            if (0..i).any(|j| neighbour(j) && all[j].borrow().counts) {
                 continue;
             }
-            let from = (0..all.len()).rev().find(|&j| neighbour(j) && all[j].borrow().partner);
+            let listed = |j: usize| all[j].borrow().partner || (j < i && all[j].borrow().counts);
+            let from = (0..all.len()).rev().find(|&j| neighbour(j) && listed(j));
             let c = candidates[i].borrow_mut();
             c.counts = true;
             c.history_from = from.map(|j| j as u32);
@@ -306,9 +365,11 @@ mod tests {
     }
 
     /// A sphere centred on the seam touches both triangles' faces within
-    /// rounding, or their inactive edge: one contact counts, never two.
+    /// rounding, or their inactive edge: a new contact counts once; a
+    /// partner on the later triangle counts beside the new one, as in
+    /// LIGGGHTS.
     #[test]
-    fn a_sphere_on_the_seam_counts_once_and_slides_across_with_its_history() {
+    fn a_sphere_on_the_seam_counts_as_in_liggghts_and_slides_across_with_its_history() {
         let m = square();
         let r = 0.1;
         let at = |x: Vec3, partners: [bool; 2]| {
@@ -321,13 +382,16 @@ mod tests {
             let c = at(x, [false, false]);
             assert_eq!(counted(&c), 1, "at {x:?}: {c:?}");
         }
-        // Exactly on the seam both faces touch (the tolerance), so a partner
-        // on either side keeps the contact and the other is refused.
-        for partners in [[true, false], [false, true]] {
-            let c = at(Vec3::new(0.5, 0.5, 0.09), partners);
-            assert!(c.iter().all(|c| c.raw.is_some_and(|r| r.face)), "{c:?}");
-            assert_eq!(c.iter().map(|c| c.counts).collect::<Vec<_>>(), partners, "{c:?}");
-        }
+        // Exactly on the seam both faces touch (the tolerance). A partner
+        // visited first keeps the contact and the other is refused; a partner
+        // visited second is kept too, after the first has taken its history:
+        // LIGGGHTS counts the contact twice there.
+        let c = at(Vec3::new(0.5, 0.5, 0.09), [true, false]);
+        assert!(c.iter().all(|c| c.raw.is_some_and(|r| r.face)), "{c:?}");
+        assert_eq!(c.iter().map(|c| c.counts).collect::<Vec<_>>(), [true, false], "{c:?}");
+        let c = at(Vec3::new(0.5, 0.5, 0.09), [false, true]);
+        assert_eq!(c.iter().map(|c| c.counts).collect::<Vec<_>>(), [true, true], "{c:?}");
+        assert_eq!(c[0].history_from, Some(1), "{c:?}");
         // Sliding from triangle 0 onto triangle 1: the new face contact takes
         // over the old partner's history once the old one no longer counts.
         let c = at(Vec3::new(0.3, 0.6, 0.09), [true, false]);

@@ -130,6 +130,11 @@ pub struct Wall<C: Cohesion> {
     /// Wall velocity [m/s] (a translating wall; primitives in LIGGGHTS are static).
     pub velocity: Vec3,
     motion: AxialMotion,
+    /// The motion of the last step's move, which sets the velocity of the
+    /// mesh's points: LIGGGHTS sets a mesh's node velocities when `fix
+    /// move/mesh` moves it, so before the first step (the set-up pass of
+    /// the first `run`) a mesh about to turn is still at rest.
+    moved_by: AxialMotion,
     /// A bound on how far any node has moved since the candidates were built [m].
     moved_m: f64,
     load: WallLoad,
@@ -151,6 +156,7 @@ impl<C: Cohesion> Wall<C> {
             law,
             velocity: Vec3::ZERO,
             motion: AxialMotion::default(),
+            moved_by: AxialMotion::default(),
             moved_m: 0.0,
             load: WallLoad::default(),
             candidates: Vec::new(),
@@ -188,6 +194,7 @@ impl<C: Cohesion> Wall<C> {
     /// particles' drift, as `fix move/mesh` follows `fix nve/sphere`).
     pub(crate) fn advance(&mut self, dt: f64) {
         let m = self.motion;
+        self.moved_by = m;
         if let WallShape::Mesh(mesh) = &mut self.shape
             && m != AxialMotion::default()
         {
@@ -269,7 +276,7 @@ impl<C: Cohesion> Wall<C> {
     /// advances the histories (false in the set-up pass).
     pub(crate) fn add_forces(&mut self, p: &mut Particles, dt: f64, update: bool, w: usize, contacts: Option<&mut Vec<ContactSample>>) {
         let record = contacts.is_some();
-        let (shape, law, velocity, motion, state) = (&self.shape, &self.law, self.velocity, self.motion, &*p);
+        let (shape, law, velocity, motion, state) = (&self.shape, &self.law, self.velocity, self.moved_by, &*p);
         self.slots.par_chunk_by_mut(|a, b| a.particle == b.particle).for_each(|slots| {
             let k = slots[0].particle as usize;
             let (x, r) = (state.x[k], state.radius[k]);

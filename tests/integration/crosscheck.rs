@@ -24,6 +24,11 @@ fn crosscheck_json_passes_at_the_stated_tolerances() {
             );
         }
     }
+    // LIGGGHTS' mesh rules across seams: a loaded spring handed on (static
+    // and turning disc, SJKR2 on a mesh), and the doubled contact.
+    for name in ["none_wall_mesh_rolling_seam", "none_wall_mesh_rolling_seam_inward", "none_wall_mesh_turning_disc_seam", "sjkr2_wall_mesh_turning_disc_seam"] {
+        assert!(scenarios.iter().any(|s| s["name"] == name && s["reference"] == "liggghts"), "no {name} against LIGGGHTS");
+    }
     // The plugin models run in LIGGGHTS with the plugin driver (CI builds it
     // with liggghts/install.sh); every cohesive scenario is also checked
     // against the formulas of docs/contact-law.md.

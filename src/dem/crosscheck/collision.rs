@@ -147,7 +147,7 @@ impl CollisionCase {
             Collider::Mesh => {
                 let s = 10.0 * R;
                 let t = Triangle::new(Vec3::new(-s, -s, 0.0), Vec3::new(s, -s, 0.0), Vec3::new(0.0, s, 0.0)).expect("a proper triangle");
-                (vec![p(Vec3::new(0.0, 0.0, R + gap), Vec3::new(0.0, 0.0, -v))], vec![WallSpec::Triangle(t)])
+                (vec![p(Vec3::new(0.0, 0.0, R + gap), Vec3::new(0.0, 0.0, -v))], vec![WallSpec::mesh(vec![t])])
             }
         };
         Scenario {

@@ -13,6 +13,8 @@ pub const TEMPLATE: &str = include_str!("../../../templates/crosscheck/scenario.
 /// File names in the scenario's directory.
 pub const DECK_FILE: &str = "in.crosscheck";
 pub const DUMP_FILE: &str = "forces.dump";
+/// The native run's frames, written beside LIGGGHTS' dump.
+pub const NATIVE_DUMP_FILE: &str = "native.dump";
 
 /// A number in shortest round-trip form (`{:e}`), so LIGGGHTS reads the
 /// same `f64` the native engine uses.
@@ -57,6 +59,13 @@ struct Force {
     base: [String; 3],
     amplitude: [String; 3],
     angular: String,
+}
+
+/// A turning mesh: `move/mesh rotate/variable` of mesh `mesh` (1-based) at `omega` [rad/s].
+#[derive(Serialize)]
+struct Spin {
+    mesh: usize,
+    omega: String,
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -116,6 +125,7 @@ pub fn render(s: &Scenario) -> Result<Vec<(String, String)>, CrosscheckError> {
     let mut files = Vec::new();
     let mut meshes = Vec::new();
     let mut walls = Vec::new();
+    let mut spins = Vec::new();
     for w in &s.walls {
         match w {
             WallSpec::Plane(p) => walls.push(format!("primitive type 2 {}plane {}", AXES[p.axis], num(p.offset_m))),
@@ -126,16 +136,20 @@ pub fn render(s: &Scenario) -> Result<Vec<(String, String)>, CrosscheckError> {
                 num(c.centre_m[0]),
                 num(c.centre_m[1])
             )),
-            WallSpec::Triangle(t) => {
+            WallSpec::Mesh(m) => {
                 let file = format!("mesh{}.stl", meshes.len() + 1);
-                files.push((file.clone(), stl(t)));
+                files.push((file.clone(), stl(&m.triangles)));
                 meshes.push(file);
                 walls.push(format!("mesh n_meshes 1 meshes mesh{}", meshes.len()));
+                if m.omega_rad_s != 0.0 {
+                    spins.push(Spin { mesh: meshes.len(), omega: num(m.omega_rad_s) });
+                }
             }
         }
     }
     ctx.insert("meshes", &meshes);
     ctx.insert("walls", &walls);
+    ctx.insert("spins", &spins);
     let g = s.gravity.norm();
     let gravity = (g > 0.0).then(|| Gravity {
         magnitude: num(g),
@@ -193,28 +207,24 @@ fn bounding_box(s: &Scenario) -> ([f64; 3], [f64; 3]) {
                     take(v);
                 }
             }
-            WallSpec::Triangle(t) => t.corners.iter().for_each(|&c| take(c)),
+            WallSpec::Mesh(m) => m.triangles.iter().flat_map(|t| t.corners).for_each(&mut take),
         }
     }
     let margin = 5e-3;
     (lo.map(|v| v - margin), hi.map(|v| v + margin))
 }
 
-/// An ASCII STL of one triangle.
-fn stl(t: &Triangle) -> String {
-    let [a, b, c] = t.corners;
-    let n = (b - a).cross(c - a);
-    let n = n * (1.0 / n.norm());
+/// An ASCII STL of `triangles`.
+fn stl(triangles: &[Triangle]) -> String {
     let v = |p: Vec3| format!("      vertex {} {} {}\n", num(p.x), num(p.y), num(p.z));
-    format!(
-        "solid crosscheck\n  facet normal {} {} {}\n    outer loop\n{}{}{}    endloop\n  endfacet\nendsolid crosscheck\n",
-        num(n.x),
-        num(n.y),
-        num(n.z),
-        v(a),
-        v(b),
-        v(c)
-    )
+    let mut text = String::from("solid crosscheck\n");
+    for t in triangles {
+        let [a, b, c] = t.corners;
+        let n = (b - a).cross(c - a);
+        let n = n * (1.0 / n.norm());
+        text += &format!("  facet normal {} {} {}\n    outer loop\n{}{}{}    endloop\n  endfacet\n", num(n.x), num(n.y), num(n.z), v(a), v(b), v(c));
+    }
+    text + "endsolid crosscheck\n"
 }
 
 #[cfg(test)]

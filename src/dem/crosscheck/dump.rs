@@ -67,9 +67,37 @@ pub fn parse(text: &str) -> Result<Vec<Frame>, (usize, String)> {
         .collect()
 }
 
+/// `frames` as dump text in the crosscheck's columns, every value in
+/// shortest round-trip form (the native run beside LIGGGHTS' dump, for a
+/// reader or a diff): [`parse`] reads it back bit for bit.
+pub fn format(frames: &[Frame]) -> String {
+    use std::fmt::Write;
+    let mut text = String::new();
+    for frame in frames {
+        let _ = write!(text, "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ff ff ff\n0 0\n0 0\n0 0\n", frame.step, frame.atoms.len());
+        let _ = writeln!(text, "ITEM: ATOMS {} ", COLUMNS.join(" "));
+        for (k, a) in frame.atoms.iter().enumerate() {
+            let _ = write!(text, "{}", k + 1);
+            for v in [a.x, a.v, a.f, a.omega, a.torque] {
+                let _ = write!(text, " {:e} {:e} {:e}", v.x, v.y, v.z);
+            }
+            text.push('\n');
+        }
+    }
+    text
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn formatted_frames_read_back_bit_for_bit() {
+        let mut frames = parse(ONE).unwrap();
+        frames[0].atoms[0].f.x = 1.0 / 3.0;
+        frames.push(Frame { step: 8, atoms: vec![AtomState { v: Vec3::new(-2.5e-17, 0.0, 6.02e23), ..frames[0].atoms[0] }] });
+        assert_eq!(parse(&format(&frames)).unwrap(), frames);
+    }
 
     const ONE: &str = "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n-1 1\n\
 ITEM: ATOMS id x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz \n\

@@ -182,12 +182,29 @@ pub struct ContactMaterial {
 }
 
 /// A wall of a scenario.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum WallSpec {
     Plane(Plane),
     Cylinder(Cylinder),
-    /// A one-triangle mesh (`mesh/surface`).
-    Triangle(Triangle),
+    /// A triangle mesh (`mesh/surface`).
+    Mesh(MeshWall),
+}
+
+/// A mesh wall: its triangles and how it turns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshWall {
+    pub triangles: Vec<Triangle>,
+    /// Spin about the z axis through the origin [rad/s], counter-clockwise
+    /// seen from above (`move/mesh rotate/variable`, after the integrator
+    /// as in the stage decks); 0 for a static mesh.
+    pub omega_rad_s: f64,
+}
+
+impl WallSpec {
+    /// A static mesh of `triangles`.
+    pub fn mesh(triangles: Vec<Triangle>) -> WallSpec {
+        WallSpec::Mesh(MeshWall { triangles, omega_rad_s: 0.0 })
+    }
 }
 
 /// One scripted scenario.
@@ -309,6 +326,8 @@ pub fn run_one(s: &Scenario, options: &Options) -> Result<ScenarioResult, Crossc
         Some(program) => {
             let reference = if s.cohesion.is_stock() { Reference::Liggghts } else { Reference::LiggghtsPlugins };
             let frames = run_liggghts(s, program, &options.work_dir)?;
+            let path = options.work_dir.join(&s.name).join(deck::NATIVE_DUMP_FILE);
+            crate::util::write_atomic(&path, dump::format(&native.frames).as_bytes()).map_err(|source| CrosscheckError::Write { path, source })?;
             let c = compare::frames(s, &native.frames, &frames, steps)?;
             Ok(result(s, steps, reference, c, liggghts_note(reference), spec_diff(s, &native, steps)))
         }

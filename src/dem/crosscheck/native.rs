@@ -9,7 +9,7 @@ use crate::dem::material::{Elastic, PairCoefficients};
 use crate::dem::mesh::Mesh;
 use crate::dem::model::cohesion::{Cohesion, NoCohesion};
 use crate::dem::system::{ContactSample, System};
-use crate::dem::walls::{Wall, WallShape};
+use crate::dem::walls::{AxialMotion, Wall, WallShape};
 
 /// What a native run records: one frame per step (0 = after the set-up
 /// pass) and the contacts of that step's force evaluation.
@@ -45,12 +45,14 @@ pub fn build<C: Cohesion>(s: &Scenario, cohesion: C) -> Result<System<C>, DemErr
         sys.add_particle(*p)?;
     }
     for w in &s.walls {
-        let shape = match w {
-            WallSpec::Plane(p) => WallShape::Plane(*p),
-            WallSpec::Cylinder(c) => WallShape::Cylinder(*c),
-            WallSpec::Triangle(t) => WallShape::Mesh(Mesh::new(vec![*t])?),
+        let (shape, omega) = match w {
+            WallSpec::Plane(p) => (WallShape::Plane(*p), 0.0),
+            WallSpec::Cylinder(c) => (WallShape::Cylinder(*c), 0.0),
+            WallSpec::Mesh(m) => (WallShape::Mesh(Mesh::new(m.triangles.clone())?), m.omega_rad_s),
         };
-        sys.walls.push(Wall::new(shape, wall_law));
+        let mut wall = Wall::new(shape, wall_law);
+        wall.set_motion(AxialMotion { vz_m_s: 0.0, omega_rad_s: omega })?;
+        sys.walls.push(wall);
     }
     sys.gravity = s.gravity;
     for f in &s.forces {

@@ -188,13 +188,71 @@ fn triangles(out: &mut Vec<Scenario>) {
     for (kind, xy, about) in cases {
         let mut s = base(format!("none_wall_triangle_{kind}"), about, CohesionChoice::None, dt);
         s.gravity = G;
-        s.walls.push(WallSpec::Triangle(t));
+        s.walls.push(WallSpec::mesh(vec![t]));
         // Start where the sphere is 10 steps of fall (0.5 m/s) from touching.
         let d_lateral = (xy.y.abs() - 1e-3).max(0.0);
         let touch_z = (R * R - d_lateral * d_lateral).sqrt();
         s.particles.push(particle(Vec3::new(xy.x, xy.y, touch_z + 0.5 * 20.0 * dt), Vec3::new(0.1, 0.05, -0.5), Vec3::new(0.0, 30.0, 0.0), R));
         out.push(s);
     }
+}
+
+/// How a sphere crosses the ring-2 chord of the disc mesh in
+/// [`rolling_across_a_seam`].
+#[derive(Clone, Copy)]
+enum Crossing {
+    /// Outward at 0.1 m/s from 4 µm inside the chord, into a triangle of
+    /// higher index: 1e-8 m per step, so no step falls within LIGGGHTS'
+    /// face tolerance of both triangles.
+    Outward,
+    /// Inward at 0.01 m/s from 0.3 µm outside the chord, into a triangle of
+    /// lower index: 1e-9 m per step, so several steps fall within the face
+    /// tolerance of both triangles.
+    Inward,
+}
+
+/// A sphere rolling across a seam of a flat disc mesh (the wall-friction
+/// disc's fan of three rings, 1 mm across), pressed on it with 1e-5 N and
+/// pushed along by 1e-6 N: the contact sticks (the friction it needs,
+/// 2/7 of the push, is a tenth of μF_n) while its point crosses between a
+/// ring-2 and a ring-3 triangle after about 300–400 steps, so the
+/// tangential spring is handed from one triangle to the other loaded. On a
+/// turning disc (`omega_rad_s`) the sphere starts carried with the disc;
+/// LIGGGHTS moves the mesh after the particles' drift, as the stage decks
+/// do.
+fn rolling_across_a_seam(cohesion: CohesionChoice, kind: &str, omega_rad_s: f64, crossing: Crossing, out: &mut Vec<Scenario>) {
+    let m = cohesion.name();
+    let about = match (omega_rad_s == 0.0, crossing) {
+        (true, Crossing::Outward) => "sphere rolls across a seam of a static disc mesh, its tangential spring loaded",
+        (true, Crossing::Inward) => "sphere rolls slowly onto a lower-index triangle of a static disc mesh, spring loaded",
+        (false, _) => "sphere carried by a turning disc mesh rolls across one of its seams, spring loaded",
+    };
+    let mut s = base(format!("{m}_wall_mesh_{kind}"), about, cohesion, 1e-7);
+    s.particle.restitution = 0.3;
+    s.wall.restitution = 0.3;
+    s.gravity = G;
+    let v = |p: [f64; 3]| Vec3::new(p[0], p[1], p[2]);
+    let triangles = crate::deck::mesh::disc(1e-3, 0.0, 3, true)
+        .into_iter()
+        .map(|t| Triangle::new(v(t[0]), v(t[1]), v(t[2])).expect("a proper triangle"))
+        .collect();
+    s.walls.push(WallSpec::Mesh(super::MeshWall { triangles, omega_rad_s }));
+    // Along 15°, the middle of the ring-2 chord from 0° to 30° (radius 2/3
+    // mm), whose distance from the centre is (2/3 mm) cos 15° = 0.6440 mm.
+    let angle = std::f64::consts::PI / 12.0;
+    let chord = 2e-3 / 3.0 * angle.cos();
+    let radial = Vec3::new(angle.cos(), angle.sin(), 0.0);
+    let (r0, rolling) = match crossing {
+        Crossing::Outward => (6.40e-4, 0.1),
+        Crossing::Inward => (chord + 3e-7, -0.01),
+    };
+    let across = Vec3::new(-radial.y, radial.x, 0.0);
+    let x = radial * r0 + Vec3::new(0.0, 0.0, R - 1.4e-7);
+    let carried = Vec3::new(-omega_rad_s * x.y, omega_rad_s * x.x, 0.0);
+    s.particles.push(particle(x, carried + radial * rolling, across * (rolling / R), R));
+    let push = radial * (1e-6 * rolling.signum());
+    s.forces.push(AddedForce { particle: 0, base_n: push + Vec3::new(0.0, 0.0, -1e-5), amplitude_n: Vec3::ZERO, angular_per_step: 0.0 });
+    out.push(s);
 }
 
 /// Every scenario, in a fixed order.
@@ -207,6 +265,9 @@ pub fn all() -> Vec<Scenario> {
     cylinder_wall(none, &mut out);
     cluster(none, &mut out);
     triangles(&mut out);
+    rolling_across_a_seam(none, "rolling_seam", 0.0, Crossing::Outward, &mut out);
+    rolling_across_a_seam(none, "rolling_seam_inward", 0.0, Crossing::Inward, &mut out);
+    rolling_across_a_seam(none, "turning_disc_seam", 50.0, Crossing::Outward, &mut out);
 
     let sjkr2 = CohesionChoice::Sjkr2(Sjkr2::new(9e4).expect("valid"));
     impacts(sjkr2, &mut out);
@@ -216,6 +277,7 @@ pub fn all() -> Vec<Scenario> {
     load_cycles(sjkr2, 1e-5, &mut out);
     cluster(sjkr2, &mut out);
     reduced(sjkr2, &mut out);
+    rolling_across_a_seam(sjkr2, "turning_disc_seam", 50.0, Crossing::Outward, &mut out);
 
     let plugins = [
         (CohesionChoice::Sjkr3(Sjkr3::new(1e4, 100.0).expect("valid")), 5e-5),
@@ -272,6 +334,44 @@ mod regime_tests {
         let stick = sliding_fraction("none_oblique_pair_sticking", 0.5);
         assert!(slide > 0.9, "sliding fraction {slide}");
         assert!(stick < 0.2, "sliding fraction {stick}");
+    }
+
+    /// The seam scenarios check the hand-over of a loaded spring only if
+    /// the contact moves to another triangle within the compared steps
+    /// while it sticks with a tangential force well above what a spring
+    /// restarted at the seam would carry. The inward one checks LIGGGHTS'
+    /// double contact only if some steps count both triangles.
+    #[test]
+    fn seam_scenarios_hand_a_loaded_sticking_spring_to_another_triangle() {
+        use crate::dem::system::ContactPartner;
+        let seams: Vec<Scenario> = all().into_iter().filter(|s| s.name.contains("_seam")).collect();
+        assert_eq!(seams.len(), 4);
+        for s in seams {
+            let run = native::run(&s).unwrap();
+            let steps = &run.contacts[..1001];
+            let doubled = steps.iter().filter(|c| c.len() == 2).count();
+            assert!(steps.iter().all(|c| !c.is_empty() && c.len() <= 2), "{}: one or two contacts at every step", s.name);
+            let on: Vec<(usize, f64, f64)> = steps
+                .iter()
+                .map(|c| {
+                    let ContactPartner::Wall(_, t) = c[0].partner else { panic!("a wall contact") };
+                    (t, c[0].tangential.norm(), c[0].force_n.abs())
+                })
+                .collect();
+            let first = (1..on.len()).find(|&k| steps[k].len() == 2 || on[k].0 != on[k - 1].0).expect("the contact moves");
+            // Rolling under the push P needs the friction 2P/7 (I = 2mR²/5); a
+            // spring restarted at the seam would carry k_t |v_t| dt, orders less.
+            let (_, ft, fnorm) = on[first - 1];
+            let rolling = 2.0 / 7.0 * s.forces[0].base_n.x.hypot(s.forces[0].base_n.y);
+            let mu_fn = s.wall.friction * fnorm;
+            assert!((ft / rolling - 1.0).abs() < 0.2 && ft < 0.5 * mu_fn, "{}: |F_t| = {ft:e} N, rolling needs {rolling:e} N, μF_n = {mu_fn:e} N", s.name);
+            assert!(first > 200 && first < 500, "{}: crosses at step {first}", s.name);
+            if s.name.contains("inward") {
+                assert!(doubled >= 2, "{}: {doubled} steps count both triangles", s.name);
+            } else {
+                assert_eq!(doubled, 0, "{}", s.name);
+            }
+        }
     }
 
     #[test]
