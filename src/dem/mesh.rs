@@ -28,14 +28,16 @@
 //!
 //! So, as in LIGGGHTS, a sphere within the face tolerance of two coplanar
 //! triangles counts on both when its partner comes later in the order
-//! (checked against LIGGGHTS by `crosscheck`'s seam scenarios). One detail
-//! of LIGGGHTS is deliberately not copied: its obtuse-corner projection
-//! flags only corner 2 (here the closest point is exact for every corner).
+//! (checked against LIGGGHTS by `crosscheck`'s seam scenarios). The
+//! contact with one triangle is found as LIGGGHTS finds it, from the
+//! centre's barycentric coordinates ([`Mesh::contact`]), including its
+//! obtuse-corner rule, which holds for corner 2 only
+//! (`none_wall_triangle_obtuse_*`).
 
 use std::borrow::BorrowMut;
 
 use super::contact::ContactGeometry;
-use super::contact::sphere_triangle::{self, Feature, Triangle};
+use super::contact::sphere_triangle::{self, Triangle};
 use super::{DemError, Vec3};
 
 /// LIGGGHTS' node-matching tolerance, per coordinate [m].
@@ -56,51 +58,75 @@ pub struct Mesh {
     /// Per triangle, the coplanar triangles sharing at least one node with it
     /// (sorted).
     coplanar_neighbours: Vec<Vec<u32>>,
-    /// Per triangle, what its face test needs ([`FaceTest`]).
-    face_tests: Vec<FaceTest>,
+    /// Per triangle, what its contact search needs ([`Barycentric`]).
+    barycentric: Vec<Barycentric>,
 }
 
-/// LIGGGHTS' face test of a point against one triangle
-/// (`TriMesh::resolveTriSphereContactBary`): the point's barycentric
-/// coordinates λ₀, λ₁, λ₂ in the triangle's plane, each compared with
-/// −ε/(2 r_b), where ε is the mesh precision ([`PRECISION_M`]) and r_b the
-/// largest distance of a corner from the centroid. With every λ above it
-/// the contact is a face contact, on the plane through the triangle, even
-/// when the exact closest point lies a little past an edge.
+/// What LIGGGHTS' contact search needs of one triangle
+/// (`TriMesh::resolveTriSphereContactBary`), all of it unchanged by the
+/// mesh's rigid motion.
+///
+/// The sphere centre's barycentric coordinates λ₀, λ₁, λ₂ in the
+/// triangle's plane are each compared with −ε/(2 r_b), where ε is the mesh
+/// precision ([`PRECISION_M`]) and r_b the largest distance of a corner
+/// from the centroid. The pattern of those above it picks the feature:
+/// all three, the face (the contact is with the plane through the
+/// triangle, even a little past an edge); two, the edge between their
+/// corners (or a corner, when the projection falls beyond the edge's ends
+/// by more than 1e-10 m); one, that corner. A corner region whose angle is
+/// obtuse also holds points nearer an edge; LIGGGHTS projects onto the
+/// adjacent edges there for corner 2 only (its obtuse flag is overwritten
+/// per corner in turn, so only corner 2's survives), and so does this.
 ///
 /// With E₀ = n₁ − n₀, E₂ = n₀ − n₂ and p = x − n₀ (LIGGGHTS'
 /// `calcBaryTriCoords` on unit edges, written without their roots):
 /// λ₁ = (p·E₀ |E₂|² − (p·E₂)(E₀·E₂)) / D, λ₂ = ((p·E₀)(E₀·E₂) − p·E₂ |E₀|²) / D,
-/// D = |E₀|²|E₂|² − (E₀·E₂)², λ₀ = 1 − λ₁ − λ₂. All three stored
-/// quantities are unchanged by the mesh's rigid motion.
+/// D = |E₀|²|E₂|² − (E₀·E₂)², λ₀ = 1 − λ₁ − λ₂.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct FaceTest {
+struct Barycentric {
     e0_sq: f64,
     e2_sq: f64,
     e0_e2: f64,
     /// −ε/(2 r_b).
     lowest: f64,
+    /// Edge k's length [m], from corner k to corner (k + 1) mod 3.
+    edge_len: [f64; 3],
+    /// The angle at corner 2 is obtuse.
+    obtuse_corner_2: bool,
 }
 
-impl FaceTest {
-    fn of(t: &Triangle) -> FaceTest {
+/// How far past an edge's end a projection still counts as on the edge
+/// [m] (LIGGGHTS' `SMALL_TRIMESH`).
+const EDGE_END_M: f64 = 1e-10;
+
+impl Barycentric {
+    fn of(t: &Triangle) -> Barycentric {
         let [n0, n1, n2] = t.corners;
         let (e0, e2) = (n1 - n0, n0 - n2);
         let centroid = (n0 + n1 + n2) * (1.0 / 3.0);
         let r_bound = t.corners.iter().map(|&c| (c - centroid).norm()).fold(0.0, f64::max);
-        FaceTest { e0_sq: e0.norm2(), e2_sq: e2.norm2(), e0_e2: e0.dot(e2), lowest: -PRECISION_M / (2.0 * r_bound) }
+        let edge_len = [0, 1, 2].map(|k| (t.corners[(k + 1) % 3] - t.corners[k]).norm());
+        Barycentric {
+            e0_sq: e0.norm2(),
+            e2_sq: e2.norm2(),
+            e0_e2: e0.dot(e2),
+            lowest: -PRECISION_M / (2.0 * r_bound),
+            edge_len,
+            obtuse_corner_2: (n0 - n2).dot(n2 - n1) > 0.0,
+        }
     }
 
-    /// Whether `x` projects onto the face of `t` (the triangle this test
-    /// was made for, in its current position), within the tolerance.
-    fn holds(&self, t: &Triangle, x: Vec3) -> bool {
+    /// Which coordinates of `x` in `t` (the triangle this was made for, in
+    /// its current position) are above the tolerance: bit k for λ_k
+    /// (LIGGGHTS' `barySign`; 7 is the face).
+    fn sign(&self, t: &Triangle, x: Vec3) -> u8 {
         let [n0, n1, n2] = t.corners;
         let p = x - n0;
         let (a, b) = (p.dot(n1 - n0), p.dot(n0 - n2));
         let d = self.e0_sq * self.e2_sq - self.e0_e2 * self.e0_e2;
         let l1 = (a * self.e2_sq - b * self.e0_e2) / d;
         let l2 = (a * self.e0_e2 - b * self.e0_sq) / d;
-        l1 > self.lowest && l2 > self.lowest && 1.0 - l1 - l2 > self.lowest
+        u8::from(1.0 - l1 - l2 > self.lowest) + 2 * u8::from(l1 > self.lowest) + 4 * u8::from(l2 > self.lowest)
     }
 }
 
@@ -158,8 +184,8 @@ impl Mesh {
         let active_corners = (0..n).map(|t| [0, 1, 2].map(|c| corner_is_active(&triangles, &active_edges, t, c, curvature))).collect();
         let coplanar_neighbours = (0..n).map(|a| (0..n).filter(|&b| b != a && coplanar(a, b) && shares_node(a, b)).map(|b| b as u32).collect()).collect();
         let axis_reach_m = triangles.iter().flat_map(|t| t.corners).map(|p| p.x.hypot(p.y)).fold(0.0, f64::max);
-        let face_tests = triangles.iter().map(FaceTest::of).collect();
-        Ok(Mesh { triangles, axis_reach_m, active_edges, active_corners, coplanar_neighbours, face_tests })
+        let barycentric = triangles.iter().map(Barycentric::of).collect();
+        Ok(Mesh { triangles, axis_reach_m, active_edges, active_corners, coplanar_neighbours, barycentric })
     }
 
     /// Move the mesh rigidly about the vessel axis (z through the origin):
@@ -201,30 +227,75 @@ impl Mesh {
     }
 
     /// The contact of a sphere (centre `x`, radius `r` [m]) with triangle
-    /// `t`, if it touches and its closest point is on the face or on an
-    /// active edge or corner.
+    /// `t`, if it touches the face or an active edge or corner, found as
+    /// LIGGGHTS finds it ([`Barycentric`]).
     ///
-    /// A centre that passes LIGGGHTS' face test ([`FaceTest`]) makes a face
-    /// contact with the plane of the triangle (`resolveFaceContactBary`):
-    /// its normal is the face normal, also when the exact closest point is
-    /// up to the tolerance past an edge. So a sphere exactly on a seam
-    /// touches the faces on both sides, not two inactive edges, and a
-    /// sphere rolling over a seam of a flat mesh keeps the face normal.
+    /// A face contact is with the plane of the triangle
+    /// (`resolveFaceContactBary`): its normal is the face normal, also a
+    /// little past an edge. So a sphere exactly on a seam touches the faces
+    /// on both sides, not two inactive edges, and a sphere rolling over a
+    /// seam of a flat mesh keeps the face normal.
     pub fn contact(&self, t: usize, x: Vec3, r: f64) -> Option<RawContact> {
         let tri = &self.triangles[t];
-        if self.face_tests[t].holds(tri, x) {
-            let n = unit_normal(tri);
-            let delta = n * (x - tri.corners[0]).dot(n);
-            let dist = delta.norm();
-            return (dist < r && dist > 0.0).then(|| RawContact { geometry: ContactGeometry::wall(r, delta, r - dist), face: true });
-        }
-        let (geometry, feature) = sphere_triangle::geometry(x, r, tri)?;
-        let counts = match feature {
-            Feature::Edge(k) => self.active_edges[t][k],
-            Feature::Vertex(k) => self.active_corners[t][k],
-            Feature::Face => true,
+        let sign = self.barycentric[t].sign(tri, x);
+        let closest = match sign {
+            7 => {
+                let n = unit_normal(tri);
+                x - n * (x - tri.corners[0]).dot(n)
+            }
+            1 => self.corner_point(t, 0, x)?,
+            2 => self.corner_point(t, 1, x)?,
+            4 => self.corner_point(t, 2, x)?,
+            3 => self.edge_point(t, 0, x)?,
+            6 => self.edge_point(t, 1, x)?,
+            5 => self.edge_point(t, 2, x)?,
+            _ => return None,
         };
-        counts.then_some(RawContact { geometry, face: feature == Feature::Face })
+        let delta = x - closest;
+        let dist = delta.norm();
+        (dist < r && dist > 0.0).then(|| RawContact { geometry: ContactGeometry::wall(r, delta, r - dist), face: sign == 7 })
+    }
+
+    /// The closest point of edge `k` of triangle `t` to `x`, or of the
+    /// corner beyond whose end `x` projects; `None` when that feature is
+    /// inactive (`resolveEdgeContactBary`).
+    fn edge_point(&self, t: usize, k: usize, x: Vec3) -> Option<Vec3> {
+        let n = self.triangles[t].corners;
+        let (ip, len) = ((k + 1) % 3, self.barycentric[t].edge_len[k]);
+        let e = (n[ip] - n[k]) * (1.0 / len);
+        let along = (x - n[k]).dot(e);
+        if along < -EDGE_END_M {
+            self.active_corners[t][k].then_some(n[k])
+        } else if along > len + EDGE_END_M {
+            self.active_corners[t][ip].then_some(n[ip])
+        } else {
+            self.active_edges[t][k].then(|| n[k] + e * along)
+        }
+    }
+
+    /// Corner `k` of triangle `t`, or for an obtuse corner 2 the closest
+    /// point of an adjacent edge (or that edge's far corner) when `x`
+    /// projects onto it; `None` when that feature is inactive
+    /// (`resolveCornerContactBary`).
+    fn corner_point(&self, t: usize, k: usize, x: Vec3) -> Option<Vec3> {
+        let n = self.triangles[t].corners;
+        let b = &self.barycentric[t];
+        if k == 2 && b.obtuse_corner_2 {
+            let (ip, ipp) = ((k + 1) % 3, (k + 2) % 3);
+            let to_x = x - n[k];
+            // Edge ipp runs from corner ipp to this corner.
+            let e = (n[k] - n[ipp]) * (1.0 / b.edge_len[ipp]);
+            let along = to_x.dot(e);
+            if along < EDGE_END_M {
+                return if along > -b.edge_len[ipp] { self.active_edges[t][ipp].then(|| n[k] + e * along) } else { self.active_corners[t][ipp].then_some(n[ipp]) };
+            }
+            let e = (n[ip] - n[k]) * (1.0 / b.edge_len[k]);
+            let along = to_x.dot(e);
+            if along > -EDGE_END_M {
+                return if along < b.edge_len[k] { self.active_edges[t][k].then(|| n[k] + e * along) } else { self.active_corners[t][ip].then_some(n[ip]) };
+            }
+        }
+        self.active_corners[t][k].then_some(n[k])
     }
 
     /// Whether a sphere (centre `x`, radius `r` [m]) is within `r` of

@@ -197,6 +197,28 @@ fn triangles(out: &mut Vec<Scenario>) {
     }
 }
 
+/// A sphere falling beside the obtuse corner of a triangle, where that
+/// corner's barycentric region holds points nearer an edge: LIGGGHTS takes
+/// the distance to the corner there, except at corner 2, where it projects
+/// onto the edges ([`crate::dem::mesh`]). The corner is obtuse (107°) and
+/// the sphere centre 60 µm from it at 30° off one edge, so the corner is
+/// 60 µm away and the edge 44 µm.
+fn obtuse_corners(out: &mut Vec<Scenario>) {
+    let (apex, left, right) = (Vec3::ZERO, Vec3::new(-1e-3, -0.3e-3, 0.0), Vec3::new(1e-3, -0.3e-3, 0.0));
+    let dt = 2.5e-8;
+    for (kind, corners) in [("corner0", [apex, right, left]), ("corner2", [right, left, apex])] {
+        let mut s = base(format!("none_wall_triangle_obtuse_{kind}"), "sphere falls beside a triangle's obtuse corner, nearer an edge", CohesionChoice::None, dt);
+        s.gravity = G;
+        s.walls.push(WallSpec::mesh(vec![Triangle::new(corners[0], corners[1], corners[2]).expect("a proper triangle")]));
+        let a = std::f64::consts::PI / 6.0;
+        let xy = Vec3::new(a.cos(), a.sin(), 0.0) * 6e-5;
+        // 10 steps of fall (0.5 m/s) above touching the corner.
+        let touch_z = (R * R - xy.norm2()).sqrt();
+        s.particles.push(particle(xy + Vec3::new(0.0, 0.0, touch_z + 0.5 * 20.0 * dt), Vec3::new(0.05, 0.02, -0.5), Vec3::new(0.0, 30.0, 0.0), R));
+        out.push(s);
+    }
+}
+
 /// How a sphere crosses the ring-2 chord of the disc mesh in
 /// [`rolling_across_a_seam`].
 #[derive(Clone, Copy)]
@@ -265,6 +287,7 @@ pub fn all() -> Vec<Scenario> {
     cylinder_wall(none, &mut out);
     cluster(none, &mut out);
     triangles(&mut out);
+    obtuse_corners(&mut out);
     rolling_across_a_seam(none, "rolling_seam", 0.0, Crossing::Outward, &mut out);
     rolling_across_a_seam(none, "rolling_seam_inward", 0.0, Crossing::Inward, &mut out);
     rolling_across_a_seam(none, "turning_disc_seam", 50.0, Crossing::Outward, &mut out);
@@ -371,6 +394,34 @@ mod regime_tests {
             } else {
                 assert_eq!(doubled, 0, "{}", s.name);
             }
+        }
+    }
+
+    /// The obtuse-corner scenarios check LIGGGHTS' corner rule only if the
+    /// sphere touches where the corner and the nearest edge are at
+    /// different distances: at corner 0 the contact is with the corner
+    /// (LIGGGHTS' distance to the node), at corner 2 with the edge.
+    #[test]
+    fn obtuse_corner_scenarios_touch_the_corner_or_the_edge_as_liggghts_does() {
+        for (kind, to_corner) in [("corner0", true), ("corner2", false)] {
+            let s = all().into_iter().find(|s| s.name == format!("none_wall_triangle_obtuse_{kind}")).unwrap();
+            let run = native::run(&s).unwrap();
+            let WallSpec::Mesh(m) = &s.walls[0] else { panic!("a mesh") };
+            let t = m.triangles[0];
+            let apex = if to_corner { t.corners[0] } else { t.corners[2] };
+            let edge_end = if to_corner { t.corners[1] } else { t.corners[0] };
+            let e = (edge_end - apex) * (1.0 / (edge_end - apex).norm());
+            let mut touched = 0;
+            for (frame, contacts) in run.frames.iter().zip(&run.contacts) {
+                let Some(c) = contacts.first() else { continue };
+                let x = frame.atoms[0].x;
+                let (corner, edge) = ((x - apex).norm(), ((x - apex) - e * (x - apex).dot(e)).norm());
+                assert!(corner > 1.05 * edge, "{kind}: corner {corner:e} m, edge {edge:e} m");
+                let want = if to_corner { corner } else { edge };
+                assert!((c.r / want - 1.0).abs() < 1e-12, "{kind}: contact at {:e} m, the {} at {want:e} m", c.r, if to_corner { "corner" } else { "edge" });
+                touched += 1;
+            }
+            assert!(touched > 100, "{kind}: {touched} steps in contact");
         }
     }
 
