@@ -233,6 +233,27 @@ impl<C: Cohesion> Wall<C> {
         self.built_for = None;
     }
 
+    /// The contacts that counted in the last force pass, with their
+    /// histories: (particle, element, history), sorted.
+    pub fn contact_histories(&self) -> Vec<(u32, u32, ContactHistory<C::History>)> {
+        self.candidates.iter().zip(&self.slots).filter(|(_, s)| s.out.touching).map(|(&(k, e), s)| (k, e, s.history)).collect()
+    }
+
+    /// Take `contacts` over as the contacts that counted in the step
+    /// before, with their histories (a restart: LIGGGHTS' restart keeps a
+    /// wall's history for a wall issued again with the same fix id). They
+    /// are kept when the candidates are built, for as long as they touch.
+    pub fn restore_contact_histories(&mut self, mut contacts: Vec<(u32, u32, ContactHistory<C::History>)>) {
+        contacts.sort_by_key(|&(k, e, _)| (k, e));
+        contacts.dedup_by_key(|&mut (k, e, _)| (k, e));
+        self.candidates = contacts.iter().map(|&(k, e, _)| (k, e)).collect();
+        self.slots = contacts
+            .iter()
+            .map(|&(particle, triangle, history)| Slot { particle, rules: Candidate { triangle, partner: true, ..Candidate::default() }, history, out: WallOutcome::default() })
+            .collect();
+        self.built_for = None;
+    }
+
     /// The deepest overlap of a particle with this wall in the last force
     /// pass [m] (`None`: no contact).
     pub fn max_overlap_m(&self) -> Option<f64> {

@@ -180,10 +180,10 @@ impl Job<'_> {
         let law = ContactLaw::new(self.physics.wall, cohesion);
         // Atom type 3, the shear head, is of the particles' material.
         let tool_law = |t: &params::Tool| if t.atom_type == 3 { ContactLaw::new(self.physics.pair, cohesion) } else { law };
-        let (mut time_s, mut head) = (0.0, None);
+        let (mut time_s, mut head, mut head_contacts) = (0.0, None, Vec::new());
         if !matches!(self.stage.kind, StageKind::Fill) {
-            let start = self.load_start(&mut sys)?;
-            (time_s, head) = (start.time_s, start.tool);
+            let (start, order) = self.load_start(&mut sys)?;
+            (time_s, head, head_contacts) = (start.time_s, start.tool, start.tool_histories(&order));
         }
         let name = &self.stage.name;
         let common = params::of::<params::Common>(name, values).map_err(Stop::Error)?;
@@ -226,20 +226,23 @@ impl Job<'_> {
                 let p: params::ShearYield = params::of(name, values).map_err(Stop::Error)?;
                 let place = head.ok_or_else(|| Stop::Error(format!("stage {name}: the pre-shear's state has no shear head")))?;
                 let mut run = stage(tool::columns(p.tool.track_z));
-                let ended = shear::yield_point(&mut run, &p, self.mesh()?, place, tool_law(&p.tool));
+                let ended = shear::yield_point(&mut run, &p, self.mesh()?, place, tool_law(&p.tool), head_contacts);
                 (run, ended)
             }
         };
         run.write_outputs(self.dir).map_err(|e| Stop::Error(format!("{}: {e}", self.dir.display())))?;
         write_counts(self.dir, &run)?;
         if let (Ok(()), Some(restart)) = (&ended, &self.stage.restart) {
-            SavedState::of(&run.sys, run.time_s, head).write(&self.dir.join(restart)).map_err(Stop::Error)?;
+            let stays = head.zip(run.tool);
+            SavedState::of(&run.sys, run.time_s, stays).write(&self.dir.join(restart)).map_err(Stop::Error)?;
         }
         ended
     }
 
-    /// Put the state of the stage this one starts from into `sys`; returns that state.
-    fn load_start<C: Cohesion>(&self, sys: &mut System<C>) -> Result<SavedState, Stop> {
+    /// Put the state of the stage this one starts from into `sys`; returns
+    /// that state and the order the particles were sorted into (particle
+    /// `k` of `sys` is the state's particle `order[k]`).
+    fn load_start<C: Cohesion>(&self, sys: &mut System<C>) -> Result<(SavedState, Vec<usize>), Stop> {
         let manifest = &self.inner.plan.manifest;
         let from = self.stage.depends_on.as_deref().and_then(|d| manifest.stage(d)).ok_or_else(|| Stop::Error(format!("stage {} has no stage to start from", self.stage.name)))?;
         let restart = from.restart.as_deref().ok_or_else(|| Stop::Error(format!("stage {} writes no restart", from.name)))?;
@@ -249,8 +252,8 @@ impl Job<'_> {
         // Neighbours next to each other in memory, as LIGGGHTS' `atom_modify
         // sort` keeps them: the pair loop reads them faster and cuts them
         // into short blocks (for the threads).
-        sys.sort_spatially();
-        Ok(state)
+        let order = sys.sort_spatially();
+        Ok((state, order))
     }
 
     /// The STL text of the one mesh this stage's deck reads (its tool).

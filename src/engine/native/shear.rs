@@ -8,7 +8,7 @@
 use super::params::{ShearPre, ShearYield};
 use super::stage::{StageRun, Stop, ToolPlace};
 use super::tool::{Controller, HoldLimits, Spin, add_mesh, hold, measure, place};
-use crate::dem::contact::ContactLaw;
+use crate::dem::contact::{ContactHistory, ContactLaw};
 use crate::dem::model::cohesion::Cohesion;
 use crate::responses::{YieldKind, YieldWatch};
 
@@ -31,8 +31,16 @@ pub fn pre<C: Cohesion>(run: &mut StageRun<C>, p: &ShearPre, head_stl: &str, law
 }
 
 /// Run yield point `p` from the pre-shear's end: the head put back at `head`.
-pub fn yield_point<C: Cohesion>(run: &mut StageRun<C>, p: &ShearYield, head_stl: &str, head: ToolPlace, law: ContactLaw<C>) -> Result<(), Stop> {
+pub fn yield_point<C: Cohesion>(
+    run: &mut StageRun<C>,
+    p: &ShearYield,
+    head_stl: &str,
+    head: ToolPlace,
+    law: ContactLaw<C>,
+    contacts: Vec<(u32, u32, ContactHistory<C::History>)>,
+) -> Result<(), Stop> {
     let wall = add_mesh(&mut run.sys, head_stl, head.z_m, head.angle_rad, law)?;
+    run.sys.walls[wall].restore_contact_histories(contacts);
     run.tool = Some(wall);
     let c = &p.common;
     let mut ctl = Controller::new(c, wall, &p.tool, head.z_m, head.angle_rad);

@@ -229,6 +229,38 @@ struct SavedContact {
     cohesion: serde_json::Value,
 }
 
+/// One wall contact's history, as [`SavedContact`] with the wall element
+/// (0 for a primitive, the triangle for a mesh) in place of a partner.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct SavedWallContact {
+    particle: u32,
+    element: u32,
+    shear: Vec3,
+    cohesion: serde_json::Value,
+}
+
+impl SavedWallContact {
+    fn all_of<C: Cohesion>(wall: &crate::dem::walls::Wall<C>) -> Vec<SavedWallContact> {
+        let saved = |(particle, element, h): (u32, u32, ContactHistory<C::History>)| SavedWallContact {
+            particle,
+            element,
+            shear: h.shear,
+            cohesion: serde_json::to_value(h.cohesion).unwrap_or(serde_json::Value::Null),
+        };
+        wall.contact_histories().into_iter().map(saved).collect()
+    }
+
+    /// The histories of `contacts` of particles below `n`, renumbered by
+    /// `new_of` (old index → new index).
+    fn histories<H: serde::de::DeserializeOwned + Default>(contacts: &[SavedWallContact], n: u32, new_of: &[u32]) -> Vec<(u32, u32, ContactHistory<H>)> {
+        contacts
+            .iter()
+            .filter(|c| c.particle < n)
+            .map(|c| (new_of[c.particle as usize], c.element, ContactHistory { shear: c.shear, cohesion: serde_json::from_value(c.cohesion.clone()).unwrap_or_default() }))
+            .collect()
+    }
+}
+
 /// Where a tool a stage hands on stands: raised by `z_m` [m] and turned by
 /// `angle_rad` about the vessel axis from its mesh file's place.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -239,8 +271,13 @@ pub struct ToolPlace {
 
 /// What a native stage hands on to the stages that start from it: the
 /// particles, their pair contacts with history, the step and the time,
-/// and the place of a tool that stays (the shear head). LIGGGHTS' restart
-/// keeps the same; the contacts with walls and tools start afresh here.
+/// the place of a tool that stays (the shear head), and the histories of
+/// the contacts with the vessel's walls and with that tool. LIGGGHTS'
+/// restart keeps the same: a wall issued again with the same fix id, as
+/// the decks issue the vessel walls and the head, takes its contacts'
+/// histories back (measured on Debian's 3.8 for a primitive and a mesh
+/// wall: the steps after `read_restart` are bit for bit those of the run
+/// that went on).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SavedState {
     /// What wrote it (`ft4cal native`), so a LIGGGHTS restart is not mistaken for one.
@@ -251,13 +288,21 @@ pub struct SavedState {
     contacts: Vec<SavedContact>,
     #[serde(default)]
     pub tool: Option<ToolPlace>,
+    /// Per primitive wall (the vessel's floor and cylinder, in wall order).
+    #[serde(default)]
+    vessel_contacts: Vec<Vec<SavedWallContact>>,
+    /// The tool that stays, when there is one.
+    #[serde(default)]
+    tool_contacts: Vec<SavedWallContact>,
 }
 
 const STATE_FORMAT: &str = "ft4cal native state 1";
 
 impl SavedState {
-    /// The state of `sys` at simulated time `time_s`, with the place of a tool that stays.
-    pub fn of<C: Cohesion>(sys: &System<C>, time_s: f64, tool: Option<ToolPlace>) -> SavedState {
+    /// The state of `sys` at simulated time `time_s`, with the place of a
+    /// tool that stays and its wall index in `sys`.
+    pub fn of<C: Cohesion>(sys: &System<C>, time_s: f64, tool: Option<(ToolPlace, usize)>) -> SavedState {
+        use crate::dem::walls::WallShape;
         let p = &sys.particles;
         let particles = (0..p.len()).map(|k| SavedParticle { x: p.x[k], v: p.v[k], omega: p.omega[k], radius: p.radius[k], density: p.density[k] }).collect();
         let contacts = sys
@@ -265,10 +310,21 @@ impl SavedState {
             .into_iter()
             .map(|((i, j), h)| SavedContact { i, j, shear: h.shear, cohesion: serde_json::to_value(h.cohesion).unwrap_or(serde_json::Value::Null) })
             .collect();
-        SavedState { format: STATE_FORMAT.into(), step: sys.step, time_s, particles, contacts, tool }
+        let vessel_contacts = sys.walls.iter().filter(|w| !matches!(w.shape, WallShape::Mesh(_))).map(SavedWallContact::all_of).collect();
+        let tool_contacts = tool.and_then(|(_, w)| sys.walls.get(w)).map(SavedWallContact::all_of).unwrap_or_default();
+        SavedState { format: STATE_FORMAT.into(), step: sys.step, time_s, particles, contacts, tool: tool.map(|(place, _)| place), vessel_contacts, tool_contacts }
     }
 
-    /// Put the particles and their contacts into `sys` (empty), with its step.
+    /// The histories of the contacts with the tool that stays, for its
+    /// wall in the stage that starts from this state, whose particle `k`
+    /// was this state's particle `order[k]` (see [`System::sort_spatially`]).
+    pub fn tool_histories<H: serde::de::DeserializeOwned + Default>(&self, order: &[usize]) -> Vec<(u32, u32, ContactHistory<H>)> {
+        SavedWallContact::histories(&self.tool_contacts, self.particles.len() as u32, &crate::dem::neighbor::new_indices(order))
+    }
+
+    /// Put the particles, their contacts and their contacts with the
+    /// vessel's walls into `sys` (no particles, its vessel walls built),
+    /// with its step.
     pub fn load_into<C: Cohesion>(&self, sys: &mut System<C>) -> Result<(), String> {
         for s in &self.particles {
             sys.add_particle(ParticleInit { x: s.x, v: s.v, omega: s.omega, radius_m: s.radius, density_kg_m3: s.density }).map_err(|e| e.to_string())?;
@@ -282,6 +338,11 @@ impl SavedState {
             .map(|c| ((c.i, c.j), ContactHistory { shear: c.shear, cohesion: serde_json::from_value(c.cohesion.clone()).unwrap_or_default() }))
             .collect();
         sys.restore_pair_histories(pairs);
+        let same: Vec<u32> = (0..n).collect();
+        let primitives = sys.walls.iter_mut().filter(|w| !matches!(w.shape, crate::dem::walls::WallShape::Mesh(_)));
+        for (wall, saved) in primitives.zip(&self.vessel_contacts) {
+            wall.restore_contact_histories(SavedWallContact::histories(saved, n, &same));
+        }
         Ok(())
     }
 
@@ -356,6 +417,38 @@ mod tests {
     use crate::dem::material::{Elastic, PairCoefficients};
     use crate::dem::model::cohesion::Sjkr2;
 
+    /// The floor's contacts come back with their springs loaded: a sphere
+    /// pushed sideways on the floor, below the Coulomb limit, saved after
+    /// 500 steps and loaded into a fresh system, has the same wall
+    /// histories there (as LIGGGHTS' restart keeps them), not new ones.
+    #[test]
+    fn a_saved_state_carries_the_vessel_walls_springs() {
+        use crate::dem::contact::sphere_plane::Plane;
+        use crate::dem::system::AddedForce;
+        use crate::dem::walls::{Wall, WallShape};
+        let m = Elastic::new(25e6, 0.3).unwrap();
+        let law = crate::dem::contact::ContactLaw::new(PairCoefficients::new(m, m, 0.3, 0.3).unwrap(), Sjkr2::new(2e4).unwrap());
+        let vessel = || {
+            let mut sys = System::new(law, 1e-7).unwrap();
+            sys.walls.push(Wall::new(WallShape::Plane(Plane::new(2, 0.0)), law));
+            sys
+        };
+        let mut sys = vessel();
+        sys.add_particle(ParticleInit { x: Vec3::new(0.0, 0.0, 1e-4 - 1.4e-7), v: Vec3::ZERO, omega: Vec3::ZERO, radius_m: 1e-4, density_kg_m3: 1540.0 }).unwrap();
+        sys.add_force(AddedForce { particle: 0, base_n: Vec3::new(1e-6, 0.0, -1e-5), amplitude_n: Vec3::ZERO, angular_per_step: 0.0 }).unwrap();
+        for _ in 0..500 {
+            sys.step();
+        }
+        let before = sys.walls[0].contact_histories();
+        assert_eq!(before.len(), 1);
+        assert!(before[0].2.shear.norm() > 1e-9, "a loaded spring: {:?}", before[0].2);
+        let saved = SavedState::of(&sys, 0.0, None);
+        let mut again = vessel();
+        saved.load_into(&mut again).unwrap();
+        again.setup();
+        assert_eq!(again.walls[0].contact_histories(), before);
+    }
+
     /// A saved state reads back to the same particles and contacts, bit
     /// for bit (JSON with round-trip floats), and a LIGGGHTS restart is
     /// refused with what to do.
@@ -371,7 +464,7 @@ mod tests {
         for _ in 0..50 {
             sys.step();
         }
-        let saved = SavedState::of(&sys, 1.0 / 3.0, Some(ToolPlace { z_m: 0.1, angle_rad: -2.0 / 3.0 }));
+        let saved = SavedState::of(&sys, 1.0 / 3.0, Some((ToolPlace { z_m: 0.1, angle_rad: -2.0 / 3.0 }, 0)));
         assert_eq!(saved.contacts.len(), 2, "two touching pairs");
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("s.restart");
