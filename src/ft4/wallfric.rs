@@ -36,8 +36,16 @@ impl Ft4Test for WallFriction {
         c.insert("consolidation_pa", &wf.consolidation_pa);
         c.insert("vmax", &p.tool_speed_m_s(wf.consolidation_pa));
         let r = p.geometry.tool_radius_m;
-        let step = |s: f64| json!({"pa": s, "omega": wf.step_tip_speed_m_s(s) / r, "vmax": p.tool_speed_m_s(s)});
-        let steps: Vec<_> = wf.steps_pa.iter().map(|&s| step(s)).collect();
+        let n = &p.scene.numerics;
+        let first_min = wf.first_step_min_windows(p.scene.material.diameter_m, n.window_steps, p.stage_dt_s(WALLFRIC));
+        if first_min + n.steady_windows > n.max_windows {
+            return Err(DeckError::Scene(format!(
+                "wallfric.min_travel_d = {} d needs {first_min} windows of the first step, more than numerics.max_windows = {} leaves for the {} steady windows; raise numerics.max_windows or lower the travel",
+                wf.min_travel_d, n.max_windows, n.steady_windows
+            )));
+        }
+        let step = |k: usize, s: f64| json!({"pa": s, "omega": wf.step_tip_speed_m_s(s) / r, "vmax": p.tool_speed_m_s(s), "min_windows": if k == 0 { first_min } else { 0 }});
+        let steps: Vec<_> = wf.steps_pa.iter().enumerate().map(|(k, &s)| step(k, s)).collect();
         c.insert("steps", &steps);
         c.insert("tip_speed", &wf.tip_speed_m_s);
         let spec = StageSpec {

@@ -350,6 +350,35 @@ mod tests {
         assert!(e.contains("shear.pre_shear_min_travel_d") && e.contains("≥ 0"), "{e}");
     }
 
+    /// Hand value: 1 d = 200 µm of rim travel at 0.01 m/s over windows of
+    /// 2000 steps of 6.873e-7 s (13.746 µm each) = 14.55 → 15 windows; a
+    /// scaled first step turns at the tip speed itself; 0 d → 0; the value
+    /// is left out of the scene's canonical JSON when 0, so a scene that
+    /// sets it to 0 hashes as one written before it existed.
+    #[test]
+    fn wallfric_first_step_min_windows_by_hand() {
+        let w = scene("[wallfric]
+steps_pa = [7000.0, 1000.0]
+tip_speed_m_s = 0.01
+").unwrap().wallfric;
+        assert_eq!(w.min_travel_d, 1.0);
+        assert_eq!(w.first_step_min_windows(200e-6, 2000, 6.873e-7), 15);
+        let scaled = scene("[wallfric]
+steps_pa = [7000.0, 1000.0]
+scale_tip_speed = true
+").unwrap().wallfric;
+        assert_eq!(scaled.first_step_min_windows(200e-6, 2000, 6.873e-7), 15);
+        let off = scene("[wallfric]
+min_travel_d = 0.0
+").unwrap().wallfric;
+        assert_eq!(off.first_step_min_windows(200e-6, 2000, 6.873e-7), 0);
+        assert!(!serde_json::to_string(&off).unwrap().contains("min_travel_d"));
+        let e = scene("[wallfric]
+min_travel_d = -1
+").unwrap_err().to_string();
+        assert!(e.contains("wallfric.min_travel_d") && e.contains("≥ 0"), "{e}");
+    }
+
     #[test]
     fn creep_windows_outside_two_to_max_windows_is_refused() {
         for bad in ["1", "61"] {

@@ -264,9 +264,31 @@ pub struct WallfricTest {
     /// `true`: each step rotates at `tip_speed_m_s`·√(σ/σ_first), keeping
     /// the inertial number of the first step (see `ShearTest::scale_tip_speed`).
     pub scale_tip_speed: bool,
+    /// Rim travel the first step turns, in particle diameters, before its
+    /// steady test may pass. The first step shears the consolidated bed
+    /// from rest and τ climbs for most of a diameter of rim travel: on the
+    /// smoke bed it was still rising by up to 40 % when five windows (0.34
+    /// d) first read steady, so the value depended on when the test
+    /// happened to pass (`docs/ft4-procedures.md#wall-friction`). 0: off,
+    /// as before (the thesis-none study keeps it off, so its points stay
+    /// comparable).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub min_travel_d: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl WallfricTest {
+    /// Windows of `window_steps` steps of `dt_s` the first step turns
+    /// before its steady test may pass: ⌈travel·d / (v_rim·window·dt)⌉ for
+    /// the travel `min_travel_d`·d at the first step's rim speed.
+    pub fn first_step_min_windows(&self, diameter_m: f64, window_steps: usize, dt_s: f64) -> usize {
+        let rim = self.steps_pa.first().map_or(self.tip_speed_m_s, |&s| self.step_tip_speed_m_s(s));
+        (self.min_travel_d * diameter_m / (rim * window_steps as f64 * dt_s)).ceil() as usize
+    }
+
     /// Rim speed of the step at σ [m/s].
     pub fn step_tip_speed_m_s(&self, sigma_pa: f64) -> f64 {
         let first = self.steps_pa.first().copied().unwrap_or(sigma_pa);
@@ -281,6 +303,7 @@ impl Default for WallfricTest {
             steps_pa: vec![7000.0, 6000.0, 5000.0, 4000.0, 3000.0, 2000.0, 1000.0],
             tip_speed_m_s: 0.01,
             scale_tip_speed: false,
+            min_travel_d: 1.0,
         }
     }
 }

@@ -235,6 +235,9 @@ pub struct SpinStep {
     pub pa: f64,
     pub omega: f64,
     pub vmax: f64,
+    /// No window before this one ends the step's hold.
+    #[serde(default)]
+    pub min_windows: u64,
 }
 
 /// The wall friction (`templates/wallfric.tera`).

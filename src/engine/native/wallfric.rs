@@ -16,10 +16,10 @@ pub fn run<C: Cohesion>(run: &mut StageRun<C>, p: &Wallfric, disc_stl: &str, law
     let c = &p.common;
     ctl.set(p.consolidation_pa, p.vmax);
     hold(run, &mut ctl, "consolidate", &[], HoldLimits { max_windows: c.max_windows, min_windows: 0, span: 1 })?;
-    let limits = HoldLimits { max_windows: c.max_windows, min_windows: 0, span: c.steady_windows };
     for (k, s) in p.steps.iter().enumerate() {
         ctl.set(s.pa, s.vmax);
         ctl.spin = Spin::At(s.omega);
+        let limits = HoldLimits { max_windows: c.max_windows, min_windows: s.min_windows, span: c.steady_windows };
         hold(run, &mut ctl, &format!("step{}", k + 1), &p.steady_tau, limits)?;
     }
     Ok(())
