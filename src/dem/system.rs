@@ -101,6 +101,14 @@ pub struct System<C: Cohesion> {
     /// Neighbour skin [m]; `None`: half the largest particle diameter (the
     /// decks' default `skin_fraction`).
     pub skin_m: Option<f64>,
+    /// LIGGGHTS' `neigh_modify contact_distance_factor` f (≥ 1): a listed
+    /// pair that does not touch starts afresh (`surfacesClose`) when its
+    /// centres are closer than f·(r_i + r_j). At LIGGGHTS' default 1, the
+    /// stage decks' setting, a pair that separated keeps its tangential
+    /// spring (and its cohesion history) while it stays listed, and takes
+    /// it up again if it touches again; the crosscheck decks set 1.01; ∞
+    /// resets every pair that separates.
+    pub contact_distance_factor: f64,
     neighbors: NeighborList,
     /// History of each listed pair, aligned with the list.
     pair_history: Vec<ContactHistory<C::History>>,
@@ -129,6 +137,7 @@ impl<C: Cohesion> System<C> {
             record_contacts: false,
             contacts: Vec::new(),
             skin_m: None,
+            contact_distance_factor: 1.0,
             neighbors: NeighborList::new(),
             pair_history: Vec::new(),
             cross_out: Vec::new(),
@@ -246,8 +255,11 @@ impl<C: Cohesion> System<C> {
     /// The particle pairs with a contact history, and the histories: what
     /// a restart hands on (`(i, j)` sorted, i < j).
     pub fn pair_histories(&self) -> PairHistories<C::History> {
+        // LIGGGHTS' restart keeps every pair whose contact was not closed:
+        // the touching ones and those that separated with a spring kept.
         let touching = |k: usize| self.pair_touching.get(k).copied().unwrap_or(false);
-        self.neighbors.pairs().iter().zip(&self.pair_history).enumerate().filter(|(k, _)| touching(*k)).map(|(_, (p, h))| (*p, *h)).collect()
+        let kept = |k: usize, h: &ContactHistory<C::History>| touching(k) || *h != ContactHistory::default();
+        self.neighbors.pairs().iter().zip(&self.pair_history).enumerate().filter(|(k, (_, h))| kept(*k, h)).map(|(_, (p, h))| (*p, *h)).collect()
     }
 
     /// Take the pair histories of [`System::pair_histories`] (for the
@@ -335,7 +347,7 @@ impl<C: Cohesion> System<C> {
             self.pair_samples.resize(pairs.len(), None);
         }
         let (particles, f, torque) = p.state_and_forces();
-        let state = PairState { law: &self.pair_law, particles, dt, update };
+        let state = PairState { law: &self.pair_law, particles, dt, update, close_sq: self.contact_distance_factor * self.contact_distance_factor };
         let cut = self.neighbors.blocks();
         let blocks = cut.blocks();
         // Every slot is written by the first pass.
@@ -400,17 +412,23 @@ struct PairState<'a, C: Cohesion> {
     particles: ParticleState<'a>,
     dt: f64,
     update: bool,
+    /// f² of [`System::contact_distance_factor`].
+    close_sq: f64,
 }
 
 impl<C: Cohesion> PairState<'_, C> {
     /// One pair's forces, its touching flag and, when recorded, its
-    /// contact; a pair that does not touch starts afresh.
+    /// contact; a pair that does not touch starts afresh only within the
+    /// contact distance factor ([`System::contact_distance_factor`]).
     #[inline(always)]
     fn contact(&self, (i, j): (u32, u32), history: &mut ContactHistory<C::History>, touching: &mut bool, sample: Option<&mut Option<ContactSample>>) -> Option<PairOutcome> {
         let (i, j) = (i as usize, j as usize);
         let p = &self.particles;
         let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j]) else {
-            *history = ContactHistory::default();
+            let radsum = p.radius[i] + p.radius[j];
+            if self.close_sq > 1.0 && (p.x[i] - p.x[j]).norm2() < self.close_sq * radsum * radsum {
+                *history = ContactHistory::default();
+            }
             *touching = false;
             return None;
         };
@@ -482,12 +500,16 @@ mod tests {
         (0..p.len()).map(|k| [p.x[k], p.v[k], p.omega[k], p.f[k]]).collect()
     }
 
-    /// The skin changes only how often the list is rebuilt, never a force:
-    /// skin 0 (a list of the touching pairs, rebuilt every step) and a wide
-    /// skin give bitwise the same trajectory, histories carried over included.
+    /// The skin changes only how often the list is rebuilt, never a force,
+    /// when every pair that separates starts afresh (contact distance
+    /// factor ∞; at LIGGGHTS' 1 a separated pair's spring lasts while it
+    /// is listed, so there the skin matters, as in LIGGGHTS): skin 0 (a
+    /// list of the touching pairs, rebuilt every step) and a wide skin give
+    /// bitwise the same trajectory, histories carried over included.
     #[test]
     fn the_skin_changes_no_force_and_histories_survive_rebuilds() {
         let (mut tight, mut wide) = (bed(600, Some(0.0)), bed(600, Some(0.3 * R)));
+        (tight.contact_distance_factor, wide.contact_distance_factor) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..400 {
             tight.step();
             wide.step();
@@ -629,8 +651,8 @@ mod tests {
         for (k, &(i, j)) in reference.neighbors.pairs().iter().enumerate() {
             let (i, j) = (i as usize, j as usize);
             let history = &mut reference.pair_history[k];
+            // At contact_distance_factor 1 a pair that does not touch keeps its spring.
             let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j]) else {
-                *history = ContactHistory::default();
                 continue;
             };
             let c = reference.pair_law.evaluate(&g, &p.body(i), &Partner::Particle(p.body(j)), history, reference.integrator.dt, true);

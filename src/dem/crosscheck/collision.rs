@@ -164,6 +164,7 @@ impl CollisionCase {
             // A strongly damped contact lasts longer than the elastic t_c (e = 0.1: ~1.6 t_c).
             steps: (2.0 * APPROACH_STEPS + 3.0 * self.steps_per_contact).ceil() as u64,
             limit_force: false,
+            contact_distance_factor: super::CONTACT_DISTANCE_FACTOR,
         }
     }
 

@@ -99,6 +99,19 @@ mod setting_tests {
     use super::*;
     use crate::dem::crosscheck::{native, scenarios};
 
+    /// `none_cluster_settle_springs_kept` checks the kept springs only if
+    /// some pair separates and touches again within the compared steps:
+    /// the same cluster with the springs reset on separation differs.
+    #[test]
+    fn the_kept_springs_scenario_depends_on_keeping_them() {
+        let s = scenarios::all().into_iter().find(|s| s.name == "none_cluster_settle_springs_kept").unwrap();
+        assert_eq!(s.contact_distance_factor, 1.0);
+        let mut reset = s.clone();
+        reset.contact_distance_factor = 1.01;
+        let d = frames(&s, &native::run(&s).unwrap().frames, &native::run(&reset).unwrap().frames, 1000).unwrap().max_rel_force_diff;
+        assert!(d > 1e-3, "resetting the separated pairs' springs changes forces by only {d:e}");
+    }
+
     /// The `reduce_limit` scenarios are only a check of `tangential_reduce`
     /// and `limitForce` if those settings change their forces.
     #[test]

@@ -104,6 +104,7 @@ pub fn render(s: &Scenario) -> Result<Vec<(String, String)>, CrosscheckError> {
     }
     ctx.insert("settings", &settings);
     ctx.insert("dt", &num(s.dt));
+    ctx.insert("contact_distance_factor", &num(s.contact_distance_factor));
     let atoms: Vec<Atom> = s
         .particles
         .iter()

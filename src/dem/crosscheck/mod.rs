@@ -12,14 +12,16 @@
 //! as an extra column, when LIGGGHTS does).
 //!
 //! LIGGGHTS 3.8 behaviours the scenarios exposed (the native engine mirrors
-//! the second and the decks avoid the first):
+//! both):
 //! - With the default `contact_distance_factor 1.0` a particle pair that
 //!   separates is never passed to `surfacesClose`, so its tangential spring
 //!   (and a plugin's cohesion history) survives and is reused if the pair
-//!   touches again while still in the neighbour list. The decks set
-//!   `neigh_modify contact_distance_factor 1.01`; without it the cluster
-//!   scenario differed by 5 % of the peak force at step 21. Walls reset
-//!   their history on separation either way.
+//!   touches again while still in the neighbour list. Most scenarios set
+//!   `neigh_modify contact_distance_factor 1.01` ([`CONTACT_DISTANCE_FACTOR`]);
+//!   at 1.0 a native engine that reset the spring differed from the cluster
+//!   scenario by 5 % of the peak force at step 21, and
+//!   `none_cluster_settle_springs_kept` runs it at 1.0. The stage decks
+//!   keep 1.0. Walls reset their history on separation either way.
 //! - In the set-up force pass of a `run` the history is not advanced, so a
 //!   contact that exists at the start has ξ = 0 and takes the sticking
 //!   branch: the full damping force -γ_t v_t is applied without the Coulomb
@@ -45,6 +47,13 @@ use crate::dem::model::cohesion::{Cohesion, Hsf, Hvdw, Property, Sjkr2, Sjkr3, S
 use crate::dem::particles::ParticleInit;
 use crate::dem::system::AddedForce;
 use crate::dem::{DemError, Vec3};
+
+/// Most scenarios' `neigh_modify contact_distance_factor`: a pair that
+/// separates starts afresh. The stage decks keep LIGGGHTS' default 1,
+/// where it keeps its spring while listed; one cluster scenario runs at 1
+/// too, and the native engine follows either
+/// ([`crate::dem::System::contact_distance_factor`]).
+pub const CONTACT_DISTANCE_FACTOR: f64 = 1.01;
 
 /// Steps over which the forces are compared (the first 1 000).
 pub const COMPARED_STEPS: u64 = 1000;
@@ -229,6 +238,8 @@ pub struct Scenario {
     pub steps: u64,
     /// LIGGGHTS `limitForce on` (clamp tensile normal force to 0).
     pub limit_force: bool,
+    /// `neigh_modify contact_distance_factor` ([`CONTACT_DISTANCE_FACTOR`] unless a scenario tests another).
+    pub contact_distance_factor: f64,
 }
 
 impl Scenario {

@@ -41,6 +41,7 @@ pub fn build<C: Cohesion>(s: &Scenario, cohesion: C) -> Result<System<C>, DemErr
     let mut wall_law = ContactLaw::new(coeff(pe, we, &s.wall)?, cohesion);
     wall_law.normal.limit_force = s.limit_force;
     let mut sys = System::new(pair_law, s.dt)?;
+    sys.contact_distance_factor = s.contact_distance_factor;
     for p in &s.particles {
         sys.add_particle(*p)?;
     }

@@ -43,6 +43,7 @@ fn base(name: String, about: &'static str, cohesion: CohesionChoice, dt: f64) ->
         dt,
         steps: 1000,
         limit_force: false,
+        contact_distance_factor: super::CONTACT_DISTANCE_FACTOR,
     }
 }
 
@@ -152,8 +153,20 @@ fn load_cycles(cohesion: CohesionChoice, f0: f64, out: &mut Vec<Scenario>) {
 /// Nine spheres in a 3×3 square touching each other, the floor and a
 /// cylinder, and one on top in a hollow; radii and velocities slightly perturbed.
 fn cluster(cohesion: CohesionChoice, out: &mut Vec<Scenario>) {
-    let m = cohesion.name();
-    let mut s = base(format!("{m}_cluster_settle"), "10 touching spheres settling under gravity in a cylinder on a floor", cohesion, 5e-7);
+    out.push(cluster_of(cohesion, format!("{}_cluster_settle", cohesion.name()), "10 touching spheres settling under gravity in a cylinder on a floor"));
+}
+
+/// The cluster at LIGGGHTS' default `contact_distance_factor` 1, the
+/// stage decks' setting: pairs that separate keep their springs while
+/// listed and take them up again when they touch again.
+fn cluster_keeping_springs(out: &mut Vec<Scenario>) {
+    let mut s = cluster_of(CohesionChoice::None, "none_cluster_settle_springs_kept".into(), "the settling cluster at contact_distance_factor 1: separated pairs keep their springs");
+    s.contact_distance_factor = 1.0;
+    out.push(s);
+}
+
+fn cluster_of(cohesion: CohesionChoice, name: String, about: &'static str) -> Scenario {
+    let mut s = base(name, about, cohesion, 5e-7);
     s.gravity = G;
     let overlap = 1e-7;
     let spacing = 2.0 * R - overlap;
@@ -173,7 +186,7 @@ fn cluster(cohesion: CohesionChoice, out: &mut Vec<Scenario>) {
     s.walls.push(WallSpec::Plane(Plane::new(2, 0.0)));
     let corner = (2.0f64).sqrt() * spacing + R;
     s.walls.push(WallSpec::Cylinder(Cylinder::new(2, corner - 0.5 * overlap, [0.0, 0.0]).expect("valid cylinder")));
-    out.push(s);
+    s
 }
 
 /// A sphere falling onto one triangle (mesh) at its face, an edge or a corner.
@@ -286,6 +299,7 @@ pub fn all() -> Vec<Scenario> {
     plane_wall(none, &mut out);
     cylinder_wall(none, &mut out);
     cluster(none, &mut out);
+    cluster_keeping_springs(&mut out);
     triangles(&mut out);
     obtuse_corners(&mut out);
     rolling_across_a_seam(none, "rolling_seam", 0.0, Crossing::Outward, &mut out);
