@@ -125,7 +125,6 @@ const fn smoke(stress_pa: f64, fastest_m_s: f64) -> ContactLoad {
 /// wall-friction disc, whose ratio was not measured at a fast approach.
 const BLADE_RATIO: f64 = 3.68;
 
-
 /// The measured limits, per stage kind (a kind not listed has none):
 /// `ft4cal stability` on the smoke scene (1 234 particles, SJKR2 60 kJ/m³),
 /// 3 reference seeds at 0.2 t_R, fractions 0.3, 0.5, 0.8, 1.2

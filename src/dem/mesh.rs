@@ -58,6 +58,9 @@ pub struct Mesh {
     /// Per triangle, the coplanar triangles sharing at least one node with it
     /// (sorted).
     coplanar_neighbours: Vec<Vec<u32>>,
+    /// Per triangle, the unit normal (right-handed over its corners), in
+    /// its current position.
+    normals: Vec<Vec3>,
     /// Per triangle, what its contact search needs ([`Barycentric`]).
     barycentric: Vec<Barycentric>,
 }
@@ -87,6 +90,8 @@ struct Barycentric {
     e0_sq: f64,
     e2_sq: f64,
     e0_e2: f64,
+    /// D.
+    det: f64,
     /// −ε/(2 r_b).
     lowest: f64,
     /// Edge k's length [m], from corner k to corner (k + 1) mod 3.
@@ -106,10 +111,12 @@ impl Barycentric {
         let centroid = (n0 + n1 + n2) * (1.0 / 3.0);
         let r_bound = t.corners.iter().map(|&c| (c - centroid).norm()).fold(0.0, f64::max);
         let edge_len = [0, 1, 2].map(|k| (t.corners[(k + 1) % 3] - t.corners[k]).norm());
+        let (e0_sq, e2_sq, e0_e2) = (e0.norm2(), e2.norm2(), e0.dot(e2));
         Barycentric {
-            e0_sq: e0.norm2(),
-            e2_sq: e2.norm2(),
-            e0_e2: e0.dot(e2),
+            e0_sq,
+            e2_sq,
+            e0_e2,
+            det: e0_sq * e2_sq - e0_e2 * e0_e2,
             lowest: -PRECISION_M / (2.0 * r_bound),
             edge_len,
             obtuse_corner_2: (n0 - n2).dot(n2 - n1) > 0.0,
@@ -123,9 +130,8 @@ impl Barycentric {
         let [n0, n1, n2] = t.corners;
         let p = x - n0;
         let (a, b) = (p.dot(n1 - n0), p.dot(n0 - n2));
-        let d = self.e0_sq * self.e2_sq - self.e0_e2 * self.e0_e2;
-        let l1 = (a * self.e2_sq - b * self.e0_e2) / d;
-        let l2 = (a * self.e0_e2 - b * self.e0_sq) / d;
+        let l1 = (a * self.e2_sq - b * self.e0_e2) / self.det;
+        let l2 = (a * self.e0_e2 - b * self.e0_sq) / self.det;
         u8::from(1.0 - l1 - l2 > self.lowest) + 2 * u8::from(l1 > self.lowest) + 4 * u8::from(l2 > self.lowest)
     }
 }
@@ -185,7 +191,7 @@ impl Mesh {
         let coplanar_neighbours = (0..n).map(|a| (0..n).filter(|&b| b != a && coplanar(a, b) && shares_node(a, b)).map(|b| b as u32).collect()).collect();
         let axis_reach_m = triangles.iter().flat_map(|t| t.corners).map(|p| p.x.hypot(p.y)).fold(0.0, f64::max);
         let barycentric = triangles.iter().map(Barycentric::of).collect();
-        Ok(Mesh { triangles, axis_reach_m, active_edges, active_corners, coplanar_neighbours, barycentric })
+        Ok(Mesh { triangles, axis_reach_m, active_edges, active_corners, coplanar_neighbours, normals, barycentric })
     }
 
     /// Move the mesh rigidly about the vessel axis (z through the origin):
@@ -197,6 +203,11 @@ impl Mesh {
             for p in &mut t.corners {
                 *p = Vec3::new(cos * p.x - sin * p.y, sin * p.x + cos * p.y, p.z + dz);
             }
+        }
+        // From the moved corners (not turned themselves), as each contact
+        // would compute it: the same bits as before, once per move.
+        for (n, t) in self.normals.iter_mut().zip(&self.triangles) {
+            *n = unit_normal(t);
         }
     }
 
@@ -240,7 +251,7 @@ impl Mesh {
         let sign = self.barycentric[t].sign(tri, x);
         let closest = match sign {
             7 => {
-                let n = unit_normal(tri);
+                let n = self.normals[t];
                 x - n * (x - tri.corners[0]).dot(n)
             }
             1 => self.corner_point(t, 0, x)?,

@@ -170,7 +170,7 @@ impl<C: Cohesion> Wall<C> {
     /// Move this mesh wall about the vessel axis (effective from the next
     /// step); primitives cannot move, as in LIGGGHTS.
     pub fn set_motion(&mut self, motion: AxialMotion) -> Result<(), super::DemError> {
-        if !matches!(self.shape, WallShape::Mesh(_)) && motion != AxialMotion::default() {
+        if !self.is_mesh() && motion != AxialMotion::default() {
             return Err(super::DemError::InvalidParameter {
                 what: "wall motion (primitive wall)",
                 value: motion.vz_m_s.abs().max(motion.omega_rad_s.abs()),
@@ -179,6 +179,11 @@ impl<C: Cohesion> Wall<C> {
         }
         self.motion = motion;
         Ok(())
+    }
+
+    /// A triangle mesh (else a primitive plane or cylinder).
+    pub fn is_mesh(&self) -> bool {
+        matches!(self.shape, WallShape::Mesh(_))
     }
 
     pub fn motion(&self) -> AxialMotion {

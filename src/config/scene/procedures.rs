@@ -169,8 +169,7 @@ impl ShearTest {
     /// blades (from `inner_fraction`·R to R) move at v_mid = v·(1 + inner_fraction)/2
     /// for the tip speed v.
     pub fn pre_shear_min_windows(&self, diameter_m: f64, window_steps: usize, dt_s: f64, inner_fraction: f64) -> usize {
-        let per_window_m = self.tip_speed_m_s * 0.5 * (1.0 + inner_fraction) * window_steps as f64 * dt_s;
-        (self.pre_shear_min_travel_d * diameter_m / per_window_m).ceil() as usize
+        travel_windows(self.pre_shear_min_travel_d * diameter_m, self.tip_speed_m_s * 0.5 * (1.0 + inner_fraction), window_steps, dt_s)
     }
 }
 
@@ -280,13 +279,19 @@ fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
 
+/// Whole windows of `window_steps` steps of `dt_s` [s] a tool at
+/// `speed_m_s` needs to travel `travel_m`: ⌈travel / (v·window·dt)⌉.
+fn travel_windows(travel_m: f64, speed_m_s: f64, window_steps: usize, dt_s: f64) -> usize {
+    (travel_m / (speed_m_s * window_steps as f64 * dt_s)).ceil() as usize
+}
+
 impl WallfricTest {
     /// Windows of `window_steps` steps of `dt_s` the first step turns
     /// before its steady test may pass: ⌈travel·d / (v_rim·window·dt)⌉ for
-    /// the travel `min_travel_d`·d at the first step's rim speed.
+    /// the travel `min_travel_d`·d at the first step's rim speed, which is
+    /// `tip_speed_m_s` whether or not the steps are scaled.
     pub fn first_step_min_windows(&self, diameter_m: f64, window_steps: usize, dt_s: f64) -> usize {
-        let rim = self.steps_pa.first().map_or(self.tip_speed_m_s, |&s| self.step_tip_speed_m_s(s));
-        (self.min_travel_d * diameter_m / (rim * window_steps as f64 * dt_s)).ceil() as usize
+        travel_windows(self.min_travel_d * diameter_m, self.tip_speed_m_s, window_steps, dt_s)
     }
 
     /// Rim speed of the step at σ [m/s].

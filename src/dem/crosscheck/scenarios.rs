@@ -213,9 +213,10 @@ fn triangles(out: &mut Vec<Scenario>) {
 /// A sphere falling beside the obtuse corner of a triangle, where that
 /// corner's barycentric region holds points nearer an edge: LIGGGHTS takes
 /// the distance to the corner there, except at corner 2, where it projects
-/// onto the edges ([`crate::dem::mesh`]). The corner is obtuse (107°) and
-/// the sphere centre 60 µm from it at 30° off one edge, so the corner is
-/// 60 µm away and the edge 44 µm.
+/// onto the edges ([`crate::dem::mesh`]). The corner is obtuse (147°:
+/// edges along (±1, −0.3)), and the sphere centre lies 60 µm from it at 30°
+/// above the x axis, in the corner's barycentric region, 43.7 µm in the
+/// plane from the edge towards (1, −0.3).
 fn obtuse_corners(out: &mut Vec<Scenario>) {
     let (apex, left, right) = (Vec3::ZERO, Vec3::new(-1e-3, -0.3e-3, 0.0), Vec3::new(1e-3, -0.3e-3, 0.0));
     let dt = 2.5e-8;

@@ -239,25 +239,28 @@ struct SavedWallContact {
     cohesion: serde_json::Value,
 }
 
+/// A history's cohesion part as JSON, so a stage with another model
+/// starts that part afresh.
+fn cohesion_json<H: Serialize>(cohesion: H) -> serde_json::Value {
+    serde_json::to_value(cohesion).unwrap_or(serde_json::Value::Null)
+}
+
+/// The history saved as `shear` and `cohesion` ([`cohesion_json`]); a
+/// cohesion part of another model reads as a new contact's.
+fn history_of<H: serde::de::DeserializeOwned + Default>(shear: Vec3, cohesion: &serde_json::Value) -> ContactHistory<H> {
+    ContactHistory { shear, cohesion: serde_json::from_value(cohesion.clone()).unwrap_or_default() }
+}
+
 impl SavedWallContact {
     fn all_of<C: Cohesion>(wall: &crate::dem::walls::Wall<C>) -> Vec<SavedWallContact> {
-        let saved = |(particle, element, h): (u32, u32, ContactHistory<C::History>)| SavedWallContact {
-            particle,
-            element,
-            shear: h.shear,
-            cohesion: serde_json::to_value(h.cohesion).unwrap_or(serde_json::Value::Null),
-        };
+        let saved = |(particle, element, h): (u32, u32, ContactHistory<C::History>)| SavedWallContact { particle, element, shear: h.shear, cohesion: cohesion_json(h.cohesion) };
         wall.contact_histories().into_iter().map(saved).collect()
     }
 
-    /// The histories of `contacts` of particles below `n`, renumbered by
-    /// `new_of` (old index → new index).
-    fn histories<H: serde::de::DeserializeOwned + Default>(contacts: &[SavedWallContact], n: u32, new_of: &[u32]) -> Vec<(u32, u32, ContactHistory<H>)> {
-        contacts
-            .iter()
-            .filter(|c| c.particle < n)
-            .map(|c| (new_of[c.particle as usize], c.element, ContactHistory { shear: c.shear, cohesion: serde_json::from_value(c.cohesion.clone()).unwrap_or_default() }))
-            .collect()
+    /// The histories of `contacts` of particles below `n`, particle k
+    /// renumbered to `renumber(k)`.
+    fn histories<H: serde::de::DeserializeOwned + Default>(contacts: &[SavedWallContact], n: u32, renumber: impl Fn(u32) -> u32) -> Vec<(u32, u32, ContactHistory<H>)> {
+        contacts.iter().filter(|c| c.particle < n).map(|c| (renumber(c.particle), c.element, history_of(c.shear, &c.cohesion))).collect()
     }
 }
 
@@ -302,15 +305,14 @@ impl SavedState {
     /// The state of `sys` at simulated time `time_s`, with the place of a
     /// tool that stays and its wall index in `sys`.
     pub fn of<C: Cohesion>(sys: &System<C>, time_s: f64, tool: Option<(ToolPlace, usize)>) -> SavedState {
-        use crate::dem::walls::WallShape;
         let p = &sys.particles;
         let particles = (0..p.len()).map(|k| SavedParticle { x: p.x[k], v: p.v[k], omega: p.omega[k], radius: p.radius[k], density: p.density[k] }).collect();
         let contacts = sys
             .pair_histories()
             .into_iter()
-            .map(|((i, j), h)| SavedContact { i, j, shear: h.shear, cohesion: serde_json::to_value(h.cohesion).unwrap_or(serde_json::Value::Null) })
+            .map(|((i, j), h)| SavedContact { i, j, shear: h.shear, cohesion: cohesion_json(h.cohesion) })
             .collect();
-        let vessel_contacts = sys.walls.iter().filter(|w| !matches!(w.shape, WallShape::Mesh(_))).map(SavedWallContact::all_of).collect();
+        let vessel_contacts = sys.walls.iter().filter(|w| !w.is_mesh()).map(SavedWallContact::all_of).collect();
         let tool_contacts = tool.and_then(|(_, w)| sys.walls.get(w)).map(SavedWallContact::all_of).unwrap_or_default();
         SavedState { format: STATE_FORMAT.into(), step: sys.step, time_s, particles, contacts, tool: tool.map(|(place, _)| place), vessel_contacts, tool_contacts }
     }
@@ -319,7 +321,8 @@ impl SavedState {
     /// wall in the stage that starts from this state, whose particle `k`
     /// was this state's particle `order[k]` (see [`System::sort_spatially`]).
     pub fn tool_histories<H: serde::de::DeserializeOwned + Default>(&self, order: &[usize]) -> Vec<(u32, u32, ContactHistory<H>)> {
-        SavedWallContact::histories(&self.tool_contacts, self.particles.len() as u32, &crate::dem::neighbor::new_indices(order))
+        let new_of = crate::dem::neighbor::new_indices(order);
+        SavedWallContact::histories(&self.tool_contacts, self.particles.len() as u32, |k| new_of[k as usize])
     }
 
     /// Put the particles, their contacts and their contacts with the
@@ -335,13 +338,11 @@ impl SavedState {
             .contacts
             .iter()
             .filter(|c| c.i < c.j && c.j < n)
-            .map(|c| ((c.i, c.j), ContactHistory { shear: c.shear, cohesion: serde_json::from_value(c.cohesion.clone()).unwrap_or_default() }))
+            .map(|c| ((c.i, c.j), history_of(c.shear, &c.cohesion)))
             .collect();
         sys.restore_pair_histories(pairs);
-        let same: Vec<u32> = (0..n).collect();
-        let primitives = sys.walls.iter_mut().filter(|w| !matches!(w.shape, crate::dem::walls::WallShape::Mesh(_)));
-        for (wall, saved) in primitives.zip(&self.vessel_contacts) {
-            wall.restore_contact_histories(SavedWallContact::histories(saved, n, &same));
+        for (wall, saved) in sys.walls.iter_mut().filter(|w| !w.is_mesh()).zip(&self.vessel_contacts) {
+            wall.restore_contact_histories(SavedWallContact::histories(saved, n, |k| k));
         }
         Ok(())
     }
