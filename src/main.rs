@@ -6,6 +6,13 @@ mod commands;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    // Output piped into a reader that stops early (`ft4cal design … | head`)
+    // ends the program quietly, as it does any Unix tool, instead of a
+    // panic in `println!` on the broken pipe. Rust ignores SIGPIPE by
+    // default; ft4cal writes to no child's stdin, so nothing else sees it.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = cli::Cli::parse();
     match commands::dispatch(cli.command) {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -66,6 +66,27 @@ fn csv_design_from_a_study_file() {
     assert_eq!(lines.count(), 17);
 }
 
+/// Output into a pipe nobody reads (`ft4cal design … | head` once head has
+/// gone) ends the program by SIGPIPE, quietly, not by a panic. The pipe's
+/// read end is closed before the program starts, so the first write fails.
+#[test]
+fn output_into_a_closed_pipe_ends_quietly() {
+    use std::os::fd::{FromRawFd, OwnedFd};
+    use std::os::unix::process::ExitStatusExt;
+    let mut fds = [0; 2];
+    assert_eq!(unsafe { libc::pipe(fds.as_mut_ptr()) }, 0);
+    unsafe { libc::close(fds[0]) };
+    let write_end = unsafe { OwnedFd::from_raw_fd(fds[1]) };
+    let out = std::process::Command::new(assert_cmd::cargo::cargo_bin("ft4cal"))
+        .args(["design", "--study", repo("examples/studies/published.toml").to_str().unwrap(), "--format", "json"])
+        .stdout(std::process::Stdio::from(write_end))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}: {err}", out.status);
+}
+
 /// A study with replicates = 2 and two centre points on the smoke scene
 /// (seed 4242): replicate r and centre point c run on 4242 + r − 1 and
 /// 4242 + c − 1, in the design document and in the point scenes.

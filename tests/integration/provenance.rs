@@ -14,8 +14,8 @@ fn wrapper(dir: &Path, tag: &str) {
     std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755)).unwrap();
 }
 
-/// 300 particles, unconditioned, compression only: seconds per run.
-const SCENE: &str = "tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[numerics]\nparticles = 300\n[engine]\nliggghts = \"./liggghts-wrap\"\n";
+/// 300 particles, unconditioned, compression only, in two steps: seconds per run.
+const SCENE: &str = "tests = [\"compress\"]\n[conditioning]\ncycles = 0\n[compress]\nsteps_pa = [1000.0, 4000.0]\n[numerics]\nparticles = 300\n[engine]\nliggghts = \"./liggghts-wrap\"\n";
 
 fn stderr_of(mut c: assert_cmd::Command, ok: bool) -> String {
     let o = c.timeout(Duration::from_secs(900)).output().unwrap();
@@ -64,7 +64,7 @@ fn a_sweep_refuses_points_from_other_inputs_unless_told() {
     assert!(sweep(&[], true).contains("2 points, 2 already finished, 0 run now"), "unchanged: reused");
 
     // Each changed input is refused before anything runs, and named.
-    std::fs::write(dir.path().join("scene.toml"), SCENE.replace("[numerics]", "[compress]\nsteps_pa = [1000.0, 5000.0]\n[numerics]")).unwrap();
+    std::fs::write(dir.path().join("scene.toml"), SCENE.replace("[1000.0, 4000.0]", "[1000.0, 5000.0]")).unwrap();
     let e = sweep(&[], false);
     assert!(e.contains("2 finished point(s) were computed from other inputs") && e.contains("the scene") && e.contains("the decks"), "{e}");
     assert!(e.contains("--rerun-changed") && e.contains("--keep-changed") && e.contains("another --out"), "{e}");
@@ -96,7 +96,11 @@ fn calibrate_reuses_its_validation_run_only_on_equal_inputs() {
     require_program("liggghts");
     let dir = tempfile::tempdir().unwrap();
     wrapper(dir.path(), "first");
-    std::fs::write(dir.path().join("scene.toml"), SCENE.replace("compress", "wallfric")).unwrap();
+    // Two wall-friction steps and no minimum travel in the first (default
+    // 1 d): what is tested is the reuse, not the angle's accuracy.
+    let scene = SCENE.replace("\"compress\"", "\"wallfric\"").replace("[compress]\nsteps_pa = [1000.0, 4000.0]", "[wallfric]\nsteps_pa = [7000.0, 1000.0]\nmin_travel_d = 0.0");
+    assert!(scene.contains("[wallfric]") && !scene.contains("compress"), "{scene}");
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
     let study = dir.path().join("study.toml");
     std::fs::write(&study, "scene = \"scene.toml\"\n[design]\ncenter = 1\n[factors]\nwall_friction = [0.1, 0.3]\n").unwrap();
     let targets = dir.path().join("targets.toml");

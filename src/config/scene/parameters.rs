@@ -412,6 +412,17 @@ pub const PARAMETERS: &[Parameter] = &[
         set: |s, v| s.conditioning.tip_speed_m_s = v,
     },
     Parameter {
+        name: "wallfric_min_travel_d",
+        aliases: &[],
+        unit: "-",
+        meaning: "rim travel before the first wall-friction step may read steady [particle diameters] (0: off)",
+        key: "wallfric.min_travel_d",
+        accepts: Accepts::NonNegative,
+        cohesion: None,
+        get: |s| Some(s.wallfric.min_travel_d),
+        set: |s, v| s.wallfric.min_travel_d = v,
+    },
+    Parameter {
         name: "settle_ke_fraction",
         aliases: &[],
         unit: "-",
