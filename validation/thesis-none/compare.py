@@ -7,18 +7,19 @@ examples/data/published-model.json) against the sweep in this folder
 Prints Markdown tables: the range of each response over the factorial
 runs, ours against the range Eq. 14-17 span over the same runs; every
 coefficient of the published equations against ours with its standard error
-(in a fractional design, each of our terms against the sum of the published
-coefficients of its alias chain, up to two-factor words; published terms
-outside every chain are listed as not estimated)
-(residual standard deviation s of our fit over sqrt(N) for a +-1 column of
-the N factorial runs, s/sqrt(N + centre runs) for the intercept); and the
+(the fit's own from model.json where it gives one; otherwise the residual
+standard deviation s of our fit over sqrt(N) for a +-1 column of the N
+factorial runs, s/sqrt(N + centre runs) for the intercept) -- in a
+fractional design each of our terms against the sum of the published
+coefficients of its alias chain, up to two-factor words, and published
+terms outside every chain listed as not estimated; and the
 centre point. Optional arguments: the folder (default: this one) and a
-factor by which to multiply our shear stresses (4/3 converts the uniform
+factor by which to multiply our shear stresses and the locus slope (4/3 converts the uniform
 torque convention to the linear one).
 
     python3 validation/thesis-none/compare.py [FOLDER [SCALE]]
 """
-import csv, json, math, os, sys
+import csv, json, math, os, statistics, sys
 
 repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 here = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
@@ -27,7 +28,9 @@ published = json.load(open(os.path.join(repo, "examples/data/published-model.jso
 ours = json.load(open(os.path.join(here, "model.json")))
 design = json.load(open(os.path.join(here, "design.json")))
 rows = list(csv.DictReader(open(os.path.join(here, "results.csv"))))
-stress_keys = {"pre_shear_stress", "yield_intercept"}
+# Responses proportional to the shear stress τ (the slope is dτ/dσ), which
+# the torque convention scales.
+stress_keys = {"pre_shear_stress", "yield_slope", "yield_intercept"}
 # The study's short factor names, in the order of our factors.
 short = {"young_pa": "Young", "diameter_m": "dia", "friction": "mu", "restitution": "e"}
 names = design["factors"]
@@ -60,7 +63,8 @@ def published_eval(resp, x):
 
 runs = {r["run"]: r for r in design["runs"]}
 factorial = [r for r in rows if not runs[int(r["run"])]["center"]]
-centre = [r for r in rows if runs[int(r["run"])]["center"]]
+# Centre points not yet run are listed as pending in results.csv.
+centre = [r for r in rows if runs[int(r["run"])]["center"] and r.get("status") != "pending"]
 print(f"Runs: {len(factorial)} factorial, {len(centre)} centre; shear stresses × {scale:g}\n")
 print(f"| response | ours: min … max over the {len(factorial)} factorial runs | Eq. 14–17: min … max | ours: centre | Eq.: centre |")
 print("|---|---|---|---|---|")
@@ -73,6 +77,19 @@ for resp in published["responses"]:
     c = [v for v in c if v is not None]
     cs = ", ".join(f"{v:.4g}" for v in c) if c else "–"
     print(f"| {key} | {min(mine):.4g} … {max(mine):.4g} | {min(eq):.4g} … {max(eq):.4g} | {cs} | {published_eval(resp, [0, 0, 0, 0]):.4g} |")
+
+# The seed scatter at this bed size, from the centre points (own seeds),
+# against the residual SD of our fit (which also holds lack of fit).
+fits = {r["name"]: r.get("fit", {}) for r in ours["responses"]}
+print("\n| response | SD of the centre points | n | residual SD of our fit |")
+print("|---|---|---|---|")
+for resp in published["responses"] + [{"name": "wall_friction_angle"}, {"name": "bulk_density"}]:
+    key = resp["name"]
+    c = [v for v in (value(r, key) for r in centre) if v is not None]
+    sd = f"{statistics.stdev(c):.3g}" if len(c) >= 2 else "–"
+    res = fits.get(key, {}).get("residual_sd")
+    k = scale if key in stress_keys else 1.0
+    print(f"| {key} | {sd} | {len(c)} | {k * res:.3g} |" if res is not None else f"| {key} | {sd} | {len(c)} | – |")
 
 print("\n| response | term | Eq. 14–17 | ours | ± SE |")
 print("|---|---|---|---|---|")
@@ -97,7 +114,7 @@ for resp in published["responses"]:
     s = fit.get("residual_sd")
     k = scale if key in stress_keys else 1.0
     n_runs = len(fit.get("runs_used", []))
-    n_fact = n_runs - len(centre)
+    n_fact = len([r for r in fit.get("runs_used", []) if not runs[r]["center"]])
     covered = set()
     for t, c in mine["terms"].items():
         kt = key_of(t)
@@ -105,7 +122,11 @@ for resp in published["responses"]:
         covered.update(chain)
         p_sum = sum(pub.get(m, 0.0) for m in chain)
         label = " = ".join("*".join(short[f] for f in m) or "1" for m in chain)
-        se = k * s / math.sqrt(n_runs if kt == () else max(n_fact, 1)) if s is not None else None
+        fitted_se = fit.get("standard_errors", {}).get("terms", {}).get(t)
+        if fitted_se is not None:
+            se = k * fitted_se
+        else:
+            se = k * s / math.sqrt(n_runs if kt == () else max(n_fact, 1)) if s is not None else None
         ses = f"{se:.2g}" if se is not None else "–"
         print(f"| {key} | {label} | {p_sum:+.4g} | {c * k:+.4g} | {ses} |")
     for m, c in pub.items():

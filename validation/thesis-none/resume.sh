@@ -2,7 +2,7 @@
 # The thesis-none sweep over several sessions: its 19 points need 6–9 h of
 # this 2-core machine, more than one session, and a session's scratch files
 # do not outlive it. Finished points are committed here
-# (runs/run-NNN/responses.json with design.json); this script carries them
+# (runs/run-NNN/responses.json with design.json and results.csv); this script carries them
 # between a scratch sweep directory and this folder.
 #
 #   validation/thesis-none/resume.sh start [SCRATCH]    # seed SCRATCH, resume the sweep there
@@ -45,6 +45,7 @@ start)
   ;;
 collect)
   cp "$scratch/design.json" "$here/design.json"
+  cp "$scratch/results.csv" "$here/results.csv"
   for f in "$scratch"/runs/run-*/responses.json; do
     n=$(basename "$(dirname "$f")")
     mkdir -p "$here/runs/$n"
