@@ -376,7 +376,8 @@ min_travel_d = 0.0
         let e = scene("[wallfric]
 min_travel_d = -1
 ").unwrap_err().to_string();
-        assert!(e.contains("wallfric.min_travel_d") && e.contains("≥ 0"), "{e}");
+        // Checked through the parameter table (`wallfric_min_travel_d`).
+        assert!(e.contains("wallfric.min_travel_d") && e.contains("non-negative"), "{e}");
     }
 
     #[test]

@@ -198,9 +198,6 @@ impl Scene {
             {
                 return self.bad("wallfric.steps_pa", "at least two positive stresses, decreasing, not above consolidation_pa".into());
             }
-            if !(w.min_travel_d >= 0.0 && w.min_travel_d.is_finite()) {
-                return self.bad("wallfric.min_travel_d", format!("{} must be ≥ 0 (particle diameters)", w.min_travel_d));
-            }
         }
         Ok(())
     }
