@@ -12,8 +12,9 @@ standard deviation s of our fit over sqrt(N) for a +-1 column of the N
 factorial runs, s/sqrt(N + centre runs) for the intercept) -- in a
 fractional design each of our terms against the sum of the published
 coefficients of its alias chain, up to two-factor words, and published
-terms outside every chain listed as not estimated; and the
-centre point. Optional arguments: the folder (default: this one) and a
+terms outside every chain listed as not estimated; the centre points and
+their scatter; and the coefficients again as one row per term (the
+README's table). Optional arguments: the folder (default: this one) and a
 factor by which to multiply our shear stresses and the locus slope (4/3 converts the uniform
 torque convention to the linear one).
 
@@ -133,3 +134,27 @@ for resp in published["responses"]:
         if m not in covered:
             label = "*".join(short[f] for f in m) or "1"
             print(f"| {key} | {label} | {c:+.4g} | not estimated | |")
+
+# The same coefficients, one row per term and two columns per response
+# (the README's table), with the fit's SE of a ±1 term under each.
+print("\n| term | " + " | ".join(f"{r['name']}: Eq. | ours" for r in published["responses"]) + " |")
+print("|---|" + "---|---|" * len(published["responses"]))
+order = ["1"] + [n for n in names] + [f"{a}*{b}" for i, a in enumerate(names) for b in names[i + 1:]]
+for t in order:
+    kt = key_of(t)
+    cells = []
+    for resp in published["responses"]:
+        pub = {() if p == "1" else tuple(sorted(to_ours[f] for f in p.split("*"))): c for p, c in resp["terms"].items()}
+        mine = next((r for r in ours["responses"] if r["name"] == resp["name"]), {"terms": {}})
+        k = scale if resp["name"] in stress_keys else 1.0
+        c = next((v for m, v in mine["terms"].items() if key_of(m) == kt), None)
+        cells += [f"{pub.get(kt, 0.0):+.3g}", f"{c * k:+.3g}" if c is not None else "–"]
+    label = "*".join(short[f] for f in kt) or "1"
+    print(f"| {label} | " + " | ".join(cells) + " |")
+ses = []
+for resp in published["responses"]:
+    mine = next((r for r in ours["responses"] if r["name"] == resp["name"]), {})
+    k = scale if resp["name"] in stress_keys else 1.0
+    se = mine.get("fit", {}).get("standard_errors", {}).get("terms", {}).get(names[0])
+    ses += ["", f"{se * k:.2g}" if se is not None else "–"]
+print("| SE of a ±1 term | " + " | ".join(ses) + " |")
