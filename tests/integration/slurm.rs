@@ -1,12 +1,22 @@
 //! The Slurm executor on the real single-node Slurm of
-//! scripts/slurm-local.sh (scripts/test.sh starts it): the smoke study as
+//! scripts/slurm-local.sh (scripts/test.sh starts it): a small study as
 //! one job array, ft4cal killed and resumed without resubmitting, the same
 //! responses as a local run; `--emit-only`, a hand submission and `scancel`.
+//! The study is the kill trials' (4 wall-friction points at 300 particles,
+//! about half the smoke study's work): what is tested is the executor.
 
 use crate::helpers::{ft4cal, read_json, require_program};
-use crate::sweep::{kill_after_first_point, sweep_args};
+use crate::sweep::{kill_after_first_point, sweep_args_of};
 use std::path::Path;
 use std::time::{Duration, Instant};
+
+/// The study of these tests, and its number of points.
+const STUDY: &str = "tests/data/kill-trials/study.toml";
+const POINTS: usize = 4;
+
+fn sweep_args(out: &Path) -> Vec<String> {
+    sweep_args_of(STUDY, out)
+}
 
 fn slurm_args(out: &Path) -> Vec<String> {
     let mut a = sweep_args(out);
@@ -26,7 +36,7 @@ fn require_slurm() {
 }
 
 #[test]
-fn smoke_study_as_a_slurm_array_survives_a_kill_of_ft4cal_and_agrees_with_a_local_run() {
+fn a_study_as_a_slurm_array_survives_a_kill_of_ft4cal_and_agrees_with_a_local_run() {
     require_program("liggghts");
     require_slurm();
     let dir = tempfile::tempdir().unwrap();
@@ -35,16 +45,16 @@ fn smoke_study_as_a_slurm_array_survives_a_kill_of_ft4cal_and_agrees_with_a_loca
     //    without submitting again.
     let sout = dir.path().join("slurm-sweep");
     let t0 = Instant::now();
-    let done = kill_after_first_point(&slurm_args(&sout), &sout);
+    let done = kill_after_first_point(&slurm_args(&sout), &sout, POINTS);
     let manifest = read_json(&sout.join("slurm/manifest.json"));
     let subs = manifest["submissions"].as_array().unwrap();
     assert_eq!(subs.len(), 1, "{manifest}");
     let id = subs[0]["job_id"].as_str().expect("a job id").to_string();
-    assert_eq!(subs[0]["array"], "1-5%2");
+    assert_eq!(subs[0]["array"], format!("1-{POINTS}%2"));
     let queue = std::process::Command::new("squeue").args(["-h", "-r", "-j", &id, "-o", "%K %T"]).output().unwrap();
     let queue = String::from_utf8_lossy(&queue.stdout);
     eprintln!("squeue after the kill:\n{queue}");
-    for r in (1..=5).filter(|r| !done.contains(r)) {
+    for r in (1..=POINTS).filter(|r| !done.contains(r)) {
         // A task may have finished between the kill and squeue: then its point has results.
         let listed = queue.lines().any(|l| l.split_whitespace().next() == Some(&r.to_string()));
         let finished = sout.join(format!("runs/run-{r:03}/responses.json")).exists();
@@ -57,7 +67,7 @@ fn smoke_study_as_a_slurm_array_survives_a_kill_of_ft4cal_and_agrees_with_a_loca
     assert!(err.contains(&format!("waited for Slurm array {id}")), "{err}");
     assert!(!err.contains("submitted Slurm array"), "resubmitted:\n{err}");
     assert_eq!(read_json(&sout.join("slurm/manifest.json"))["submissions"].as_array().unwrap().len(), 1);
-    for r in 1..=5 {
+    for r in 1..=POINTS {
         let exit = std::fs::read_to_string(sout.join(format!("runs/run-{r:03}/slurm-exit"))).unwrap();
         assert_eq!(exit.trim(), format!("0 {id}"), "run {r}");
         assert!(sout.join(format!("slurm/logs/{id}_{r}.out")).exists(), "run {r}'s log");
@@ -67,9 +77,9 @@ fn smoke_study_as_a_slurm_array_survives_a_kill_of_ft4cal_and_agrees_with_a_loca
     //    ones (same provenance keys), and point 1 run here, afresh, gives
     //    the same responses to the last digit (same seed, decks, one rank).
     let o = ft4cal().args(sweep_args(&sout)).output().unwrap();
-    assert!(String::from_utf8_lossy(&o.stderr).contains("5 already finished, 0 run now"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains(&format!("{POINTS} already finished, 0 run now")), "{}", String::from_utf8_lossy(&o.stderr));
     let local = dir.path().join("local-point-1");
-    let study = crate::helpers::repo("examples/studies/smoke.toml");
+    let study = crate::helpers::repo(STUDY);
     let o = ft4cal().args(["run", "--study", study.to_str().unwrap(), "--point", "1", "--runner", "liggghts", "--out", local.to_str().unwrap(), "--quiet"]).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let here = read_json(&local.join("responses.json"));
@@ -126,7 +136,7 @@ fn slurm_emit_only_hand_submission_and_cancel_are_reported() {
     assert!(err.contains(&format!("waited for Slurm array {id}")), "the hand-submitted array was not found:\n{err}");
     assert!(!err.contains("submitted Slurm array"), "{err}");
     let cancelled = err.lines().filter(|l| l.contains("has no results") && l.contains("CANCELLED")).count();
-    assert_eq!(cancelled, 5, "every point cancelled, with its state:\n{err}");
+    assert_eq!(cancelled, POINTS, "every point cancelled, with its state:\n{err}");
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    assert_eq!(csv.lines().filter(|l| l.contains(",pending,")).count(), 5, "{csv}");
+    assert_eq!(csv.lines().filter(|l| l.contains(",pending,")).count(), POINTS, "{csv}");
 }

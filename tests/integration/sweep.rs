@@ -7,16 +7,24 @@ use std::os::unix::process::CommandExt;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-pub fn sweep_args(out: &Path) -> Vec<String> {
-    ["sweep", "--study", repo("examples/studies/smoke.toml").to_str().unwrap(), "--runner", "liggghts", "--out", out.to_str().unwrap(), "--jobs", "2", "--quiet"]
+/// The smoke study, 5 points.
+pub const SMOKE_STUDY: &str = "examples/studies/smoke.toml";
+
+/// `ft4cal sweep` of the study at `study` (relative to the repository) into `out` on 2 cores, quiet.
+pub fn sweep_args_of(study: &str, out: &Path) -> Vec<String> {
+    ["sweep", "--study", repo(study).to_str().unwrap(), "--runner", "liggghts", "--out", out.to_str().unwrap(), "--jobs", "2", "--quiet"]
         .map(String::from)
         .to_vec()
 }
 
+pub fn sweep_args(out: &Path) -> Vec<String> {
+    sweep_args_of(SMOKE_STUDY, out)
+}
+
 /// Start `ft4cal ARGS` in its own process group and kill the group (ft4cal
 /// and the LIGGGHTS it started; not Slurm's tasks, which slurmd started)
-/// once point 1 has finished. Returns the points finished by then.
-pub fn kill_after_first_point(args: &[String], out: &Path) -> Vec<usize> {
+/// once point 1 of `points` has finished. Returns the points finished by then.
+pub fn kill_after_first_point(args: &[String], out: &Path, points: usize) -> Vec<usize> {
     let first = out.join("runs/run-001/responses.json");
     let bin = assert_cmd::cargo::cargo_bin("ft4cal");
     let mut child = std::process::Command::new(&bin).args(args).process_group(0).spawn().unwrap();
@@ -36,9 +44,9 @@ pub fn kill_after_first_point(args: &[String], out: &Path) -> Vec<usize> {
     assert_eq!(unsafe { libc::kill(-pgid, libc::SIGKILL) }, 0, "kill failed");
     let status = child.wait().unwrap();
     assert!(!status.success(), "the sweep was not killed: {status}");
-    let done: Vec<usize> = (1..=5).filter(|r| out.join(format!("runs/run-{r:03}/responses.json")).exists()).collect();
+    let done: Vec<usize> = (1..=points).filter(|r| out.join(format!("runs/run-{r:03}/responses.json")).exists()).collect();
     eprintln!("killed after {:.0} s with points {done:?} finished", t0.elapsed().as_secs_f64());
-    assert!(done.len() < 5, "the kill came too late to interrupt anything");
+    assert!(done.len() < points, "the kill came too late to interrupt anything");
     done
 }
 
@@ -51,7 +59,7 @@ fn smoke_study_sweep_survives_a_kill_resumes_and_fits() {
 
     // 1. Start the sweep; kill ft4cal and its LIGGGHTS children once the
     //    first point is done.
-    let done = kill_after_first_point(&sweep_args(&out), &out);
+    let done = kill_after_first_point(&sweep_args(&out), &out, 5);
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     assert_eq!(csv.lines().filter(|l| l.contains(",pending,")).count(), 5 - done.len(), "unfinished points must be pending:\n{csv}");
     let first_written = mtime(&first);
