@@ -2,8 +2,10 @@
 //! scripts/slurm-local.sh (scripts/test.sh starts it): a small study as
 //! one job array, ft4cal killed and resumed without resubmitting, the same
 //! responses as a local run; `--emit-only`, a hand submission and `scancel`.
-//! The study is the kill trials' (4 wall-friction points at 300 particles,
-//! about half the smoke study's work): what is tested is the executor.
+//! The study is the kill trials' (4 wall-friction points at 300 particles),
+//! not the smoke study (5 at 600): what is tested is the executor. Measured
+//! 2026-12-24: the array test took 196 s alone on the smoke study, both
+//! tests 107 s side by side on this one.
 
 use crate::helpers::{ft4cal, read_json, require_program};
 use crate::sweep::{kill_after_first_point, sweep_args_of};

@@ -7,9 +7,7 @@ examples/data/published-model.json) against the sweep in this folder
 Prints Markdown tables: the range of each response over the factorial
 runs, ours against the range Eq. 14-17 span over the same runs; every
 coefficient of the published equations against ours with its standard error
-(the fit's own from model.json where it gives one; otherwise the residual
-standard deviation s of our fit over sqrt(N) for a +-1 column of the N
-factorial runs, s/sqrt(N + centre runs) for the intercept) -- in a
+(the fit's own, from model.json) -- in a
 fractional design each of our terms against the sum of the published
 coefficients of its alias chain, up to two-factor words, and published
 terms outside every chain listed as not estimated; the centre points and
@@ -20,7 +18,7 @@ torque convention to the linear one).
 
     python3 validation/thesis-none/compare.py [FOLDER [SCALE]]
 """
-import csv, json, math, os, statistics, sys
+import csv, json, os, statistics, sys
 
 repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 here = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
@@ -35,14 +33,35 @@ stress_keys = {"pre_shear_stress", "yield_slope", "yield_intercept"}
 # The study's short factor names, in the order of our factors.
 short = {"young_pa": "Young", "diameter_m": "dia", "friction": "mu", "restitution": "e"}
 names = design["factors"]
+to_ours = {v: k for k, v in short.items()}
+ours_by_name = {r["name"]: r for r in ours["responses"]}
+
+
+def conv(key):
+    """The factor on our values of response `key`: `scale` for the τ-like ones."""
+    return scale if key in stress_keys else 1.0
+
+
+def key_of(term):
+    """A term of our model as a sorted tuple of our factor names ('1' -> ())."""
+    return () if term == "1" else tuple(sorted(term.split("*")))
+
+
+def published_terms(resp):
+    """A published response's coefficients, keyed as key_of keys ours."""
+    return {() if t == "1" else tuple(sorted(to_ours[f] for f in t.split("*"))): c for t, c in resp["terms"].items()}
+
+
+def fitted_se(key, term):
+    """The fit's standard error of our `term` of response `key` (None if it gives none)."""
+    return ours_by_name.get(key, {}).get("fit", {}).get("standard_errors", {}).get("terms", {}).get(term)
 
 
 def value(row, key):
     v = row.get(key, "")
     if v == "":
         return None
-    x = float(v)
-    return x * scale if key in stress_keys else x
+    return float(v) * conv(key)
 
 
 def coded(run):
@@ -81,54 +100,35 @@ for resp in published["responses"]:
 
 # The seed scatter at this bed size, from the centre points (own seeds),
 # against the residual SD of our fit (which also holds lack of fit).
-fits = {r["name"]: r.get("fit", {}) for r in ours["responses"]}
 print("\n| response | SD of the centre points | n | residual SD of our fit |")
 print("|---|---|---|---|")
 for resp in published["responses"] + [{"name": "wall_friction_angle"}, {"name": "bulk_density"}]:
     key = resp["name"]
     c = [v for v in (value(r, key) for r in centre) if v is not None]
     sd = f"{statistics.stdev(c):.3g}" if len(c) >= 2 else "–"
-    res = fits.get(key, {}).get("residual_sd")
-    k = scale if key in stress_keys else 1.0
-    print(f"| {key} | {sd} | {len(c)} | {k * res:.3g} |" if res is not None else f"| {key} | {sd} | {len(c)} | – |")
+    res = ours_by_name.get(key, {}).get("fit", {}).get("residual_sd")
+    print(f"| {key} | {sd} | {len(c)} | {conv(key) * res:.3g} |" if res is not None else f"| {key} | {sd} | {len(c)} | – |")
 
 print("\n| response | term | Eq. 14–17 | ours | ± SE |")
 print("|---|---|---|---|---|")
-
-
-def key_of(term):
-    """A term as a sorted tuple of our factor names ('1' -> ())."""
-    return () if term == "1" else tuple(sorted(term.split("*")))
-
-
-to_ours = {v: k for k, v in short.items()}
 # Alias chains of the design, up to two-factor words: in a fraction an
 # estimated term carries the sum of its chain's true coefficients.
 chains = {key_of(t): [key_of(t)] + [key_of(a) for a in al if a.count("*") <= 1] for t, al in design.get("aliases", {}).items()}
 for resp in published["responses"]:
     key = resp["name"]
-    mine = next((r for r in ours["responses"] if r["name"] == key), None)
+    mine = ours_by_name.get(key)
     if mine is None:
         continue
-    pub = {() if t == "1" else tuple(sorted(to_ours[f] for f in t.split("*"))): c for t, c in resp["terms"].items()}
-    fit = mine.get("fit", {})
-    s = fit.get("residual_sd")
-    k = scale if key in stress_keys else 1.0
-    n_runs = len(fit.get("runs_used", []))
-    n_fact = len([r for r in fit.get("runs_used", []) if not runs[r]["center"]])
+    pub = published_terms(resp)
+    k = conv(key)
     covered = set()
     for t, c in mine["terms"].items():
-        kt = key_of(t)
-        chain = chains.get(kt, [kt])
+        chain = chains.get(key_of(t), [key_of(t)])
         covered.update(chain)
         p_sum = sum(pub.get(m, 0.0) for m in chain)
         label = " = ".join("*".join(short[f] for f in m) or "1" for m in chain)
-        fitted_se = fit.get("standard_errors", {}).get("terms", {}).get(t)
-        if fitted_se is not None:
-            se = k * fitted_se
-        else:
-            se = k * s / math.sqrt(n_runs if kt == () else max(n_fact, 1)) if s is not None else None
-        ses = f"{se:.2g}" if se is not None else "–"
+        se = fitted_se(key, t)
+        ses = f"{k * se:.2g}" if se is not None else "–"
         print(f"| {key} | {label} | {p_sum:+.4g} | {c * k:+.4g} | {ses} |")
     for m, c in pub.items():
         if m not in covered:
@@ -136,25 +136,19 @@ for resp in published["responses"]:
             print(f"| {key} | {label} | {c:+.4g} | not estimated | |")
 
 # The same coefficients, one row per term and two columns per response
-# (the README's table), with the fit's SE of a ±1 term under each.
-print("\n| term | " + " | ".join(f"{r['name']}: Eq. | ours" for r in published["responses"]) + " |")
-print("|---|" + "---|---|" * len(published["responses"]))
-order = ["1"] + [n for n in names] + [f"{a}*{b}" for i, a in enumerate(names) for b in names[i + 1:]]
-for t in order:
-    kt = key_of(t)
+# (the README's table), with the fit's SE of the first factor's term under
+# each: in an orthogonal two-level design every ±1 term has that SE.
+responses = [(r["name"], published_terms(r), {key_of(t): c for t, c in ours_by_name.get(r["name"], {"terms": {}})["terms"].items()}) for r in published["responses"]]
+print("\n| term | " + " | ".join(f"{key}: Eq. | ours" for key, _, _ in responses) + " |")
+print("|---|" + "---|---|" * len(responses))
+for kt in [()] + [(n,) for n in names] + [tuple(sorted((a, b))) for i, a in enumerate(names) for b in names[i + 1:]]:
     cells = []
-    for resp in published["responses"]:
-        pub = {() if p == "1" else tuple(sorted(to_ours[f] for f in p.split("*"))): c for p, c in resp["terms"].items()}
-        mine = next((r for r in ours["responses"] if r["name"] == resp["name"]), {"terms": {}})
-        k = scale if resp["name"] in stress_keys else 1.0
-        c = next((v for m, v in mine["terms"].items() if key_of(m) == kt), None)
-        cells += [f"{pub.get(kt, 0.0):+.3g}", f"{c * k:+.3g}" if c is not None else "–"]
-    label = "*".join(short[f] for f in kt) or "1"
-    print(f"| {label} | " + " | ".join(cells) + " |")
+    for key, pub, mine in responses:
+        c = mine.get(kt)
+        cells += [f"{pub.get(kt, 0.0):+.3g}", f"{c * conv(key):+.3g}" if c is not None else "–"]
+    print(f"| {'*'.join(short[f] for f in kt) or '1'} | " + " | ".join(cells) + " |")
 ses = []
-for resp in published["responses"]:
-    mine = next((r for r in ours["responses"] if r["name"] == resp["name"]), {})
-    k = scale if resp["name"] in stress_keys else 1.0
-    se = mine.get("fit", {}).get("standard_errors", {}).get("terms", {}).get(names[0])
-    ses += ["", f"{se * k:.2g}" if se is not None else "–"]
+for key, _, _ in responses:
+    se = fitted_se(key, names[0])
+    ses += ["", f"{se * conv(key):.2g}" if se is not None else "–"]
 print("| SE of a ±1 term | " + " | ".join(ses) + " |")
