@@ -1,6 +1,7 @@
 //! Time integration as LIGGGHTS `fix nve/sphere` (velocity Verlet for
 //! translation and rotation of spheres).
 
+use super::Vec3;
 use super::particles::Particles;
 
 /// Moment of inertia factor of a solid sphere, I = 0.4 m r².
@@ -20,40 +21,37 @@ pub struct NveSphere {
 impl NveSphere {
     /// First half of a step: half kick, drift, half spin.
     pub fn initial(&self, p: &mut Particles) {
-        for k in 0..p.len() {
-            self.half_kick(p, k);
-            let (x, v) = (&mut p.x[k], p.v[k]);
-            x.x += self.dt * v.x;
-            x.y += self.dt * v.y;
-            x.z += self.dt * v.z;
-            self.half_spin(p, k);
-        }
+        p.for_each_motion(|m| {
+            self.half_kick(m.v, m.f, m.mass);
+            m.x.x += self.dt * m.v.x;
+            m.x.y += self.dt * m.v.y;
+            m.x.z += self.dt * m.v.z;
+            self.half_spin(m.omega, m.torque, m.radius, m.mass);
+        });
     }
 
     /// Second half of a step: half kick and half spin with the new forces.
     pub fn finish(&self, p: &mut Particles) {
-        for k in 0..p.len() {
-            self.half_kick(p, k);
-            self.half_spin(p, k);
-        }
+        p.for_each_motion(|m| {
+            self.half_kick(m.v, m.f, m.mass);
+            self.half_spin(m.omega, m.torque, m.radius, m.mass);
+        });
     }
 
-    /// v += (dt/2)·f/m for particle `k`.
+    /// v += (dt/2)·f/m.
     #[inline]
-    fn half_kick(&self, p: &mut Particles, k: usize) {
-        let dtfm = 0.5 * self.dt / p.mass[k];
-        let (v, f) = (&mut p.v[k], p.f[k]);
+    fn half_kick(&self, v: &mut Vec3, f: Vec3, mass: f64) {
+        let dtfm = 0.5 * self.dt / mass;
         v.x += dtfm * f.x;
         v.y += dtfm * f.y;
         v.z += dtfm * f.z;
     }
 
-    /// ω += (dt/2)·T/(I_factor·m·r²) for particle `k` (solid sphere, LIGGGHTS order of operations).
+    /// ω += (dt/2)·T/(I_factor·m·r²) (solid sphere, LIGGGHTS order of operations).
     #[inline]
-    fn half_spin(&self, p: &mut Particles, k: usize) {
+    fn half_spin(&self, w: &mut Vec3, t: Vec3, radius: f64, mass: f64) {
         let dtfrotate = 0.5 * self.dt / INERTIA;
-        let dtirotate = dtfrotate / (p.radius[k] * p.radius[k] * p.mass[k]);
-        let (w, t) = (&mut p.omega[k], p.torque[k]);
+        let dtirotate = dtfrotate / (radius * radius * mass);
         w.x += dtirotate * t.x;
         w.y += dtirotate * t.y;
         w.z += dtirotate * t.z;

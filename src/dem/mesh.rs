@@ -248,12 +248,17 @@ impl Mesh {
     /// seam of a flat mesh keeps the face normal.
     pub fn contact(&self, t: usize, x: Vec3, r: f64) -> Option<RawContact> {
         let tri = &self.triangles[t];
+        let n = self.normals[t];
+        let height = (x - tri.corners[0]).dot(n);
+        // Every point of the triangle is at least |height| from x, so a
+        // candidate farther from its plane than r cannot touch; the margin
+        // leaves the answer at rounding level to the full test below.
+        if height.abs() > r * (1.0 + 1e-12) {
+            return None;
+        }
         let sign = self.barycentric[t].sign(tri, x);
         let closest = match sign {
-            7 => {
-                let n = self.normals[t];
-                x - n * (x - tri.corners[0]).dot(n)
-            }
+            7 => x - n * height,
             1 => self.corner_point(t, 0, x)?,
             2 => self.corner_point(t, 1, x)?,
             4 => self.corner_point(t, 2, x)?,

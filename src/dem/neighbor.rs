@@ -20,7 +20,10 @@
 //! allocates only when the number of pairs grows past every earlier count.
 
 use super::Vec3;
-use super::pair_blocks::PairBlocks;
+use rayon::prelude::*;
+
+use super::pair_blocks::{PairBlocks, block_target};
+use super::particles::PARALLEL_MIN_PARTICLES;
 
 /// Largest number of cells per particle the grid may have; a sparse cloud
 /// with a large bounding box gets larger cells instead.
@@ -131,7 +134,8 @@ impl NeighborList {
             return true;
         }
         let limit = 0.25 * self.skin * self.skin;
-        x.iter().zip(&self.x_built).any(|(a, b)| (*a - *b).norm2() > limit)
+        let moved = |(a, b): (&Vec3, &Vec3)| (*a - *b).norm2() > limit;
+        if x.len() >= PARALLEL_MIN_PARTICLES { x.par_iter().zip(&self.x_built).any(moved) } else { x.iter().zip(&self.x_built).any(moved) }
     }
 
     /// Rebuild the list if it is stale or `skin` [m] changed. `slots` holds
@@ -215,7 +219,7 @@ impl NeighborList {
             self.sort_into_cells(x, &grid);
             self.collect_pairs(x, radius, &grid);
         }
-        self.blocks.build(&self.pairs, n);
+        self.blocks.build(&self.pairs, n, block_target(n, rayon::current_num_threads()));
     }
 
     /// Counting sort of the particles by cell.

@@ -24,6 +24,23 @@ use std::ops::Range;
 /// Fewest particles in a block: below this, a task costs more than it does.
 const MIN_BLOCK: usize = 256;
 
+/// Blocks per worker thread when there are several: two give the work
+/// stealing room to even out blocks of unequal cost. Each extra block adds
+/// cross pairs (a pass of their own and a slot each), so there are no more
+/// blocks than that; one thread gets one block and no cross pairs at all.
+const BLOCKS_PER_THREAD: usize = 2;
+
+/// The particles per block [`PairBlocks::build`] aims at for `n` particles
+/// on `threads` worker threads: one block for one thread, else
+/// [`BLOCKS_PER_THREAD`] per thread, never fewer than [`MIN_BLOCK`]
+/// particles. Any cut gives the same sums, so this changes speed only.
+pub fn block_target(n: usize, threads: usize) -> usize {
+    match threads {
+        0 | 1 => n.max(1),
+        t => n.div_ceil(BLOCKS_PER_THREAD * t).max(MIN_BLOCK),
+    }
+}
+
 /// One block: its particles, the pairs whose i lies in it, and where its
 /// cross pairs sit in the list of all cross pairs.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -42,13 +59,15 @@ pub struct PairBlocks {
 }
 
 impl PairBlocks {
-    /// Cut `n` particles into blocks for `pairs` ((i, j), i < j, sorted).
-    pub fn build(&mut self, pairs: &[(u32, u32)], n: usize) {
+    /// Cut `n` particles into blocks of at least `target` particles for
+    /// `pairs` ((i, j), i < j, sorted); a block grows past `target` where
+    /// the previous block's pairs reach further.
+    pub fn build(&mut self, pairs: &[(u32, u32)], n: usize, target: usize) {
         self.blocks.clear();
         self.cross.clear();
         let (mut start, mut first_pair, mut reach) = (0usize, 0usize, 0usize);
         while start < n {
-            let end = (start + MIN_BLOCK).max(reach).min(n);
+            let end = (start + target.max(1)).max(reach).min(n);
             let mut last_pair = first_pair;
             let mut next_reach = end;
             let first_cross = self.cross.len();
@@ -166,7 +185,7 @@ mod tests {
 
     fn check(pairs: &[(u32, u32)], n: usize) -> PairBlocks {
         let mut cut = PairBlocks::default();
-        cut.build(pairs, n);
+        cut.build(pairs, n, MIN_BLOCK);
         let blocks = cut.blocks();
         // The blocks tile the particles and the pairs.
         assert_eq!(blocks.iter().map(|b| b.particles.len()).sum::<usize>(), n);
@@ -198,11 +217,29 @@ mod tests {
     }
 
     #[test]
+    fn one_thread_gets_one_block_and_more_threads_two_each() {
+        assert_eq!(block_target(1229, 1), 1229);
+        assert_eq!(block_target(12_000, 2), 3000);
+        assert_eq!(block_target(1229, 2), 308);
+        // Small beds keep blocks worth a task.
+        assert_eq!(block_target(600, 4), MIN_BLOCK);
+        let n = 4000;
+        let pairs = chain(n as u32, 30);
+        let mut cut = PairBlocks::default();
+        cut.build(&pairs, n, block_target(n, 1));
+        assert_eq!((cut.blocks().len(), cut.cross_count()), (1, 0));
+        cut.build(&pairs, n, block_target(n, 2));
+        assert_eq!(cut.blocks().len(), 4);
+        // Each of the 3 cuts is crossed by one pair (i, i + 1) and 30 pairs (i, i + 30).
+        assert_eq!(cut.cross_count(), 3 * 31);
+    }
+
+    #[test]
     fn each_block_gets_its_own_slots_from_its_start() {
         let n = 3000usize;
         let pairs = chain(n as u32, 40);
         let mut cut = PairBlocks::default();
-        cut.build(&pairs, n);
+        cut.build(&pairs, n, MIN_BLOCK);
         let mut owner = vec![usize::MAX; n];
         let mut seen = vec![0u32; pairs.len()];
         let mut cross = vec![u32::MAX; cut.cross_count()];

@@ -1,9 +1,30 @@
 //! Particle state as a struct of arrays (one `Vec` per quantity), the layout
 //! the bulk engine's cell lists and force loops stream through.
 
+use rayon::prelude::*;
+
 use super::contact::BodyState;
 use super::material::sphere_mass;
 use super::{DemError, Vec3, positive};
+
+/// Fewest particles for which a per-particle loop (the integrator, gravity,
+/// the neighbour list's staleness test) runs on the thread pool. Below it
+/// the loop takes about as long as the pool's fork and join; above it the
+/// loop would be the serial part that keeps two threads from twice the rate
+/// (validation/native-speed/README.md). Each particle is independent, so
+/// either way gives the same bits.
+pub const PARALLEL_MIN_PARTICLES: usize = 4096;
+
+/// What the integrator reads and moves of one particle.
+pub struct Motion<'a> {
+    pub x: &'a mut Vec3,
+    pub v: &'a mut Vec3,
+    pub omega: &'a mut Vec3,
+    pub f: Vec3,
+    pub torque: Vec3,
+    pub radius: f64,
+    pub mass: f64,
+}
 
 /// All particles of a system. Index `k` in every array is particle `k`.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -149,6 +170,24 @@ impl Particles {
     /// The largest speed |v| [m/s] (0 for no particles).
     pub fn max_speed(&self) -> f64 {
         self.v.iter().map(|v| v.norm2()).fold(0.0, f64::max).sqrt()
+    }
+
+    /// Run `work` on every particle's [`Motion`], on the thread pool from
+    /// [`PARALLEL_MIN_PARTICLES`] particles on.
+    pub fn for_each_motion<W: Fn(Motion<'_>) + Sync + Send>(&mut self, work: W) {
+        let Particles { x, v, omega, f, torque, radius, mass, .. } = self;
+        macro_rules! each {
+            ($iter:ident, $iter_mut:ident) => {
+                x.$iter_mut().zip(v.$iter_mut()).zip(omega.$iter_mut()).zip(f.$iter()).zip(torque.$iter()).zip(radius.$iter()).zip(mass.$iter()).for_each(
+                    |((((((x, v), omega), f), torque), radius), mass)| work(Motion { x, v, omega, f: *f, torque: *torque, radius: *radius, mass: *mass }),
+                )
+            };
+        }
+        if x.len() >= PARALLEL_MIN_PARTICLES {
+            each!(par_iter, par_iter_mut)
+        } else {
+            each!(iter, iter_mut)
+        }
     }
 
     /// Set every force and torque to zero.

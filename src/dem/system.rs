@@ -9,12 +9,14 @@
 //! the result is the same for any thread count, and the same as a
 //! sequential loop over the pairs in (i, j) order.
 
+use rayon::prelude::*;
+
 use super::contact::{ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
 use super::integrate::NveSphere;
 use super::model::cohesion::Cohesion;
 use super::neighbor::NeighborList;
 use super::pair_blocks::{Block, Cut, Kind, run_blocks};
-use super::particles::{ParticleInit, ParticleState, Particles};
+use super::particles::{PARALLEL_MIN_PARTICLES, ParticleInit, ParticleState, Particles};
 use super::walls::Wall;
 use super::{DemError, Vec3, positive};
 
@@ -201,23 +203,25 @@ impl<C: Cohesion> System<C> {
         for (w, wall) in self.walls.iter_mut().enumerate() {
             wall.add_forces(&mut self.particles, dt, update, w, record.then_some(&mut *contacts));
         }
-        let n = self.particles.len();
-        // Gravity, then added forces (the order of the fixes in the decks).
+        // Gravity, then added forces, then drag (the order of the fixes in the decks).
+        let (g, c) = (self.gravity, self.drag_per_s);
         let p = &mut self.particles;
-        for i in 0..n {
-            let m = p.mass[i];
-            p.f[i].x += m * self.gravity.x;
-            p.f[i].y += m * self.gravity.y;
-            p.f[i].z += m * self.gravity.z;
+        let gravity = |(f, &m): (&mut Vec3, &f64)| {
+            f.x += m * g.x;
+            f.y += m * g.y;
+            f.z += m * g.z;
+        };
+        if p.len() >= PARALLEL_MIN_PARTICLES {
+            p.f.par_iter_mut().zip(&p.mass).for_each(gravity);
+        } else {
+            p.f.iter_mut().zip(&p.mass).for_each(gravity);
         }
         for a in &self.added_forces {
             p.f[a.particle] += a.at(self.step);
         }
-        if self.drag_per_s != 0.0 {
-            let c = self.drag_per_s;
-            for i in 0..n {
-                let k = -p.mass[i] * c;
-                p.f[i] += p.v[i] * k;
+        if c != 0.0 {
+            for ((f, &m), &v) in p.f.iter_mut().zip(&p.mass).zip(&p.v) {
+                *f += v * (-m * c);
             }
         }
     }
@@ -667,7 +671,7 @@ mod tests {
     }
 
     /// Forces are summed per particle in pair order, so the thread count
-    /// changes nothing.
+    /// changes nothing, although it changes the cut into blocks.
     #[test]
     fn one_and_two_threads_give_the_same_bits() {
         let run = |threads: usize| {
@@ -677,7 +681,14 @@ mod tests {
                 for _ in 0..100 {
                     sys.step();
                 }
-                assert!(sys.neighbors.blocks().blocks().len() >= 4, "the pairs split into several blocks");
+                // One thread gets one block; two get several, whose cross
+                // pairs take the two-pass path.
+                let blocks = sys.neighbors.blocks();
+                if threads == 1 {
+                    assert_eq!(blocks.blocks().len(), 1);
+                } else {
+                    assert!(blocks.blocks().len() >= 3 && blocks.cross_count() > 0, "{} blocks", blocks.blocks().len());
+                }
                 state(&sys)
             })
         };

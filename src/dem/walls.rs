@@ -5,7 +5,8 @@
 //! elements within r + skin of the particle when the list was built. The
 //! system rebuilds it whenever it rebuilds the particle pairs (some
 //! particle moved more than skin/2; the walls are static), and a candidate
-//! listed before keeps its history. Contacts are evaluated in parallel, one
+//! listed before keeps its history. Contacts are evaluated in parallel (a
+//! wall with fewer than [`PARALLEL_MIN_SLOTS`] candidates serially), one
 //! task per particle (a mesh applies its edge and corner rules to the
 //! particle's candidates together, [`Mesh::resolve`]), and summed per
 //! particle in element order.
@@ -24,6 +25,11 @@ use super::model::cohesion::Cohesion;
 use super::neighbor::{carry_over, new_indices, sort_keyed};
 use super::particles::Particles;
 use super::system::{ContactPartner, ContactSample};
+
+/// Fewest candidates for which a wall evaluates its contacts in parallel:
+/// a fork and join of the thread pool costs microseconds, the work of a few
+/// hundred candidates about as much (docs in validation/native-speed/).
+const PARALLEL_MIN_SLOTS: usize = 512;
 
 /// The shape of a wall.
 #[derive(Debug, Clone, PartialEq)]
@@ -303,7 +309,7 @@ impl<C: Cohesion> Wall<C> {
     pub(crate) fn add_forces(&mut self, p: &mut Particles, dt: f64, update: bool, w: usize, contacts: Option<&mut Vec<ContactSample>>) {
         let record = contacts.is_some();
         let (shape, law, velocity, motion, state) = (&self.shape, &self.law, self.velocity, self.moved_by, &*p);
-        self.slots.par_chunk_by_mut(|a, b| a.particle == b.particle).for_each(|slots| {
+        let contacts_of = |slots: &mut [Slot<C::History>]| {
             let k = slots[0].particle as usize;
             let (x, r) = (state.x[k], state.radius[k]);
             for s in slots.iter_mut() {
@@ -333,7 +339,16 @@ impl<C: Cohesion> Wall<C> {
                 let sample = record.then(|| ContactSample::new(k, ContactPartner::Wall(w, s.rules.triangle as usize), &g, &c));
                 s.out = WallOutcome { touching: true, force: c.force_i, torque: c.torque_i, point, sample };
             }
-        });
+        };
+        // One task per particle; a wall with few candidates (the floor, the
+        // cylinder of a small bed) runs them on this thread, as its work is
+        // less than the fork and join of a parallel loop.
+        let same_particle = |a: &Slot<C::History>, b: &Slot<C::History>| a.particle == b.particle;
+        if self.slots.len() < PARALLEL_MIN_SLOTS {
+            self.slots.chunk_by_mut(same_particle).for_each(contacts_of);
+        } else {
+            self.slots.par_chunk_by_mut(same_particle).for_each(contacts_of);
+        }
         // The touching candidates' forces, in candidate order (each
         // particle's in its own order), and the wall's load.
         let mut load = WallLoad::default();
