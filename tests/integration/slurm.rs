@@ -22,7 +22,10 @@ fn sweep_args(out: &Path) -> Vec<String> {
 
 fn slurm_args(out: &Path) -> Vec<String> {
     let mut a = sweep_args(out);
-    a.retain(|w| w != "--jobs" && w != "2");
+    // Drop the local executor's `--jobs N`, the flag and its value only.
+    if let Some(at) = a.iter().position(|w| w == "--jobs") {
+        a.drain(at..at + 2);
+    }
     a.extend(["--executor", "slurm", "--array-limit", "2", "--poll-interval", "1"].map(String::from));
     a
 }
