@@ -61,11 +61,11 @@ python3 - "$tsv" <<'PY'
 import csv, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1]), delimiter="\t"))
 med = lambda e, c, s: statistics.median(float(r["atom_steps_per_s"]) for r in rows if (r["engine"], r["cores"], r["stage"]) == (e, c, s))
-print("| stage | cores | particles | LIGGGHTS | native | native / LIGGGHTS |")
+print("| stage | cores | particles (LIGGGHTS / native) | LIGGGHTS | native | native / LIGGGHTS |")
 print("|---|---|---|---|---|---|")
 for s in dict.fromkeys(r["stage"] for r in rows):
     for c in ("1", "2"):
-        n = next(r["particles"] for r in rows if (r["stage"], r["cores"]) == (s, c))
+        n = " / ".join(next(r["particles"] for r in rows if (r["engine"], r["stage"], r["cores"]) == (e, s, c)) for e in ("liggghts", "native"))
         l, v = med("liggghts", c, s), med("native", c, s)
         print(f"| {s} | {c} | {n} | {l / 1e6:.2f} M | {v / 1e6:.2f} M | {v / l:.2f} |")
 PY

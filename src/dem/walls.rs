@@ -26,9 +26,11 @@ use super::neighbor::{carry_over, new_indices, sort_keyed};
 use super::particles::Particles;
 use super::system::{ContactPartner, ContactSample};
 
-/// Fewest candidates for which a wall evaluates its contacts in parallel:
-/// a fork and join of the thread pool costs microseconds, the work of a few
-/// hundred candidates about as much (docs in validation/native-speed/).
+/// Fewest candidates for which a wall evaluates its contacts in parallel.
+/// Chosen, not tuned: it keeps the floor and cylinder of the smoke bed on
+/// the calling thread, where perf had found 13 % of a 2-thread pre-shear in
+/// the pool's scheduling; the value's own effect was not measured apart
+/// from the other changes (validation/native-speed/README.md).
 const PARALLEL_MIN_SLOTS: usize = 512;
 
 /// The shape of a wall.
@@ -341,8 +343,8 @@ impl<C: Cohesion> Wall<C> {
             }
         };
         // One task per particle; a wall with few candidates (the floor, the
-        // cylinder of a small bed) runs them on this thread, as its work is
-        // less than the fork and join of a parallel loop.
+        // cylinder of a small bed) runs them on this thread, sparing the
+        // fork and join of a parallel loop.
         let same_particle = |a: &Slot<C::History>, b: &Slot<C::History>| a.particle == b.particle;
         if self.slots.len() < PARALLEL_MIN_SLOTS {
             self.slots.chunk_by_mut(same_particle).for_each(contacts_of);
