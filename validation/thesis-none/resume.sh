@@ -8,6 +8,9 @@
 #   validation/thesis-none/resume.sh start [SCRATCH]    # seed SCRATCH, resume the sweep there
 #   validation/thesis-none/resume.sh collect [SCRATCH]  # copy finished points back here
 #
+# FT4CAL names the ft4cal binary (default target/release/ft4cal): a copy of
+# the build that started a sweep resumes it after the decks have changed.
+#
 # THESIS_STUDY and THESIS_DIR name another study and its folder (default
 # examples/studies/thesis-none.toml and this folder; SCRATCH defaults to
 # /work/runs/<the folder's name>), e.g. the replicated study:
@@ -25,7 +28,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 here=$(cd "$root" && cd "${THESIS_DIR:-validation/thesis-none}" && pwd)
 scratch=${2:-/work/runs/$(basename "$here")}
-ft4cal=$root/target/release/ft4cal
+ft4cal=${FT4CAL:-$root/target/release/ft4cal}
 study=$(cd "$root" && realpath "${THESIS_STUDY:-examples/studies/thesis-none.toml}")
 case "${1:-}" in
 start)
