@@ -446,15 +446,26 @@ mod tests {
 mod regime_tests {
     use super::*;
     use crate::dem::crosscheck::native;
+    use crate::dem::system::{ContactPartner, ContactSample};
+
+    /// The contact-steps of a run with a normal force, after the set-up pass.
+    fn loaded_samples(run: &native::NativeRun) -> Vec<&ContactSample> {
+        run.contacts.iter().skip(1).flatten().filter(|c| c.force_n != 0.0).collect()
+    }
+
+    /// Whether contact `c` slides: |F_t| = μ|F_n| to `rel` of |F_n|.
+    fn at_limit(c: &ContactSample, mu: f64, rel: f64) -> bool {
+        (c.tangential.norm() - mu * c.force_n.abs()).abs() <= rel * c.force_n.abs()
+    }
 
     /// Fraction of contact-steps at the Coulomb limit |F_t| = μ|F_n|.
     fn sliding_fraction(name: &str, mu: f64) -> f64 {
         let s = all().into_iter().find(|s| s.name == name).expect("scenario exists");
         let run = native::run(&s).unwrap();
-        let samples: Vec<_> = run.contacts.iter().skip(1).flatten().filter(|c| c.force_n.abs() > 0.0).collect();
+        let samples = loaded_samples(&run);
         assert!(samples.len() > 100, "{name}: only {} contact steps", samples.len());
-        let at_limit = samples.iter().filter(|c| (c.tangential.norm() - mu * c.force_n.abs()).abs() <= 1e-12 * c.force_n.abs()).count();
-        at_limit as f64 / samples.len() as f64
+        let sliding = samples.iter().filter(|c| at_limit(c, mu, 1e-12)).count();
+        sliding as f64 / samples.len() as f64
     }
 
     #[test]
@@ -472,7 +483,6 @@ mod regime_tests {
     /// double contact only if some steps count both triangles.
     #[test]
     fn seam_scenarios_hand_a_loaded_sticking_spring_to_another_triangle() {
-        use crate::dem::system::ContactPartner;
         let seams: Vec<Scenario> = all().into_iter().filter(|s| s.name.contains("_seam")).collect();
         assert_eq!(seams.len(), 5);
         for s in seams {
@@ -540,14 +550,14 @@ mod regime_tests {
             let s = all().into_iter().find(|s| s.name == name).unwrap();
             assert!(s.cohesion.tangential_reduce() && !s.limit_force, "{name}");
             let run = native::run(&s).unwrap();
-            let samples: Vec<_> = run.contacts.iter().skip(1).flatten().filter(|c| c.force_n != 0.0).collect();
-            let mu = |c: &crate::dem::system::ContactSample| match c.partner {
-                crate::dem::system::ContactPartner::Particle(_) => s.particle.friction,
-                crate::dem::system::ContactPartner::Wall(..) => s.wall.friction,
+            let samples = loaded_samples(&run);
+            let mu = |c: &ContactSample| match c.partner {
+                ContactPartner::Particle(_) => s.particle.friction,
+                ContactPartner::Wall(..) => s.wall.friction,
             };
-            let at_limit = samples.iter().filter(|c| (c.tangential.norm() - mu(c) * c.force_n.abs()).abs() <= 1e-9 * c.force_n.abs()).count();
+            let sliding = samples.iter().filter(|c| at_limit(c, mu(c), 1e-9)).count();
             let tensile = samples.iter().filter(|c| c.force_n < 0.0).count();
-            assert!(at_limit * 5 > samples.len() && tensile * 20 > samples.len(), "{name}: {at_limit} at the limit, {tensile} tensile of {}", samples.len());
+            assert!(sliding * 5 > samples.len() && tensile * 20 > samples.len(), "{name}: {sliding} at the limit, {tensile} tensile of {}", samples.len());
         }
     }
 

@@ -307,10 +307,11 @@ fn check_stage(stage: &Stage, dir: &Path, wall_s: f64, stop: Option<Stop>) -> St
     }
     let failure = problem.map(|(kind, message)| Failure { stage: stage.name.clone(), kind, message, deck_line: None, log: format!("{}/{LOG}", stage.name) });
     let counts: serde_json::Value = std::fs::read(dir.join(COUNTS)).ok().and_then(|t| serde_json::from_slice(&t).ok()).unwrap_or_default();
-    let count = |k: &str| counts.get(k).and_then(|v| v.as_f64()).unwrap_or(0.0);
+    let field = |k: &str| counts.get(k).and_then(|v| v.as_f64());
+    let count = |k: &str| field(k).unwrap_or(0.0);
     let (steps, atoms, loop_wall_s) = (count("steps") as u64, count("atoms") as u64, count("loop_wall_s"));
     // Counts written before the atom-steps were summed: steps × final atoms.
-    let atom_steps = counts.get("atom_steps").and_then(|v| v.as_f64()).unwrap_or(steps as f64 * atoms as f64);
+    let atom_steps = field("atom_steps").unwrap_or(steps as f64 * atoms as f64);
     let figures = parse_print_file(&dir.join(FIGURES_FILE)).ok().and_then(|p| StageFigures::from_table(&p.table, &stage.figures, lost).ok());
     if let Some(f) = &figures {
         warnings.extend(f.warnings(&stage.name, &stage.figures));

@@ -79,7 +79,7 @@ pub struct StageRun<C: Cohesion> {
     pub steps_run: u64,
     /// Particles summed over the steps run: the atom-steps of the stage,
     /// whose particle count changes (insertion, the split).
-    pub atom_steps: f64,
+    pub atom_steps: u64,
     pub loop_wall_s: f64,
     deadline: Instant,
     /// The domain's half width and height [m]: a particle beyond is lost.
@@ -103,7 +103,7 @@ impl<C: Cohesion> StageRun<C> {
             figures: "# step atoms ke pair_max pair_mean bottom_max cylinder_max mesh_max speed_max\n".into(),
             log: String::new(),
             steps_run: 0,
-            atom_steps: 0.0,
+            atom_steps: 0,
             loop_wall_s: 0.0,
             deadline,
             bounds,
@@ -126,7 +126,7 @@ impl<C: Cohesion> StageRun<C> {
             self.sys.step();
             self.time_s += self.sys.integrator.dt;
             self.steps_run += 1;
-            self.atom_steps += self.sys.particles.len() as f64;
+            self.atom_steps += self.sys.particles.len() as u64;
             let step = self.sys.step;
             stepper.after(&self.sys, step);
             if step.is_multiple_of(print_every) {
