@@ -21,21 +21,33 @@ pub struct NveSphere {
 impl NveSphere {
     /// First half of a step: half kick, drift, half spin.
     pub fn initial(&self, p: &mut Particles) {
-        p.for_each_motion(|m| {
-            self.half_kick(m.v, m.f, m.mass);
-            m.x.x += self.dt * m.v.x;
-            m.x.y += self.dt * m.v.y;
-            m.x.z += self.dt * m.v.z;
-            self.half_spin(m.omega, m.torque, m.radius, m.mass);
-        });
+        p.for_each_motion(|m| self.initial_one(m.x, m.v, m.omega, m.f, m.torque, m.radius, m.mass));
+    }
+
+    /// [`NveSphere::initial`] for one particle: position `x` [m], velocity
+    /// `v` [m/s] and spin `omega` [rad/s] from its force `f` [N] and torque
+    /// `t` [N m].
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn initial_one(&self, x: &mut Vec3, v: &mut Vec3, omega: &mut Vec3, f: Vec3, t: Vec3, radius: f64, mass: f64) {
+        self.half_kick(v, f, mass);
+        x.x += self.dt * v.x;
+        x.y += self.dt * v.y;
+        x.z += self.dt * v.z;
+        self.half_spin(omega, t, radius, mass);
     }
 
     /// Second half of a step: half kick and half spin with the new forces.
     pub fn finish(&self, p: &mut Particles) {
-        p.for_each_motion(|m| {
-            self.half_kick(m.v, m.f, m.mass);
-            self.half_spin(m.omega, m.torque, m.radius, m.mass);
-        });
+        p.for_each_motion(|m| self.finish_one(m.v, m.omega, m.f, m.torque, m.radius, m.mass));
+    }
+
+    /// [`NveSphere::finish`] for one particle: velocity `v` [m/s] and spin
+    /// `omega` [rad/s] from its force `f` [N] and torque `t` [N m].
+    #[inline]
+    pub fn finish_one(&self, v: &mut Vec3, omega: &mut Vec3, f: Vec3, t: Vec3, radius: f64, mass: f64) {
+        self.half_kick(v, f, mass);
+        self.half_spin(omega, t, radius, mass);
     }
 
     /// v += (dt/2)·f/m.

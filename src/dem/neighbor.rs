@@ -133,9 +133,15 @@ impl NeighborList {
         if x.len() != self.x_built.len() || self.builds == 0 {
             return true;
         }
-        let limit = 0.25 * self.skin * self.skin;
-        let moved = |(a, b): (&Vec3, &Vec3)| (*a - *b).norm2() > limit;
-        if x.len() >= PARALLEL_MIN_PARTICLES { x.par_iter().zip(&self.x_built).any(moved) } else { x.iter().zip(&self.x_built).any(moved) }
+        let moved = |(k, x): (usize, &Vec3)| self.moved_far(k, *x);
+        if x.len() >= PARALLEL_MIN_PARTICLES { x.par_iter().enumerate().any(moved) } else { x.iter().enumerate().any(moved) }
+    }
+
+    /// Whether particle `k`, now at `x`, has moved more than skin/2 since
+    /// the build (true for a particle the build did not have).
+    #[inline]
+    pub fn moved_far(&self, k: usize, x: Vec3) -> bool {
+        self.x_built.get(k).is_none_or(|b| (x - *b).norm2() > 0.25 * self.skin * self.skin)
     }
 
     /// Rebuild the list if it is stale or `skin` [m] changed. `slots` holds
@@ -143,7 +149,15 @@ impl NeighborList {
     /// pair listed before keeps its value and a new pair gets
     /// `T::default()`. Returns whether the list was rebuilt.
     pub fn update<T: Default + Copy>(&mut self, x: &[Vec3], radius: &[f64], skin: f64, slots: &mut Vec<T>) -> bool {
-        if skin == self.skin && !self.is_stale(x) {
+        self.update_knowing(x, radius, skin, slots, None)
+    }
+
+    /// [`NeighborList::update`], told by `moved` whether some particle has
+    /// moved more than skin/2 ([`NeighborList::moved_far`] of every
+    /// particle, tested by the caller; `None`: test it here).
+    pub fn update_knowing<T: Default + Copy>(&mut self, x: &[Vec3], radius: &[f64], skin: f64, slots: &mut Vec<T>, moved: Option<bool>) -> bool {
+        let unchanged = x.len() == self.x_built.len() && self.builds > 0;
+        if skin == self.skin && !moved.map_or_else(|| self.is_stale(x), |m| m || !unchanged) {
             return false;
         }
         self.skin = skin;

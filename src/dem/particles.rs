@@ -128,13 +128,6 @@ impl Particles {
         ParticleState { x: &self.x, v: &self.v, omega: &self.omega, radius: &self.radius, density: &self.density, mass: &self.mass }
     }
 
-    /// The state read-only beside the forces and torques to add to, for a
-    /// force loop that reads the one and writes the others.
-    pub fn state_and_forces(&mut self) -> (ParticleState<'_>, &mut [Vec3], &mut [Vec3]) {
-        let state = ParticleState { x: &self.x, v: &self.v, omega: &self.omega, radius: &self.radius, density: &self.density, mass: &self.mass };
-        (state, &mut self.f, &mut self.torque)
-    }
-
     /// Reorder the particles: particle `order[k]` becomes particle `k`
     /// (`order` is a permutation of 0..len).
     pub fn permute(&mut self, order: &[usize]) {

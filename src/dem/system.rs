@@ -8,15 +8,20 @@
 //! each particle sums them in pair order ([`crate::dem::pair_blocks`]):
 //! the result is the same for any thread count, and the same as a
 //! sequential loop over the pairs in (i, j) order.
-
-use rayon::prelude::*;
+//!
+//! A step is three parallel regions over the blocks, back to back, so the
+//! pool's threads stay awake between them: the first half of the
+//! integration with the neighbour list's staleness test; the cross pairs
+//! beside the walls' contacts; and each block's sums (pairs, walls,
+//! gravity, added forces, drag) with the second half of the integration.
+//! Between them only the walls' moves and loads run on one thread.
 
 use super::contact::{ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
 use super::integrate::NveSphere;
 use super::model::cohesion::Cohesion;
 use super::neighbor::NeighborList;
 use super::pair_blocks::{Block, Cut, Kind, run_blocks};
-use super::particles::{PARALLEL_MIN_PARTICLES, ParticleInit, ParticleState, Particles};
+use super::particles::{ParticleInit, ParticleState, Particles};
 use super::walls::Wall;
 use super::{DemError, Vec3, positive};
 
@@ -170,7 +175,7 @@ impl<C: Cohesion> System<C> {
     /// state, without advancing any contact history. Called by the first
     /// [`System::step`] if not called before.
     pub fn setup(&mut self) {
-        self.compute_forces(false);
+        self.compute_forces(false, None, None);
         self.set_up = true;
     }
 
@@ -179,50 +184,60 @@ impl<C: Cohesion> System<C> {
         if !self.set_up {
             self.setup();
         }
-        self.integrator.initial(&mut self.particles);
+        let moved = self.initial();
         for wall in &mut self.walls {
             wall.advance(self.integrator.dt);
         }
         self.step += 1;
-        self.compute_forces(true);
-        self.integrator.finish(&mut self.particles);
+        self.compute_forces(true, Some(self.integrator), moved);
     }
 
-    /// Forces and torques of the current positions and velocities.
-    fn compute_forces(&mut self, update: bool) {
-        let dt = self.integrator.dt;
-        self.particles.clear_forces();
-        self.contacts.clear();
-        let record = self.record_contacts;
-        self.pair_forces(update);
-        if record {
-            self.contacts.extend(self.pair_samples.iter().flatten().copied());
+    /// The first half of a step (`nve/sphere` initial), block by block on
+    /// the threads when the last neighbour build's blocks cover the
+    /// particles, which then also tells whether a particle moved more than
+    /// skin/2 (`Some`); else on this thread (`None`: not tested). One
+    /// parallel region more per step keeps the pool's threads awake from
+    /// one region to the next (a thread idle too long sleeps, and waking it
+    /// costs more than the work here).
+    fn initial(&mut self) -> Option<bool> {
+        let blocks = self.neighbors.blocks().blocks();
+        let n = self.particles.len();
+        if blocks.last().is_none_or(|b| b.particles.end != n) {
+            self.integrator.initial(&mut self.particles);
+            return None;
         }
-        // Walls, each with its own law and history, in wall order.
-        let contacts = &mut self.contacts;
-        for (w, wall) in self.walls.iter_mut().enumerate() {
-            wall.add_forces(&mut self.particles, dt, update, w, record.then_some(&mut *contacts));
-        }
-        // Gravity, then added forces, then drag (the order of the fixes in the decks).
-        let (g, c) = (self.gravity, self.drag_per_s);
-        let p = &mut self.particles;
-        let gravity = |(f, &m): (&mut Vec3, &f64)| {
-            f.x += m * g.x;
-            f.y += m * g.y;
-            f.z += m * g.z;
-        };
-        if p.len() >= PARALLEL_MIN_PARTICLES {
-            p.f.par_iter_mut().zip(&p.mass).for_each(gravity);
-        } else {
-            p.f.iter_mut().zip(&p.mass).for_each(gravity);
-        }
-        for a in &self.added_forces {
-            p.f[a.particle] += a.at(self.step);
-        }
-        if c != 0.0 {
-            for ((f, &m), &v) in p.f.iter_mut().zip(&p.mass).zip(&p.v) {
-                *f += v * (-m * c);
+        let (nve, neighbors) = (self.integrator, &self.neighbors);
+        let Particles { x, v, omega, f, torque, radius, mass, .. } = &mut self.particles;
+        let (f, torque, radius, mass) = (&f[..], &torque[..], &radius[..], &mass[..]);
+        let moved = std::sync::atomic::AtomicBool::new(false);
+        let slots = (Cut(Kind::Particle, &mut x[..]), Cut(Kind::Particle, &mut v[..]), Cut(Kind::Particle, &mut omega[..]));
+        run_blocks(blocks, slots, &|_, block: &Block, (Cut(_, x), Cut(_, v), Cut(_, omega))| {
+            let mut far = false;
+            for (l, k) in block.particles.clone().enumerate() {
+                nve.initial_one(&mut x[l], &mut v[l], &mut omega[l], f[k], torque[k], radius[k], mass[k]);
+                far |= neighbors.moved_far(k, x[l]);
             }
+            if far {
+                moved.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+        });
+        Some(moved.into_inner())
+    }
+
+    /// Forces and torques of the current positions and velocities: the
+    /// particle pairs', then each wall's (in wall order), then gravity,
+    /// the added forces and the drag (the order of the fixes in the decks),
+    /// summed per particle in that order; then `finish` (the step's
+    /// second half, if given). See [`System::forces`].
+    fn compute_forces(&mut self, update: bool, finish: Option<NveSphere>, moved: Option<bool>) {
+        self.contacts.clear();
+        self.forces(update, finish, moved);
+        let contacts = &mut self.contacts;
+        if self.record_contacts {
+            contacts.extend(self.pair_samples.iter().flatten().copied());
+        }
+        for wall in &mut self.walls {
+            wall.settle_load(self.record_contacts.then_some(&mut *contacts));
         }
     }
 
@@ -332,15 +347,27 @@ impl<C: Cohesion> System<C> {
         self.neighbors.builds()
     }
 
-    /// Forces of the particle pairs, added to `f` and `torque`. A contact
-    /// keeps its history only while it stays closed: a listed pair that does
-    /// not touch starts afresh.
-    fn pair_forces(&mut self, update: bool) {
+    /// Every particle's force and torque, in two parallel regions over the
+    /// pair blocks. A contact keeps its history only while it stays
+    /// closed: a listed pair that does not touch starts afresh.
+    /// 1. The cross pairs (pass 1 of [`crate::dem::pair_blocks`]) beside
+    ///    the walls' contacts, which read the particles and write only
+    ///    their own candidates.
+    /// 2. Each block's particles: cleared, then the pair forces in pair
+    ///    order (pass 2, which reads only the block's own particles), each
+    ///    wall's, gravity, the added forces and the drag; then `finish`,
+    ///    the step's second half (`nve/sphere` final), if given. A
+    ///    particle's sum has the order of one sequential loop, so the
+    ///    result is the same for any thread count.
+    ///
+    /// `moved`: whether a particle moved more than skin/2 since the
+    /// neighbour build, if known ([`NeighborList::update_knowing`]).
+    fn forces(&mut self, update: bool, finish: Option<NveSphere>, moved: Option<bool>) {
         let dt = self.integrator.dt;
         let record = self.record_contacts;
         let p = &mut self.particles;
         let skin = self.skin_m.unwrap_or_else(|| p.radius.iter().fold(0.0f64, |a, &r| a.max(r)));
-        let rebuilt = self.neighbors.update(&p.x, &p.radius, skin, &mut self.pair_history);
+        let rebuilt = self.neighbors.update_knowing(&p.x, &p.radius, skin, &mut self.pair_history, moved);
         for wall in self.walls.iter_mut().filter(|w| rebuilt || w.needs_rebuild(p.len(), skin)) {
             wall.rebuild(p, skin);
         }
@@ -350,37 +377,53 @@ impl<C: Cohesion> System<C> {
         if record {
             self.pair_samples.resize(pairs.len(), None);
         }
-        let (particles, f, torque) = p.state_and_forces();
-        let state = PairState { law: &self.pair_law, particles, dt, update, close_sq: self.contact_distance_factor * self.contact_distance_factor };
+        let Particles { x, v, omega, f, torque, radius, density, mass } = p;
+        let (x, radius, density, mass) = (&x[..], &radius[..], &density[..], &mass[..]);
+        let particles = ParticleState { x, v: &v[..], omega: &omega[..], radius, density, mass };
+        let state = PairState { law: &self.pair_law, dt, update, close_sq: self.contact_distance_factor * self.contact_distance_factor };
         let cut = self.neighbors.blocks();
         let blocks = cut.blocks();
         // Every slot is written by the first pass.
         self.cross_out.resize(cut.cross_count(), None);
-        // Pass 1: the cross pairs, into their own slots.
+        // Region 1: the cross pairs into their own slots, beside the walls.
         let slots = (
             Cut(Kind::Pair, &mut self.pair_history[..]),
             Cut(Kind::Pair, &mut self.pair_touching[..]),
             Cut(Kind::Pair, &mut self.pair_samples[..]),
             Cut(Kind::Cross, &mut self.cross_out[..]),
         );
-        run_blocks(blocks, slots, &|_, block: &Block, (Cut(_, history), Cut(_, touching), Cut(_, samples), Cut(_, out))| {
-            for (c, &p) in cut.cross_pairs(block).iter().enumerate() {
-                let k = p as usize - block.pairs.start;
-                out[c] = state.contact(pairs[p as usize], &mut history[k], &mut touching[k], samples.get_mut(k));
-            }
-        });
-        // Pass 2: each block's particles in pair order: the previous block's
-        // cross pairs (j side), then the block's own pairs.
-        let cross_out = &self.cross_out;
-        let slots = (
-            Cut(Kind::Particle, &mut f[..]),
-            Cut(Kind::Particle, &mut torque[..]),
-            Cut(Kind::Pair, &mut self.pair_history[..]),
-            Cut(Kind::Pair, &mut self.pair_touching[..]),
-            Cut(Kind::Pair, &mut self.pair_samples[..]),
+        let walls = &mut self.walls;
+        rayon::join(
+            || {
+                run_blocks(blocks, slots, &|_, block: &Block, (Cut(_, history), Cut(_, touching), Cut(_, samples), Cut(_, out))| {
+                    for (c, &p) in cut.cross_pairs(block).iter().enumerate() {
+                        let k = p as usize - block.pairs.start;
+                        out[c] = state.contact(&particles, 0, pairs[p as usize], &mut history[k], &mut touching[k], samples.get_mut(k));
+                    }
+                })
+            },
+            || {
+                for (w, wall) in walls.iter_mut().enumerate() {
+                    wall.evaluate(particles, dt, update, w, record);
+                }
+            },
         );
-        run_blocks(blocks, slots, &|b, block: &Block, (Cut(_, f), Cut(_, t), Cut(_, history), Cut(_, touching), Cut(_, samples))| {
-            let base = block.particles.start;
+        // Region 2: each block's particles in pair order (the previous
+        // block's cross pairs, j side, then the block's own pairs), then
+        // the walls and the body forces.
+        let (cross_out, walls) = (&self.cross_out, &self.walls);
+        let (g, drag, step, added) = (self.gravity, self.drag_per_s, self.step, &self.added_forces);
+        let slots = (
+            (Cut(Kind::Particle, &mut f[..]), Cut(Kind::Particle, &mut torque[..]), Cut(Kind::Particle, &mut v[..]), Cut(Kind::Particle, &mut omega[..])),
+            (Cut(Kind::Pair, &mut self.pair_history[..]), Cut(Kind::Pair, &mut self.pair_touching[..]), Cut(Kind::Pair, &mut self.pair_samples[..])),
+        );
+        run_blocks(blocks, slots, &|b, block: &Block, ((Cut(_, f), Cut(_, t), Cut(_, v), Cut(_, omega)), (Cut(_, history), Cut(_, touching), Cut(_, samples)))| {
+            let (base, own) = (block.particles.start, block.particles.clone());
+            let n = own.len();
+            let (f, t, v, omega) = (&mut f[..n], &mut t[..n], &mut v[..n], &mut omega[..n]);
+            let (radius, mass) = (&radius[own.clone()], &mass[own.clone()]);
+            f.fill(Vec3::ZERO);
+            t.fill(Vec3::ZERO);
             if let Some(prev) = b.checked_sub(1).map(|a| &blocks[a]) {
                 for (&p, out) in cut.cross_pairs(prev).iter().zip(&cross_out[prev.cross.clone()]) {
                     if let Some(o) = out {
@@ -390,6 +433,8 @@ impl<C: Cohesion> System<C> {
                     }
                 }
             }
+            // The block's own particles, read where pass 2 reads them.
+            let local = ParticleState { x: &x[own.clone()], v, omega, radius, density: &density[own.clone()], mass };
             let mut cross = block.cross.start;
             for (k, &(i, j)) in pairs[block.pairs.clone()].iter().enumerate() {
                 let (li, lj) = (i as usize - base, j as usize - base);
@@ -399,11 +444,32 @@ impl<C: Cohesion> System<C> {
                         t[li] += o.torque_i;
                     }
                     cross += 1;
-                } else if let Some(o) = state.contact((i, j), &mut history[k], &mut touching[k], samples.get_mut(k)) {
+                } else if let Some(o) = state.contact(&local, base, (i, j), &mut history[k], &mut touching[k], samples.get_mut(k)) {
                     f[li] += o.force_i;
                     t[li] += o.torque_i;
                     f[lj] -= o.force_i;
                     t[lj] += o.torque_j;
+                }
+            }
+            for wall in walls {
+                wall.add_to(block.particles.clone(), f, t);
+            }
+            for (f, &m) in f.iter_mut().zip(mass) {
+                f.x += m * g.x;
+                f.y += m * g.y;
+                f.z += m * g.z;
+            }
+            for a in added.iter().filter(|a| own.contains(&a.particle)) {
+                f[a.particle - base] += a.at(step);
+            }
+            if drag != 0.0 {
+                for ((f, &m), &v) in f.iter_mut().zip(mass).zip(v.iter()) {
+                    *f += v * (-m * drag);
+                }
+            }
+            if let Some(nve) = &finish {
+                for k in 0..n {
+                    nve.finish_one(&mut v[k], &mut omega[k], f[k], t[k], radius[k], mass[k]);
                 }
             }
         });
@@ -413,7 +479,6 @@ impl<C: Cohesion> System<C> {
 /// What the pair loop reads: the law and the particles' state.
 struct PairState<'a, C: Cohesion> {
     law: &'a ContactLaw<C>,
-    particles: ParticleState<'a>,
     dt: f64,
     update: bool,
     /// f² of [`System::contact_distance_factor`].
@@ -421,13 +486,13 @@ struct PairState<'a, C: Cohesion> {
 }
 
 impl<C: Cohesion> PairState<'_, C> {
-    /// One pair's forces, its touching flag and, when recorded, its
-    /// contact; a pair that does not touch starts afresh only within the
-    /// contact distance factor ([`System::contact_distance_factor`]).
+    /// Pair (i, j)'s forces, its touching flag and, when recorded, its
+    /// contact, from the particles `p`, whose element 0 is particle `base`;
+    /// a pair that does not touch starts afresh only within the contact
+    /// distance factor ([`System::contact_distance_factor`]).
     #[inline(always)]
-    fn contact(&self, (i, j): (u32, u32), history: &mut ContactHistory<C::History>, touching: &mut bool, sample: Option<&mut Option<ContactSample>>) -> Option<PairOutcome> {
-        let (i, j) = (i as usize, j as usize);
-        let p = &self.particles;
+    fn contact(&self, p: &ParticleState<'_>, base: usize, (gi, gj): (u32, u32), history: &mut ContactHistory<C::History>, touching: &mut bool, sample: Option<&mut Option<ContactSample>>) -> Option<PairOutcome> {
+        let (i, j) = (gi as usize - base, gj as usize - base);
         let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j]) else {
             let radsum = p.radius[i] + p.radius[j];
             if self.close_sq > 1.0 && (p.x[i] - p.x[j]).norm2() < self.close_sq * radsum * radsum {
@@ -439,7 +504,7 @@ impl<C: Cohesion> PairState<'_, C> {
         *touching = true;
         let c = self.law.evaluate(&g, &p.body(i), &Partner::Particle(p.body(j)), history, self.dt, self.update);
         if let Some(sample) = sample {
-            *sample = Some(ContactSample::new(i, ContactPartner::Particle(j), &g, &c));
+            *sample = Some(ContactSample::new(gi as usize, ContactPartner::Particle(gj as usize), &g, &c));
         }
         Some(PairOutcome { force_i: c.force_i, torque_i: c.torque_i, torque_j: c.torque_j })
     }
@@ -636,19 +701,24 @@ mod tests {
         assert_eq!(sorted.added_forces[0].particle, order.iter().position(|&o| o == 5).unwrap());
     }
 
-    /// The blocked two-pass pair loop sums each particle's forces in pair
-    /// order: the bits of one sequential loop over the listed pairs.
+    /// The blocked two-region force pass sums each particle's forces in
+    /// the order of one sequential loop: the listed pairs in pair order,
+    /// then each wall's contacts, then gravity. Bit for bit.
     #[test]
-    fn the_blocked_pair_loop_gives_the_bits_of_a_sequential_one() {
+    fn the_blocked_force_pass_gives_the_bits_of_a_sequential_one() {
         let mut sys = bed(3000, None);
+        // The floor and the first side walls moved in to touch the outer layers.
+        for (wall, axis) in sys.walls.iter_mut().zip([0, 0, 1, 1, 2]).step_by(2) {
+            wall.shape = WallShape::Plane(Plane::new(axis, 1.15 * R));
+        }
         for _ in 0..50 {
             sys.step();
         }
         let cut = sys.neighbors.blocks();
         assert!(cut.blocks().len() >= 4 && cut.cross_count() > 100, "several blocks and cross pairs");
         let mut reference = sys.clone();
-        sys.particles.clear_forces();
-        sys.pair_forces(true);
+        sys.particles.f.fill(Vec3::new(1.0, 2.0, 3.0));
+        sys.forces(true, None, None);
         // The sequential loop, on the same list and histories.
         let p = &mut reference.particles;
         p.clear_forces();
@@ -665,6 +735,17 @@ mod tests {
             p.f[j] -= c.force_i;
             p.torque[j] += c.torque_j;
         }
+        let n = p.len();
+        for (w, wall) in reference.walls.iter_mut().enumerate() {
+            wall.evaluate(p.state(), reference.integrator.dt, true, w, false);
+            wall.add_to(0..n, &mut p.f, &mut p.torque);
+        }
+        let g = reference.gravity;
+        for (f, &m) in p.f.iter_mut().zip(&p.mass) {
+            *f += Vec3::new(m * g.x, m * g.y, m * g.z);
+        }
+        let wall_contacts: Vec<usize> = sys.walls.iter().map(|w| w.contact_histories().len()).collect();
+        assert!(wall_contacts.iter().step_by(2).all(|&c| c > 50), "particles touch the moved walls: {wall_contacts:?}");
         assert_eq!(sys.particles.f, p.f);
         assert_eq!(sys.particles.torque, p.torque);
         assert_eq!(sys.pair_history, reference.pair_history);

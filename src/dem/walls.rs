@@ -9,9 +9,12 @@
 //! wall with fewer than [`PARALLEL_MIN_SLOTS`] candidates serially), one
 //! task per particle (a mesh applies its edge and corner rules to the
 //! particle's candidates together, [`Mesh::resolve`]), and summed per
-//! particle in element order.
+//! particle in element order by the block that owns the particle
+//! ([`Wall::add_to`]); the wall's load is summed afterwards, in candidate
+//! order ([`Wall::settle_load`]).
 
 use std::borrow::{Borrow, BorrowMut};
+use std::ops::Range;
 
 use rayon::prelude::*;
 
@@ -23,7 +26,7 @@ use super::mesh::{Candidate, Mesh, RawContact};
 use super::mesh_bins::TriangleBins;
 use super::model::cohesion::Cohesion;
 use super::neighbor::{carry_over, new_indices, sort_keyed};
-use super::particles::Particles;
+use super::particles::{ParticleState, Particles};
 use super::system::{ContactPartner, ContactSample};
 
 /// Fewest candidates for which a wall evaluates its contacts in parallel.
@@ -305,12 +308,13 @@ impl<C: Cohesion> Wall<C> {
         }
     }
 
-    /// Add this wall's contact forces and torques to `p` (wall `w` in the
-    /// recorded contacts; recorded only when `contacts` is given). `update`
-    /// advances the histories (false in the set-up pass).
-    pub(crate) fn add_forces(&mut self, p: &mut Particles, dt: f64, update: bool, w: usize, contacts: Option<&mut Vec<ContactSample>>) {
-        let record = contacts.is_some();
-        let (shape, law, velocity, motion, state) = (&self.shape, &self.law, self.velocity, self.moved_by, &*p);
+    /// Evaluate this wall's contacts with the particles of `state` (wall
+    /// `w` in the recorded samples; a sample is kept only when `record`).
+    /// `update` advances the histories (false in the set-up pass). The
+    /// outcomes wait in the candidates for [`Wall::add_to`] and
+    /// [`Wall::settle_load`].
+    pub(crate) fn evaluate(&mut self, state: ParticleState<'_>, dt: f64, update: bool, w: usize, record: bool) {
+        let (shape, law, velocity, motion) = (&self.shape, &self.law, self.velocity, self.moved_by);
         let contacts_of = |slots: &mut [Slot<C::History>]| {
             let k = slots[0].particle as usize;
             let (x, r) = (state.x[k], state.radius[k]);
@@ -351,13 +355,26 @@ impl<C: Cohesion> Wall<C> {
         } else {
             self.slots.par_chunk_by_mut(same_particle).for_each(contacts_of);
         }
-        // The touching candidates' forces, in candidate order (each
-        // particle's in its own order), and the wall's load.
+    }
+
+    /// Add the forces and torques of the evaluated contacts of the
+    /// particles `particles` to `f` and `torque`, whose element 0 is
+    /// particle `particles.start`: each particle's in candidate order.
+    pub(crate) fn add_to(&self, particles: Range<usize>, f: &mut [Vec3], torque: &mut [Vec3]) {
+        let first = self.slots.partition_point(|s| (s.particle as usize) < particles.start);
+        let last = first + self.slots[first..].partition_point(|s| (s.particle as usize) < particles.end);
+        for s in self.slots[first..last].iter().filter(|s| s.out.touching) {
+            let k = s.particle as usize - particles.start;
+            f[k] += s.out.force;
+            torque[k] += s.out.torque;
+        }
+    }
+
+    /// The wall's load from the evaluated contacts, summed in candidate
+    /// order, and their samples appended to `contacts` when given.
+    pub(crate) fn settle_load(&mut self, contacts: Option<&mut Vec<ContactSample>>) {
         let mut load = WallLoad::default();
         for s in self.slots.iter().filter(|s| s.out.touching) {
-            let k = s.particle as usize;
-            p.f[k] += s.out.force;
-            p.torque[k] += s.out.torque;
             load = WallLoad { force_n: load.force_n - s.out.force, torque_n_m: load.torque_n_m + s.out.point.cross(-s.out.force), contacts: load.contacts + 1 };
         }
         self.load = load;
