@@ -2,7 +2,7 @@
 //! translation and rotation of spheres).
 
 use super::Vec3;
-use super::particles::Particles;
+use super::particles::{Motion, Particles};
 
 /// Moment of inertia factor of a solid sphere, I = 0.4 m r².
 const INERTIA: f64 = 0.4;
@@ -21,25 +21,24 @@ pub struct NveSphere {
 impl NveSphere {
     /// First half of a step: half kick, drift, half spin.
     pub fn initial(&self, p: &mut Particles) {
-        p.for_each_motion(|m| self.initial_one(m.x, m.v, m.omega, m.f, m.torque, m.radius, m.mass));
-    }
-
-    /// [`NveSphere::initial`] for one particle: position `x` [m], velocity
-    /// `v` [m/s] and spin `omega` [rad/s] from its force `f` [N] and torque
-    /// `t` [N m].
-    #[inline]
-    #[allow(clippy::too_many_arguments)]
-    pub fn initial_one(&self, x: &mut Vec3, v: &mut Vec3, omega: &mut Vec3, f: Vec3, t: Vec3, radius: f64, mass: f64) {
-        self.half_kick(v, f, mass);
-        x.x += self.dt * v.x;
-        x.y += self.dt * v.y;
-        x.z += self.dt * v.z;
-        self.half_spin(omega, t, radius, mass);
+        p.for_each_motion(|m| self.initial_one(m));
     }
 
     /// Second half of a step: half kick and half spin with the new forces.
     pub fn finish(&self, p: &mut Particles) {
         p.for_each_motion(|m| self.finish_one(m.v, m.omega, m.f, m.torque, m.radius, m.mass));
+    }
+
+    /// [`NveSphere::initial`] for one particle: the half kick and half spin
+    /// of [`NveSphere::finish_one`], and the drift x ← x + dt v [m] with the
+    /// kicked v (the spin does not touch x or v, so the order of the two is
+    /// that of `fix nve/sphere`'s in effect).
+    #[inline]
+    pub fn initial_one(&self, m: Motion<'_>) {
+        self.finish_one(m.v, m.omega, m.f, m.torque, m.radius, m.mass);
+        m.x.x += self.dt * m.v.x;
+        m.x.y += self.dt * m.v.y;
+        m.x.z += self.dt * m.v.z;
     }
 
     /// [`NveSphere::finish`] for one particle: velocity `v` [m/s] and spin

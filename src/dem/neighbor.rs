@@ -46,6 +46,10 @@ pub struct NeighborList {
     cell_start: Vec<u32>,
     by_cell: Vec<u32>,
     builds: u64,
+    /// The list, `x_built` and the blocks stand for the particles as they
+    /// are numbered now (false before the first build and after a
+    /// renumbering, a preset or a truncation, until the next build).
+    current: bool,
 }
 
 /// The grid of one build: origin [m], cell edge [m], cells per axis.
@@ -104,6 +108,7 @@ impl NeighborList {
             cell_start: Vec::new(),
             by_cell: Vec::new(),
             builds: 0,
+            current: false,
         }
     }
 
@@ -130,15 +135,21 @@ impl NeighborList {
     /// Whether the list must be rebuilt for positions `x`: particles were
     /// added or removed, or one has moved more than skin/2 since the build.
     pub fn is_stale(&self, x: &[Vec3]) -> bool {
-        if x.len() != self.x_built.len() || self.builds == 0 {
+        if !self.built_for(x.len()) {
             return true;
         }
         let moved = |(k, x): (usize, &Vec3)| self.moved_far(k, *x);
         if x.len() >= PARALLEL_MIN_PARTICLES { x.par_iter().enumerate().any(moved) } else { x.iter().enumerate().any(moved) }
     }
 
+    /// Whether the last build stands for `n` particles as numbered now.
+    fn built_for(&self, n: usize) -> bool {
+        self.current && n == self.x_built.len()
+    }
+
     /// Whether particle `k`, now at `x`, has moved more than skin/2 since
-    /// the build (true for a particle the build did not have).
+    /// the build, |x − x_built|² > (skin/2)² [m²] (true for a particle the
+    /// build did not have).
     #[inline]
     pub fn moved_far(&self, k: usize, x: Vec3) -> bool {
         self.x_built.get(k).is_none_or(|b| (x - *b).norm2() > 0.25 * self.skin * self.skin)
@@ -156,8 +167,11 @@ impl NeighborList {
     /// moved more than skin/2 ([`NeighborList::moved_far`] of every
     /// particle, tested by the caller; `None`: test it here).
     pub fn update_knowing<T: Default + Copy>(&mut self, x: &[Vec3], radius: &[f64], skin: f64, slots: &mut Vec<T>, moved: Option<bool>) -> bool {
-        let unchanged = x.len() == self.x_built.len() && self.builds > 0;
-        if skin == self.skin && !moved.map_or_else(|| self.is_stale(x), |m| m || !unchanged) {
+        let stale = match moved {
+            Some(moved) => moved || !self.built_for(x.len()),
+            None => self.is_stale(x),
+        };
+        if skin == self.skin && !stale {
             return false;
         }
         self.skin = skin;
@@ -198,6 +212,7 @@ impl NeighborList {
         }
         sort_keyed(&mut self.pairs, slots);
         self.x_built.clear();
+        self.current = false;
     }
 
     /// Take `pairs` (sorted, i < j) as the last build's list, their
@@ -207,6 +222,7 @@ impl NeighborList {
     pub fn preset(&mut self, pairs: Vec<(u32, u32)>) {
         self.pairs = pairs;
         self.x_built.clear();
+        self.current = false;
     }
 
     /// Forget the pairs with a particle at index `n` or above (after
@@ -218,6 +234,7 @@ impl NeighborList {
         slots.retain(|_| pairs.next().is_some_and(|&(_, j)| (j as usize) < n));
         self.pairs.retain(|&(_, j)| (j as usize) < n);
         self.x_built.clear();
+        self.current = false;
     }
 
     /// Build the pair list for positions `x` and radii `radius` [m].
@@ -227,6 +244,7 @@ impl NeighborList {
         self.x_built.clear();
         self.x_built.extend_from_slice(x);
         self.builds += 1;
+        self.current = true;
         if n > 0 {
             let r_max = radius.iter().fold(0.0f64, |a, &r| a.max(r));
             let grid = Grid::over(x, (2.0 * r_max + self.skin).max(f64::MIN_POSITIVE));
@@ -410,6 +428,23 @@ mod tests {
         let blocks = list.blocks().blocks();
         assert_eq!(blocks.iter().map(|b| b.pairs.len()).sum::<usize>(), list.pairs().len());
         assert_eq!(blocks.iter().map(|b| b.particles.len()).sum::<usize>(), x.len());
+    }
+
+    #[test]
+    fn a_truncation_rebuilds_even_down_to_no_particles() {
+        let (x, r) = (vec![Vec3::ZERO, Vec3::new(1.5e-4, 0.0, 0.0)], vec![1e-4; 2]);
+        let mut list = NeighborList::new();
+        let mut slots = Vec::<u8>::new();
+        assert!(list.update(&x, &r, 1e-5, &mut slots));
+        assert_eq!(list.pairs().len(), 1);
+        list.truncate(0, &mut slots);
+        // Told that nothing moved, the list still rebuilds for the new count.
+        assert!(list.update_knowing(&[], &[], 1e-5, &mut slots, Some(false)), "after a truncation");
+        assert!(list.blocks().blocks().is_empty() && list.pairs().is_empty());
+        assert!(!list.update_knowing(&[], &[], 1e-5, &mut slots, Some(false)), "built for no particles");
+        assert!(list.update(&x, &r, 1e-5, &mut slots), "particles added");
+        list.truncate(0, &mut slots);
+        assert!(list.update(&[], &[], 1e-5, &mut slots), "after a truncation, testing here");
     }
 
     #[test]

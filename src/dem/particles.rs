@@ -7,14 +7,12 @@ use super::contact::BodyState;
 use super::material::sphere_mass;
 use super::{DemError, Vec3, positive};
 
-/// Fewest particles for which a per-particle loop (the integrator, gravity,
-/// the neighbour list's staleness test) runs on the thread pool. Chosen, not
-/// tuned: above it these loops were the serial part that kept two threads
-/// from twice the rate (perf on a 14 400-particle bed,
-/// validation/native-speed/README.md); smaller beds keep them serial, where
-/// their share is small (the integrator 3.6 % of the smoke pre-shear on one
-/// thread, perf). Each particle is independent, so either way gives the
-/// same bits.
+/// Fewest particles for which a per-particle loop outside a step's block
+/// regions ([`Particles::for_each_motion`]: the integrator when the pair
+/// blocks do not cover the particles, as after particles are added; the
+/// neighbour list's staleness test at set-up) runs on the thread pool.
+/// Chosen, not tuned (validation/native-speed/README.md). Each particle is
+/// independent, so either way gives the same bits.
 pub const PARALLEL_MIN_PARTICLES: usize = 4096;
 
 /// What the integrator reads and moves of one particle.

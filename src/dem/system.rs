@@ -1,7 +1,7 @@
 //! A DEM system: particles, walls, the contact laws and one time step in
 //! LIGGGHTS' order (`run`: set-up force pass, then per step
 //! `nve/sphere` initial → pair forces → wall forces → gravity → added
-//! forces → `nve/sphere` final).
+//! forces → drag → `nve/sphere` final).
 //!
 //! Particle pairs come from a Verlet list ([`NeighborList`]). Their forces
 //! are evaluated block by block, blocks side by side on the threads, and
@@ -14,14 +14,17 @@
 //! integration with the neighbour list's staleness test; the cross pairs
 //! beside the walls' contacts; and each block's sums (pairs, walls,
 //! gravity, added forces, drag) with the second half of the integration.
-//! Between them only the walls' moves and loads run on one thread.
+//! Between them one thread moves the walls, rebuilds the neighbour list
+//! and the walls' candidates when due, and sums the walls' loads.
+
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::contact::{ContactForces, ContactGeometry, ContactHistory, ContactLaw, Partner, sphere_sphere};
 use super::integrate::NveSphere;
 use super::model::cohesion::Cohesion;
 use super::neighbor::NeighborList;
 use super::pair_blocks::{Block, Cut, Kind, run_blocks};
-use super::particles::{ParticleInit, ParticleState, Particles};
+use super::particles::{Motion, ParticleInit, ParticleState, Particles};
 use super::walls::Wall;
 use super::{DemError, Vec3, positive};
 
@@ -209,16 +212,16 @@ impl<C: Cohesion> System<C> {
         let (nve, neighbors) = (self.integrator, &self.neighbors);
         let Particles { x, v, omega, f, torque, radius, mass, .. } = &mut self.particles;
         let (f, torque, radius, mass) = (&f[..], &torque[..], &radius[..], &mass[..]);
-        let moved = std::sync::atomic::AtomicBool::new(false);
+        let moved = AtomicBool::new(false);
         let slots = (Cut(Kind::Particle, &mut x[..]), Cut(Kind::Particle, &mut v[..]), Cut(Kind::Particle, &mut omega[..]));
         run_blocks(blocks, slots, &|_, block: &Block, (Cut(_, x), Cut(_, v), Cut(_, omega))| {
             let mut far = false;
             for (l, k) in block.particles.clone().enumerate() {
-                nve.initial_one(&mut x[l], &mut v[l], &mut omega[l], f[k], torque[k], radius[k], mass[k]);
+                nve.initial_one(Motion { x: &mut x[l], v: &mut v[l], omega: &mut omega[l], f: f[k], torque: torque[k], radius: radius[k], mass: mass[k] });
                 far |= neighbors.moved_far(k, x[l]);
             }
             if far {
-                moved.store(true, std::sync::atomic::Ordering::Relaxed);
+                moved.store(true, Ordering::Relaxed);
             }
         });
         Some(moved.into_inner())
@@ -228,7 +231,8 @@ impl<C: Cohesion> System<C> {
     /// particle pairs', then each wall's (in wall order), then gravity,
     /// the added forces and the drag (the order of the fixes in the decks),
     /// summed per particle in that order; then `finish` (the step's
-    /// second half, if given). See [`System::forces`].
+    /// second half, if given); then each wall's load and, when recorded,
+    /// the contacts (pairs, then walls in order). See [`System::forces`].
     fn compute_forces(&mut self, update: bool, finish: Option<NveSphere>, moved: Option<bool>) {
         self.contacts.clear();
         self.forces(update, finish, moved);
@@ -348,8 +352,8 @@ impl<C: Cohesion> System<C> {
     }
 
     /// Every particle's force and torque, in two parallel regions over the
-    /// pair blocks. A contact keeps its history only while it stays
-    /// closed: a listed pair that does not touch starts afresh.
+    /// pair blocks (a listed pair that does not touch keeps or drops its
+    /// history by [`System::contact_distance_factor`]).
     /// 1. The cross pairs (pass 1 of [`crate::dem::pair_blocks`]) beside
     ///    the walls' contacts, which read the particles and write only
     ///    their own candidates.
@@ -454,6 +458,7 @@ impl<C: Cohesion> System<C> {
             for wall in walls {
                 wall.add_to(block.particles.clone(), f, t);
             }
+            // Gravity F = m g, the added forces, the drag F = −m c v [N].
             for (f, &m) in f.iter_mut().zip(mass) {
                 f.x += m * g.x;
                 f.y += m * g.y;
@@ -476,7 +481,8 @@ impl<C: Cohesion> System<C> {
     }
 }
 
-/// What the pair loop reads: the law and the particles' state.
+/// What the pair loop reads beside the particles: the law, the step and
+/// whether histories advance.
 struct PairState<'a, C: Cohesion> {
     law: &'a ContactLaw<C>,
     dt: f64,
@@ -701,54 +707,74 @@ mod tests {
         assert_eq!(sorted.added_forces[0].particle, order.iter().position(|&o| o == 5).unwrap());
     }
 
-    /// The blocked two-region force pass sums each particle's forces in
-    /// the order of one sequential loop: the listed pairs in pair order,
-    /// then each wall's contacts, then gravity. Bit for bit.
+    /// The blocked force pass sums each particle's forces in the order of
+    /// one sequential loop: the listed pairs in pair order, then each
+    /// wall's contacts, then gravity, the added forces (two on one
+    /// particle) and the drag; then the second half of the step. Bit for
+    /// bit, on a 2-thread pool (several blocks, cross pairs).
     #[test]
     fn the_blocked_force_pass_gives_the_bits_of_a_sequential_one() {
-        let mut sys = bed(3000, None);
-        // The floor and the first side walls moved in to touch the outer layers.
-        for (wall, axis) in sys.walls.iter_mut().zip([0, 0, 1, 1, 2]).step_by(2) {
-            wall.shape = WallShape::Plane(Plane::new(axis, 1.15 * R));
-        }
-        for _ in 0..50 {
-            sys.step();
-        }
-        let cut = sys.neighbors.blocks();
-        assert!(cut.blocks().len() >= 4 && cut.cross_count() > 100, "several blocks and cross pairs");
-        let mut reference = sys.clone();
-        sys.particles.f.fill(Vec3::new(1.0, 2.0, 3.0));
-        sys.forces(true, None, None);
-        // The sequential loop, on the same list and histories.
-        let p = &mut reference.particles;
-        p.clear_forces();
-        for (k, &(i, j)) in reference.neighbors.pairs().iter().enumerate() {
-            let (i, j) = (i as usize, j as usize);
-            let history = &mut reference.pair_history[k];
-            // At contact_distance_factor 1 a pair that does not touch keeps its spring.
-            let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j]) else {
-                continue;
-            };
-            let c = reference.pair_law.evaluate(&g, &p.body(i), &Partner::Particle(p.body(j)), history, reference.integrator.dt, true);
-            p.f[i] += c.force_i;
-            p.torque[i] += c.torque_i;
-            p.f[j] -= c.force_i;
-            p.torque[j] += c.torque_j;
-        }
-        let n = p.len();
-        for (w, wall) in reference.walls.iter_mut().enumerate() {
-            wall.evaluate(p.state(), reference.integrator.dt, true, w, false);
-            wall.add_to(0..n, &mut p.f, &mut p.torque);
-        }
-        let g = reference.gravity;
-        for (f, &m) in p.f.iter_mut().zip(&p.mass) {
-            *f += Vec3::new(m * g.x, m * g.y, m * g.z);
-        }
-        let wall_contacts: Vec<usize> = sys.walls.iter().map(|w| w.contact_histories().len()).collect();
-        assert!(wall_contacts.iter().step_by(2).all(|&c| c > 50), "particles touch the moved walls: {wall_contacts:?}");
-        assert_eq!(sys.particles.f, p.f);
-        assert_eq!(sys.particles.torque, p.torque);
-        assert_eq!(sys.pair_history, reference.pair_history);
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        pool.install(|| {
+            let mut sys = bed(3000, None);
+            // The floor and the first side walls moved in to touch the outer layers.
+            for (wall, axis) in sys.walls.iter_mut().zip([0, 0, 1, 1, 2]).step_by(2) {
+                wall.shape = WallShape::Plane(Plane::new(axis, 1.15 * R));
+            }
+            for a in [0.7, -0.2] {
+                let f = AddedForce { particle: 1500, base_n: Vec3::new(a, 0.1, 0.0) * 1e-6, amplitude_n: Vec3::new(0.0, 0.0, a) * 1e-6, angular_per_step: 0.1 };
+                sys.add_force(f).unwrap();
+            }
+            sys.drag_per_s = 30.0;
+            for _ in 0..50 {
+                sys.step();
+            }
+            let cut = sys.neighbors.blocks();
+            assert!(cut.blocks().len() >= 4 && cut.cross_count() > 100, "several blocks and cross pairs");
+            let mut reference = sys.clone();
+            sys.particles.f.fill(Vec3::new(1.0, 2.0, 3.0));
+            sys.particles.torque.fill(Vec3::new(3.0, 2.0, 1.0));
+            sys.forces(true, Some(sys.integrator), None);
+            // The sequential loop, on the same list and histories.
+            let p = &mut reference.particles;
+            p.clear_forces();
+            for (k, &(i, j)) in reference.neighbors.pairs().iter().enumerate() {
+                let (i, j) = (i as usize, j as usize);
+                let history = &mut reference.pair_history[k];
+                // At contact_distance_factor 1 a pair that does not touch keeps its spring.
+                let Some(g) = sphere_sphere::geometry(p.x[i], p.radius[i], p.x[j], p.radius[j]) else {
+                    continue;
+                };
+                let c = reference.pair_law.evaluate(&g, &p.body(i), &Partner::Particle(p.body(j)), history, reference.integrator.dt, true);
+                p.f[i] += c.force_i;
+                p.torque[i] += c.torque_i;
+                p.f[j] -= c.force_i;
+                p.torque[j] += c.torque_j;
+            }
+            let n = p.len();
+            for (w, wall) in reference.walls.iter_mut().enumerate() {
+                wall.evaluate(p.state(), reference.integrator.dt, true, w, false);
+                wall.add_to(0..n, &mut p.f, &mut p.torque);
+            }
+            let g = reference.gravity;
+            for (f, &m) in p.f.iter_mut().zip(&p.mass) {
+                *f += Vec3::new(m * g.x, m * g.y, m * g.z);
+            }
+            for a in &reference.added_forces {
+                p.f[a.particle] += a.at(reference.step);
+            }
+            for k in 0..n {
+                p.f[k] += p.v[k] * (-p.mass[k] * reference.drag_per_s);
+            }
+            reference.integrator.finish(p);
+            let wall_contacts: Vec<usize> = sys.walls.iter().map(|w| w.contact_histories().len()).collect();
+            assert!(wall_contacts.iter().step_by(2).all(|&c| c > 50), "particles touch the moved walls: {wall_contacts:?}");
+            assert_eq!(sys.particles.f, p.f);
+            assert_eq!(sys.particles.torque, p.torque);
+            assert_eq!(sys.particles.v, p.v);
+            assert_eq!(sys.particles.omega, p.omega);
+            assert_eq!(sys.pair_history, reference.pair_history);
+        });
     }
 
     /// Forces are summed per particle in pair order, so the thread count

@@ -359,7 +359,9 @@ impl<C: Cohesion> Wall<C> {
 
     /// Add the forces and torques of the evaluated contacts of the
     /// particles `particles` to `f` and `torque`, whose element 0 is
-    /// particle `particles.start`: each particle's in candidate order.
+    /// particle `particles.start`: each particle's in candidate order. The
+    /// candidates are sorted by particle (every renumbering or truncation
+    /// rebuilds them before the next evaluation).
     pub(crate) fn add_to(&self, particles: Range<usize>, f: &mut [Vec3], torque: &mut [Vec3]) {
         let first = self.slots.partition_point(|s| (s.particle as usize) < particles.start);
         let last = first + self.slots[first..].partition_point(|s| (s.particle as usize) < particles.end);
@@ -371,7 +373,9 @@ impl<C: Cohesion> Wall<C> {
     }
 
     /// The wall's load from the evaluated contacts, summed in candidate
-    /// order, and their samples appended to `contacts` when given.
+    /// order: F = −Σ Fᵢ [N] and T = Σ cᵢ × (−Fᵢ) [N m] about the origin
+    /// over the contact points cᵢ; their samples are appended to
+    /// `contacts` when given.
     pub(crate) fn settle_load(&mut self, contacts: Option<&mut Vec<ContactSample>>) {
         let mut load = WallLoad::default();
         for s in self.slots.iter().filter(|s| s.out.touching) {
