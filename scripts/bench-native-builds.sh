@@ -12,8 +12,8 @@
 #
 #   git worktree add /tmp/old COMMIT && (cd /tmp/old && cargo build --release --bin ft4cal-native-bench)
 #
-# Prints one line per run (binary, threads, atom-steps per second, final
-# kinetic energy [J]) and then, per binary, the median rate and its ratio
+# Prints one line per run (round, binary, threads, atom-steps per second,
+# final kinetic energy [J]) and then, per binary, the median rate and its ratio
 # to the first binary's, taken round by round. Equal kinetic energies say
 # the builds computed the same bits.
 set -euo pipefail

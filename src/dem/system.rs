@@ -416,7 +416,7 @@ impl<C: Cohesion> System<C> {
         // block's cross pairs, j side, then the block's own pairs), then
         // the walls and the body forces.
         let (cross_out, walls) = (&self.cross_out, &self.walls);
-        let (g, drag, step, added) = (self.gravity, self.drag_per_s, self.step, &self.added_forces);
+        let body = BodyForces { gravity: self.gravity, drag_per_s: self.drag_per_s, step: self.step, added: &self.added_forces };
         let slots = (
             (Cut(Kind::Particle, &mut f[..]), Cut(Kind::Particle, &mut torque[..]), Cut(Kind::Particle, &mut v[..]), Cut(Kind::Particle, &mut omega[..])),
             (Cut(Kind::Pair, &mut self.pair_history[..]), Cut(Kind::Pair, &mut self.pair_touching[..]), Cut(Kind::Pair, &mut self.pair_samples[..])),
@@ -456,28 +456,47 @@ impl<C: Cohesion> System<C> {
                 }
             }
             for wall in walls {
-                wall.add_to(block.particles.clone(), f, t);
+                wall.add_to(own.clone(), f, t);
             }
-            // Gravity F = m g, the added forces, the drag F = −m c v [N].
-            for (f, &m) in f.iter_mut().zip(mass) {
-                f.x += m * g.x;
-                f.y += m * g.y;
-                f.z += m * g.z;
-            }
-            for a in added.iter().filter(|a| own.contains(&a.particle)) {
-                f[a.particle - base] += a.at(step);
-            }
-            if drag != 0.0 {
-                for ((f, &m), &v) in f.iter_mut().zip(mass).zip(v.iter()) {
-                    *f += v * (-m * drag);
-                }
-            }
+            body.add_to(own, f, v, mass);
             if let Some(nve) = &finish {
                 for k in 0..n {
                     nve.finish_one(&mut v[k], &mut omega[k], f[k], t[k], radius[k], mass[k]);
                 }
             }
         });
+    }
+}
+
+/// The forces on each particle's body after its contacts, in the decks'
+/// order: gravity F = m g, the added forces, the drag F = −m c v [N].
+struct BodyForces<'a> {
+    gravity: Vec3,
+    /// c [1/s] (0: no drag).
+    drag_per_s: f64,
+    /// The step the added forces are evaluated at.
+    step: u64,
+    added: &'a [AddedForce],
+}
+
+impl BodyForces<'_> {
+    /// Add the body forces to the particles `own`, whose forces `f`,
+    /// velocities `v` [m/s] and masses `mass` [kg] start at `own.start`.
+    fn add_to(&self, own: std::ops::Range<usize>, f: &mut [Vec3], v: &[Vec3], mass: &[f64]) {
+        let g = self.gravity;
+        for (f, &m) in f.iter_mut().zip(mass) {
+            f.x += m * g.x;
+            f.y += m * g.y;
+            f.z += m * g.z;
+        }
+        for a in self.added.iter().filter(|a| own.contains(&a.particle)) {
+            f[a.particle - own.start] += a.at(self.step);
+        }
+        if self.drag_per_s != 0.0 {
+            for ((f, &m), &v) in f.iter_mut().zip(mass).zip(v) {
+                *f += v * (-m * self.drag_per_s);
+            }
+        }
     }
 }
 
