@@ -2,6 +2,9 @@
 
 use super::{DemError, non_negative, positive};
 
+/// sqrt(5/6), the constant of the LIGGGHTS damping law.
+const SQRT_FIVE_OVER_SIX: f64 = 0.912_870_929_175_276_9;
+
 /// The elastic constants of one material.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Elastic {
@@ -39,6 +42,14 @@ pub struct PairCoefficients {
     pub beta: f64,
     /// Coulomb friction coefficient μ [-].
     pub friction: f64,
+    /// The damping laws' constants, c_n = −2 sqrt(5/6) β sqrt(2 E*) and
+    /// c_t = −2 sqrt(5/6) β sqrt(8 G*) [Pa^½], so that
+    /// γ_n = c_n sqrt(sqrt(R* δn) m*) equals −2 sqrt(5/6) β sqrt(S_n m*)
+    /// with S_n = 2 E* sqrt(R* δn), and γ_t likewise with S_t = 8 G* sqrt(R* δn)
+    /// ([`crate::dem::model::hertz::HertzNormal`]): one root per contact
+    /// instead of two.
+    pub damping_n: f64,
+    pub damping_t: f64,
 }
 
 impl PairCoefficients {
@@ -62,11 +73,15 @@ impl PairCoefficients {
         let shear_eff_pa = 1.0
             / (2.0 * (2.0 - a.poisson) * (1.0 + a.poisson) / a.young_pa
                 + 2.0 * (2.0 - b.poisson) * (1.0 + b.poisson) / b.young_pa);
+        let beta = beta_from_restitution(restitution);
+        let damping = -2.0 * SQRT_FIVE_OVER_SIX * beta;
         Ok(PairCoefficients {
             young_eff_pa,
             shear_eff_pa,
-            beta: beta_from_restitution(restitution),
+            beta,
             friction,
+            damping_n: damping * (2.0 * young_eff_pa).sqrt(),
+            damping_t: damping * (8.0 * shear_eff_pa).sqrt(),
         })
     }
 }

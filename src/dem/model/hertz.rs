@@ -3,15 +3,15 @@
 
 use crate::dem::material::PairCoefficients;
 
-/// sqrt(5/6), the constant of the LIGGGHTS damping law.
-const SQRT_FIVE_OVER_SIX: f64 = 0.912_870_929_175_276_9;
-
 /// Hertz normal contact with damping.
 ///
 /// For an overlap δn > 0 [m], effective radius R* [m] and mass m* [kg]:
 /// - S_n = 2 E* sqrt(R* δn), S_t = 8 G* sqrt(R* δn)                [N/m]
 /// - k_n = 4/3 E* sqrt(R* δn), k_t = S_t                            [N/m]
-/// - γ_n = -2 sqrt(5/6) β sqrt(S_n m*), γ_t = -2 sqrt(5/6) β sqrt(S_t m*)  [kg/s]
+/// - γ_n = -2 sqrt(5/6) β sqrt(S_n m*), γ_t = -2 sqrt(5/6) β sqrt(S_t m*)  [kg/s],
+///   evaluated as c_n sqrt(sqrt(R* δn) m*) and c_t sqrt(sqrt(R* δn) m*) with
+///   the pair's constants c_n, c_t ([`PairCoefficients::damping_n`]): equal
+///   in exact arithmetic, one square root fewer
 /// - F_n = k_n δn - γ_n v_n                                         [N]
 ///
 /// v_n = (v_i - v_j)·e_n [m/s] with e_n pointing from j to i, so v_n < 0 on
@@ -63,16 +63,11 @@ impl HertzNormal {
         vn: f64,
     ) -> NormalForce {
         let sqrtval = (reff * deltan).sqrt();
-        let sn = 2.0 * p.young_eff_pa * sqrtval;
-        let st = 8.0 * p.shear_eff_pa * sqrtval;
         let kn = 4.0 / 3.0 * p.young_eff_pa * sqrtval;
-        let kt = st;
-        let gamma_n = -2.0 * SQRT_FIVE_OVER_SIX * p.beta * (sn * meff).sqrt();
-        let gamma_t = if self.tangential_damping {
-            -2.0 * SQRT_FIVE_OVER_SIX * p.beta * (st * meff).sqrt()
-        } else {
-            0.0
-        };
+        let kt = 8.0 * p.shear_eff_pa * sqrtval;
+        let root = (sqrtval * meff).sqrt();
+        let gamma_n = p.damping_n * root;
+        let gamma_t = if self.tangential_damping { p.damping_t * root } else { 0.0 };
         let damping = -gamma_n * vn;
         let elastic_n = kn * deltan;
         let mut force_n = damping + elastic_n;

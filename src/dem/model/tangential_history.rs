@@ -51,12 +51,14 @@ impl TangentialHistory {
             shear.y -= rsht * en.y;
             shear.z -= rsht * en.z;
         }
-        let shrmag = (shear.x * shear.x + shear.y * shear.y + shear.z * shear.z).sqrt();
+        let shrmag_sq = shear.x * shear.x + shear.y * shear.y + shear.z * shear.z;
         let kt = input.kt;
         let mut ft = Vec3::new(-(kt * shear.x), -(kt * shear.y), -(kt * shear.z));
-        let ft_shear = kt * shrmag;
         let ft_friction = input.friction * input.force_n.abs();
-        if ft_shear > ft_friction {
+        // k_t |ξ| > μ|F_n|, compared squared: the root only where it slides.
+        if kt * kt * shrmag_sq > ft_friction * ft_friction {
+            let shrmag = shrmag_sq.sqrt();
+            let ft_shear = kt * shrmag;
             if shrmag != 0.0 {
                 let ratio = ft_friction / ft_shear;
                 ft.x *= ratio;
