@@ -36,6 +36,7 @@ pub mod particles;
 mod physics_tests;
 pub mod scene;
 pub mod system;
+pub mod team;
 pub mod vec3;
 pub mod walls;
 

@@ -20,6 +20,9 @@
 //! So a block writes only its own particles and its own pairs' slots.
 
 use std::ops::Range;
+use std::sync::Mutex;
+
+use super::team::Team;
 
 /// Fewest particles in a block: below this, a task costs more than it does.
 const MIN_BLOCK: usize = 256;
@@ -154,6 +157,51 @@ where
     W: Fn(usize, &Block, S) + Sync,
 {
     run_from(0, blocks, slots, work);
+}
+
+/// Most blocks [`run_blocks_on`] hands to a [`Team`] (their slots are cut
+/// into an array on the stack); more run through [`run_blocks`].
+pub const MAX_TEAM_BLOCKS: usize = 64;
+
+/// [`run_blocks`] on the threads of `team`: block k is task k.
+pub fn run_blocks_on<S: SplitSlots, W>(team: &mut Team, blocks: &[Block], slots: S, work: &W)
+where
+    W: Fn(usize, &Block, S) + Sync,
+{
+    if team.threads() == 1 || blocks.len() > MAX_TEAM_BLOCKS {
+        return run_blocks(blocks, slots, work);
+    }
+    let cells = block_cells(blocks, slots);
+    team.run(blocks.len(), &|k| work(k, &blocks[k], take(&cells[k])));
+}
+
+/// `slots` cut at every block's start, block k's in cell k (at most
+/// [`MAX_TEAM_BLOCKS`] blocks), for [`take`] on the team's threads.
+pub fn block_cells<S: SplitSlots>(blocks: &[Block], slots: S) -> [Mutex<Option<S>>; MAX_TEAM_BLOCKS] {
+    assert!(blocks.len() <= MAX_TEAM_BLOCKS, "{} blocks, at most {MAX_TEAM_BLOCKS}", blocks.len());
+    let cells: [Mutex<Option<S>>; MAX_TEAM_BLOCKS] = std::array::from_fn(|_| Mutex::new(None));
+    let mut rest = slots;
+    for (k, pair) in blocks.windows(2).enumerate() {
+        let (this, next) = rest.split_at(&pair[0], &pair[1]);
+        *cells[k].lock().unwrap_or_else(|e| e.into_inner()) = Some(this);
+        rest = next;
+    }
+    if let Some(last) = cells.get(blocks.len().wrapping_sub(1)) {
+        *last.lock().unwrap_or_else(|e| e.into_inner()) = Some(rest);
+    }
+    cells
+}
+
+/// `items` in cells 0, 1, … (at most [`MAX_TEAM_BLOCKS`]; more are left
+/// out), for [`take`] on a team's threads.
+pub fn cells<T>(items: impl IntoIterator<Item = T>) -> [Mutex<Option<T>>; MAX_TEAM_BLOCKS] {
+    let mut items = items.into_iter();
+    std::array::from_fn(|_| Mutex::new(items.next()))
+}
+
+/// The item a cell holds, taken once (each task takes its own).
+pub fn take<S>(cell: &Mutex<Option<S>>) -> S {
+    cell.lock().unwrap_or_else(|e| e.into_inner()).take().expect("each cell is taken once")
 }
 
 fn run_from<S: SplitSlots, W>(first: usize, blocks: &[Block], slots: S, work: &W)

@@ -9,8 +9,9 @@
 //! the result is the same for any thread count, and the same as a
 //! sequential loop over the pairs in (i, j) order.
 //!
-//! A step is three parallel regions over the blocks, back to back, so the
-//! pool's threads stay awake between them: the first half of the
+//! A step is three parallel regions over the blocks, back to back, run by
+//! a [`Team`] of as many threads as the rayon pool the step runs in (its
+//! helpers spin between regions instead of sleeping): the first half of the
 //! integration with the neighbour list's staleness test; the cross pairs
 //! beside the walls' contacts; and each block's sums (pairs, walls,
 //! gravity, added forces, drag) with the second half of the integration.
@@ -23,8 +24,9 @@ use super::contact::{ContactForces, ContactGeometry, ContactHistory, ContactLaw,
 use super::integrate::NveSphere;
 use super::model::cohesion::Cohesion;
 use super::neighbor::NeighborList;
-use super::pair_blocks::{Block, Cut, Kind, run_blocks};
+use super::pair_blocks::{Block, Cut, Kind, MAX_TEAM_BLOCKS, block_cells, cells, run_blocks, run_blocks_on, take};
 use super::particles::{Motion, ParticleInit, ParticleState, Particles};
+use super::team::Team;
 use super::walls::Wall;
 use super::{DemError, Vec3, positive};
 
@@ -129,6 +131,8 @@ pub struct System<C: Cohesion> {
     /// Which listed pairs touched in the last force pass.
     pair_touching: Vec<bool>,
     set_up: bool,
+    /// The threads of the parallel regions (as many as the rayon pool's).
+    team: Team,
 }
 
 impl<C: Cohesion> System<C> {
@@ -154,6 +158,7 @@ impl<C: Cohesion> System<C> {
             pair_samples: Vec::new(),
             pair_touching: Vec::new(),
             set_up: false,
+            team: Team::new(1),
         })
     }
 
@@ -184,6 +189,10 @@ impl<C: Cohesion> System<C> {
 
     /// One time step.
     pub fn step(&mut self) {
+        let threads = rayon::current_num_threads();
+        if self.team.threads() != threads {
+            self.team = Team::new(threads);
+        }
         if !self.set_up {
             self.setup();
         }
@@ -198,10 +207,9 @@ impl<C: Cohesion> System<C> {
     /// The first half of a step (`nve/sphere` initial), block by block on
     /// the threads when the last neighbour build's blocks cover the
     /// particles, which then also tells whether a particle moved more than
-    /// skin/2 (`Some`); else on this thread (`None`: not tested). One
-    /// parallel region more per step keeps the pool's threads awake from
-    /// one region to the next (a thread idle too long sleeps, and waking it
-    /// costs more than the work here).
+    /// skin/2 (`Some`); else on this thread (`None`: not tested). It is a
+    /// region of the [`Team`] of its own, little work, but one gap less
+    /// for the helpers to wait through on this thread.
     fn initial(&mut self) -> Option<bool> {
         let blocks = self.neighbors.blocks().blocks();
         let n = self.particles.len();
@@ -209,12 +217,12 @@ impl<C: Cohesion> System<C> {
             self.integrator.initial(&mut self.particles);
             return None;
         }
-        let (nve, neighbors) = (self.integrator, &self.neighbors);
+        let (nve, neighbors, team) = (self.integrator, &self.neighbors, &mut self.team);
         let Particles { x, v, omega, f, torque, radius, mass, .. } = &mut self.particles;
         let (f, torque, radius, mass) = (&f[..], &torque[..], &radius[..], &mass[..]);
         let moved = AtomicBool::new(false);
         let slots = (Cut(Kind::Particle, &mut x[..]), Cut(Kind::Particle, &mut v[..]), Cut(Kind::Particle, &mut omega[..]));
-        run_blocks(blocks, slots, &|_, block: &Block, (Cut(_, x), Cut(_, v), Cut(_, omega))| {
+        run_blocks_on(team, blocks, slots, &|_, block: &Block, (Cut(_, x), Cut(_, v), Cut(_, omega))| {
             let mut far = false;
             for (l, k) in block.particles.clone().enumerate() {
                 nve.initial_one(Motion { x: &mut x[l], v: &mut v[l], omega: &mut omega[l], f: f[k], torque: torque[k], radius: radius[k], mass: mass[k] });
@@ -396,22 +404,32 @@ impl<C: Cohesion> System<C> {
             Cut(Kind::Pair, &mut self.pair_samples[..]),
             Cut(Kind::Cross, &mut self.cross_out[..]),
         );
-        let walls = &mut self.walls;
-        rayon::join(
-            || {
-                run_blocks(blocks, slots, &|_, block: &Block, (Cut(_, history), Cut(_, touching), Cut(_, samples), Cut(_, out))| {
-                    for (c, &p) in cut.cross_pairs(block).iter().enumerate() {
-                        let k = p as usize - block.pairs.start;
-                        out[c] = state.contact(&particles, 0, pairs[p as usize], &mut history[k], &mut touching[k], samples.get_mut(k));
+        let cross = |block: &Block, (Cut(_, history), Cut(_, touching), Cut(_, samples), Cut(_, out)): (Cut<_>, Cut<bool>, Cut<_>, Cut<_>)| {
+            for (c, &p) in cut.cross_pairs(block).iter().enumerate() {
+                let k = p as usize - block.pairs.start;
+                out[c] = state.contact(&particles, 0, pairs[p as usize], &mut history[k], &mut touching[k], samples.get_mut(k));
+            }
+        };
+        let (walls, team) = (&mut self.walls, &mut self.team);
+        if team.threads() == 1 || blocks.len() > MAX_TEAM_BLOCKS || walls.len() > MAX_TEAM_BLOCKS {
+            rayon::join(
+                || run_blocks(blocks, slots, &|_, block: &Block, s| cross(block, s)),
+                || {
+                    for (w, wall) in walls.iter_mut().enumerate() {
+                        wall.evaluate(particles, dt, update, w, record, true);
                     }
-                })
-            },
-            || {
-                for (w, wall) in walls.iter_mut().enumerate() {
-                    wall.evaluate(particles, dt, update, w, record);
-                }
-            },
-        );
+                },
+            );
+        } else {
+            // Tasks: each wall (on its own thread, unforked), then each
+            // block's cross pairs.
+            let n_walls = walls.len();
+            let (wall_cells, cross_cells) = (cells(walls.iter_mut()), block_cells(blocks, slots));
+            team.run(n_walls + blocks.len(), &|k| match k.checked_sub(n_walls) {
+                None => take(&wall_cells[k]).evaluate(particles, dt, update, k, record, false),
+                Some(b) => cross(&blocks[b], take(&cross_cells[b])),
+            });
+        }
         // Region 2: each block's particles in pair order (the previous
         // block's cross pairs, j side, then the block's own pairs), then
         // the walls and the body forces.
@@ -421,7 +439,7 @@ impl<C: Cohesion> System<C> {
             (Cut(Kind::Particle, &mut f[..]), Cut(Kind::Particle, &mut torque[..]), Cut(Kind::Particle, &mut v[..]), Cut(Kind::Particle, &mut omega[..])),
             (Cut(Kind::Pair, &mut self.pair_history[..]), Cut(Kind::Pair, &mut self.pair_touching[..]), Cut(Kind::Pair, &mut self.pair_samples[..])),
         );
-        run_blocks(blocks, slots, &|b, block: &Block, ((Cut(_, f), Cut(_, t), Cut(_, v), Cut(_, omega)), (Cut(_, history), Cut(_, touching), Cut(_, samples)))| {
+        run_blocks_on(&mut self.team, blocks, slots, &|b, block: &Block, ((Cut(_, f), Cut(_, t), Cut(_, v), Cut(_, omega)), (Cut(_, history), Cut(_, touching), Cut(_, samples)))| {
             let (base, own) = (block.particles.start, block.particles.clone());
             let n = own.len();
             let (f, t, v, omega) = (&mut f[..n], &mut t[..n], &mut v[..n], &mut omega[..n]);
@@ -750,6 +768,7 @@ mod tests {
             }
             let cut = sys.neighbors.blocks();
             assert!(cut.blocks().len() >= 4 && cut.cross_count() > 100, "several blocks and cross pairs");
+            assert_eq!(sys.team.threads(), 2, "the regions run on a team of the pool's 2 threads");
             let mut reference = sys.clone();
             sys.particles.f.fill(Vec3::new(1.0, 2.0, 3.0));
             sys.particles.torque.fill(Vec3::new(3.0, 2.0, 1.0));
@@ -772,7 +791,7 @@ mod tests {
             }
             let n = p.len();
             for (w, wall) in reference.walls.iter_mut().enumerate() {
-                wall.evaluate(p.state(), reference.integrator.dt, true, w, false);
+                wall.evaluate(p.state(), reference.integrator.dt, true, w, false, true);
                 wall.add_to(0..n, &mut p.f, &mut p.torque);
             }
             let g = reference.gravity;
@@ -809,6 +828,7 @@ mod tests {
                 }
                 // One thread gets one block; two get several, whose cross
                 // pairs take the two-pass path.
+                assert_eq!(sys.team.threads(), threads);
                 let blocks = sys.neighbors.blocks();
                 if threads == 1 {
                     assert_eq!(blocks.blocks().len(), 1);

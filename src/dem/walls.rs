@@ -312,8 +312,10 @@ impl<C: Cohesion> Wall<C> {
     /// `w` in the recorded samples; a sample is kept only when `record`).
     /// `update` advances the histories (false in the set-up pass). The
     /// outcomes wait in the candidates for [`Wall::add_to`] and
-    /// [`Wall::settle_load`].
-    pub(crate) fn evaluate(&mut self, state: ParticleState<'_>, dt: f64, update: bool, w: usize, record: bool) {
+    /// [`Wall::settle_load`]. `fork`: a wall with many candidates may
+    /// share them out on the rayon pool (false on a team's thread, which
+    /// is no pool's).
+    pub(crate) fn evaluate(&mut self, state: ParticleState<'_>, dt: f64, update: bool, w: usize, record: bool, fork: bool) {
         let (shape, law, velocity, motion) = (&self.shape, &self.law, self.velocity, self.moved_by);
         let contacts_of = |slots: &mut [Slot<C::History>]| {
             let k = slots[0].particle as usize;
@@ -350,7 +352,7 @@ impl<C: Cohesion> Wall<C> {
         // cylinder of a small bed) runs them on this thread, sparing the
         // fork and join of a parallel loop.
         let same_particle = |a: &Slot<C::History>, b: &Slot<C::History>| a.particle == b.particle;
-        if self.slots.len() < PARALLEL_MIN_SLOTS {
+        if !fork || self.slots.len() < PARALLEL_MIN_SLOTS {
             self.slots.chunk_by_mut(same_particle).for_each(contacts_of);
         } else {
             self.slots.par_chunk_by_mut(same_particle).for_each(contacts_of);
