@@ -190,7 +190,7 @@ impl<C: Cohesion> System<C> {
     /// One time step.
     pub fn step(&mut self) {
         let threads = rayon::current_num_threads();
-        if self.team.threads() != threads {
+        if self.team.requested() != threads {
             self.team = Team::new(threads);
         }
         if !self.set_up {

@@ -82,7 +82,7 @@ impl Shared {
             // The job stays valid until `done` counts this task.
             let job = self.job.lock().unwrap_or_else(|e| e.into_inner()).expect("a claimed task has a job");
             if let Err(p) = catch_unwind(AssertUnwindSafe(|| job(k))) {
-                self.panic.lock().unwrap_or_else(|e| e.into_inner()).get_or_insert(p);
+                keep_first(&mut self.panic.lock().unwrap_or_else(|e| e.into_inner()), p);
             }
             self.done.fetch_add(1, Ordering::Release);
         }
@@ -117,6 +117,16 @@ impl Shared {
     }
 }
 
+/// Keep the first panic's payload; a later one is forgotten, not
+/// dropped (a payload's drop may panic in turn).
+fn keep_first(slot: &mut Option<Box<dyn Any + Send>>, p: Box<dyn Any + Send>) {
+    if slot.is_none() {
+        *slot = Some(p);
+    } else {
+        std::mem::forget(p);
+    }
+}
+
 /// A wait on an atomic: spinning for [`BUSY`], then yielding the core
 /// between looks.
 struct Backoff {
@@ -148,6 +158,9 @@ impl Backoff {
 /// The team: the calling thread and its helpers, started at the first
 /// run with more than one task.
 pub struct Team {
+    /// The threads asked for, and those the team has (fewer when a
+    /// helper could not be started).
+    requested: usize,
     threads: usize,
     shared: Arc<Shared>,
     helpers: Vec<JoinHandle<()>>,
@@ -168,7 +181,7 @@ impl Team {
             wake: Condvar::new(),
             stop: AtomicBool::new(false),
         };
-        Team { threads: threads.max(1), shared: Arc::new(shared), helpers: Vec::new(), run: 0 }
+        Team { requested: threads.max(1), threads: threads.max(1), shared: Arc::new(shared), helpers: Vec::new(), run: 0 }
     }
 
     /// Threads in the team, the caller included.
@@ -176,15 +189,22 @@ impl Team {
         self.threads
     }
 
+    /// The threads the team was made for.
+    pub fn requested(&self) -> usize {
+        self.requested
+    }
+
     /// Run `work(k)` for every k in 0..`tasks`, each once, on the team's
     /// threads; returns when all are done. A panic of a task is raised
     /// here, after every task has ended.
     pub fn run(&mut self, tasks: usize, work: &(dyn Fn(usize) + Sync)) {
+        if self.threads > 1 && tasks > 1 {
+            self.start_helpers();
+        }
         if self.threads == 1 || tasks <= 1 || tasks > MAX_TASKS {
             (0..tasks).for_each(work);
             return;
         }
-        self.start_helpers();
         let shared = &*self.shared;
         // SAFETY: the job is only called for tasks claimed in this run, and
         // this function returns (or unwinds) only after `done` has counted
@@ -193,32 +213,36 @@ impl Team {
         let job: Job = unsafe { std::mem::transmute::<&(dyn Fn(usize) + Sync), Job>(work) };
         *shared.job.lock().unwrap_or_else(|e| e.into_inner()) = Some(job);
         shared.done.store(0, Ordering::Relaxed);
-        self.run += 1;
+        // The run's number fills 32 bits of the claim word (0 is no run's).
+        self.run = if self.run == u64::from(u32::MAX) { 1 } else { self.run + 1 };
         shared.claim.store(self.run << 32 | (tasks as u64) << 16, Ordering::SeqCst);
         if shared.parked.load(Ordering::SeqCst) > 0 {
             let _guard = shared.park.lock().unwrap_or_else(|e| e.into_inner());
             shared.wake.notify_all();
         }
-        let own = catch_unwind(AssertUnwindSafe(|| {
-            while let Some(k) = shared.claim(self.run) {
-                let ended = catch_unwind(AssertUnwindSafe(|| work(k)));
-                shared.done.fetch_add(1, Ordering::Release);
-                if let Err(p) = ended {
-                    resume_unwind(p);
-                }
+        // The caller claims tasks until none is left, past a panic of its
+        // own, so the run ends even without a helper.
+        let mut own = None;
+        while let Some(k) = shared.claim(self.run) {
+            if let Err(p) = catch_unwind(AssertUnwindSafe(|| work(k))) {
+                keep_first(&mut own, p);
             }
-        }));
-        // Tasks still running on helpers end here; a claim after the last
-        // task finds none left.
+            shared.done.fetch_add(1, Ordering::Release);
+        }
+        // Tasks still running on helpers end here.
         let mut wait = Backoff::new();
         while shared.done.load(Ordering::Acquire) < tasks {
             wait.pause(Duration::MAX);
         }
         *shared.job.lock().unwrap_or_else(|e| e.into_inner()) = None;
-        if let Err(p) = own {
+        let helpers = shared.panic.lock().unwrap_or_else(|e| e.into_inner()).take();
+        if let Some(p) = own {
+            if let Some(h) = helpers {
+                std::mem::forget(h);
+            }
             resume_unwind(p);
         }
-        if let Some(p) = shared.panic.lock().unwrap_or_else(|e| e.into_inner()).take() {
+        if let Some(p) = helpers {
             resume_unwind(p);
         }
     }
@@ -255,7 +279,7 @@ impl Drop for Team {
 impl Clone for Team {
     /// A new team of as many threads (its helpers start at its first run).
     fn clone(&self) -> Team {
-        Team::new(self.threads)
+        Team::new(self.requested)
     }
 }
 
@@ -319,6 +343,17 @@ mod tests {
         }));
         assert!(outcome.is_err());
         assert_eq!(ended.load(Ordering::Relaxed), 15);
+        // Two panics in one run (whichever threads take them) leave none
+        // behind for the next run.
+        let twice = catch_unwind(AssertUnwindSafe(|| {
+            team.run(16, &|k| {
+                std::thread::sleep(Duration::from_micros(100));
+                if k < 2 {
+                    panic!("task {k}");
+                }
+            })
+        }));
+        assert!(twice.is_err());
         // The team still works.
         let hits = AtomicUsize::new(0);
         team.run(4, &|_| {
