@@ -168,6 +168,7 @@ pub fn run_blocks_on<S: SplitSlots, W>(team: &mut Team, blocks: &[Block], slots:
 where
     W: Fn(usize, &Block, S) + Sync,
 {
+    // One thread needs no cells (rayon's join then runs in order).
     if team.threads() == 1 || blocks.len() > MAX_TEAM_BLOCKS {
         return run_blocks(blocks, slots, work);
     }
@@ -192,10 +193,11 @@ pub fn block_cells<S: SplitSlots>(blocks: &[Block], slots: S) -> [Mutex<Option<S
     cells
 }
 
-/// `items` in cells 0, 1, … (at most [`MAX_TEAM_BLOCKS`]; more are left
-/// out), for [`take`] on a team's threads.
-pub fn cells<T>(items: impl IntoIterator<Item = T>) -> [Mutex<Option<T>>; MAX_TEAM_BLOCKS] {
-    let mut items = items.into_iter();
+/// `items` in cells 0, 1, … (at most [`MAX_TEAM_BLOCKS`]), for [`take`]
+/// on a team's threads.
+pub fn cells<T>(items: impl ExactSizeIterator<Item = T>) -> [Mutex<Option<T>>; MAX_TEAM_BLOCKS] {
+    assert!(items.len() <= MAX_TEAM_BLOCKS, "{} items, at most {MAX_TEAM_BLOCKS}", items.len());
+    let mut items = items;
     std::array::from_fn(|_| Mutex::new(items.next()))
 }
 

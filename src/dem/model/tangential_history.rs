@@ -56,21 +56,16 @@ impl TangentialHistory {
         let mut ft = Vec3::new(-(kt * shear.x), -(kt * shear.y), -(kt * shear.z));
         let ft_friction = input.friction * input.force_n.abs();
         // k_t |ξ| > μ|F_n|, compared squared: the root only where it slides.
+        // Past this test k_t ≠ 0 and |ξ| > 0, so the ratio is defined.
         if kt * kt * shrmag_sq > ft_friction * ft_friction {
-            let shrmag = shrmag_sq.sqrt();
-            let ft_shear = kt * shrmag;
-            if shrmag != 0.0 {
-                let ratio = ft_friction / ft_shear;
-                ft.x *= ratio;
-                ft.y *= ratio;
-                ft.z *= ratio;
-                if update {
-                    shear.x = -ft.x / kt;
-                    shear.y = -ft.y / kt;
-                    shear.z = -ft.z / kt;
-                }
-            } else {
-                ft = Vec3::ZERO;
+            let ratio = ft_friction / (kt * shrmag_sq.sqrt());
+            ft.x *= ratio;
+            ft.y *= ratio;
+            ft.z *= ratio;
+            if update {
+                shear.x = -ft.x / kt;
+                shear.y = -ft.y / kt;
+                shear.z = -ft.z / kt;
             }
         } else {
             ft.x -= input.gamma_t * input.vt.x;
