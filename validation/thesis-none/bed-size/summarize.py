@@ -77,6 +77,56 @@ fit(runs, "all runs")
 fit([r for r in runs if r["particles"] >= 2000], "beds of 2 000 particles or more")
 ys = [r["tau"] for r in runs]
 
+# Variants on the same conditioned beds, seed by seed: hN-sS is the scene
+# nN with a narrower head (`geometry.head_diameter_m`), tN-sS with a longer
+# pre-shear (`shear.pre_shear_min_travel_d`), each with its fill and
+# conditioning reused from nN-sS. Where the stage files are still in DIR, the
+# pre-shear's τ = 3T/(2πR³) over tenths of its forward rotation and the head's
+# height come from shear_pre/series.txt (step time target fz tz z omega phase).
+VARIANTS = {"h": "narrower head", "t": "longer pre-shear"}
+
+def trace(run_dir, head_radius_m):
+    path = os.path.join(run_dir, "shear_pre", "series.txt")
+    if not os.path.exists(path):
+        return None
+    rows = [list(map(float, l.split())) for l in open(path) if not l.startswith("#")]
+    turning = [r for r in rows if r[6] != 0.0 and r[7] == 0.0]  # phase 0 turning (phase 2 turns back)
+    tau = [3 * abs(r[4]) / (2 * math.pi * head_radius_m ** 3) / 1e3 for r in turning]
+    k = max(1, len(tau) // 10)
+    tenths = [statistics.mean(tau[i * k:(i + 1) * k]) for i in range(len(tau) // k)][:10]
+    return tenths, 1e3 * turning[0][5], 1e3 * turning[-1][5], statistics.mean(tau[len(tau) // 2:])
+
+def variant_row(n, seed, label, run_dir):
+    r = json.load(open(os.path.join(run_dir, "responses.json")))
+    g = r["details"]["geometry"]
+    gap = (g["vessel_radius_m"] - g["head_radius_m"]) / g["d_min_m"]
+    outcome = r["status"] + "".join(f": {f['message'][:60]}…" for f in r["failures"])
+    tau = f"{r['responses']['pre_shear_stress']:.3f}" if "pre_shear_stress" in r["responses"] else "–"
+    t = trace(run_dir, g["head_radius_m"])
+    tenths, heights, half = (" ".join(f"{x:.2f}" for x in t[0]), f"{t[1]:.3f} → {t[2]:.3f}", f"{t[3]:.3f}") if t else ("(stage files not kept)", "", "")
+    print(f"| {n} | {seed} | {label} | {gap:.2f} | {outcome} | {tau} | {half} | {tenths} | {heights} |")
+    return t[3] if t else None
+
+for prefix, title in VARIANTS.items():
+    found = sorted(glob.glob(os.path.join(here, f"{prefix}*-s*", "responses.json")))
+    if not found:
+        continue
+    print(f"\n## Variant on the same beds: {title}\n")
+    print("| requested | seed | run | head–wall gap [d_min] | outcome | pre_shear_stress [kPa] | mean τ over the second half [kPa] | τ over the pre-shear's tenths [kPa] | head height, start → end [mm] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    halves = {"as shipped": [], title: []}
+    for path in found:
+        n, seed = map(int, re.search(prefix + r"(\d+)-s(\d+)", path).groups())
+        base = os.path.join(here, f"n{n}-s{seed}")
+        if os.path.exists(os.path.join(base, "responses.json")):
+            for label, run_dir in (("as shipped", base), (title, os.path.dirname(path))):
+                halves[label].append(variant_row(n, seed, label, run_dir))
+    for label, v in halves.items():
+        v = [x for x in v if x is not None]
+        if len(v) > 1:
+            m, sd, se = stats(v)
+            print(f"\n{label}: mean τ over the second half of the forward rotation {m:.3f} ± {se:.3f} kPa, SD over seeds {sd:.3f}.")
+
 # LIGGGHTS beside it, from the committed sweeps: the thesis-none centre
 # points, and the 1 200-particle friction pair (μ 0.10 and 0.15, 8 seeds
 # each; their mean stands for μ 0.125 if the effect is linear there).
