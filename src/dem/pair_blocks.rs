@@ -195,9 +195,8 @@ pub fn block_cells<S: SplitSlots>(blocks: &[Block], slots: S) -> [Mutex<Option<S
 
 /// `items` in cells 0, 1, … (at most [`MAX_TEAM_BLOCKS`]), for [`take`]
 /// on a team's threads.
-pub fn cells<T>(items: impl ExactSizeIterator<Item = T>) -> [Mutex<Option<T>>; MAX_TEAM_BLOCKS] {
+pub fn cells<T>(mut items: impl ExactSizeIterator<Item = T>) -> [Mutex<Option<T>>; MAX_TEAM_BLOCKS] {
     assert!(items.len() <= MAX_TEAM_BLOCKS, "{} items, at most {MAX_TEAM_BLOCKS}", items.len());
-    let mut items = items;
     std::array::from_fn(|_| Mutex::new(items.next()))
 }
 

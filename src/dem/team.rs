@@ -198,10 +198,12 @@ impl Team {
     /// threads; returns when all are done. A panic of a task is raised
     /// here, after every task has ended.
     pub fn run(&mut self, tasks: usize, work: &(dyn Fn(usize) + Sync)) {
-        if self.threads > 1 && tasks > 1 {
+        let parallel = tasks > 1 && tasks <= MAX_TASKS;
+        if parallel {
+            // May leave the team fewer threads (a helper not started).
             self.start_helpers();
         }
-        if self.threads == 1 || tasks <= 1 || tasks > MAX_TASKS {
+        if self.threads == 1 || !parallel {
             (0..tasks).for_each(work);
             return;
         }
@@ -235,14 +237,11 @@ impl Team {
             wait.pause(Duration::MAX);
         }
         *shared.job.lock().unwrap_or_else(|e| e.into_inner()) = None;
-        let helpers = shared.panic.lock().unwrap_or_else(|e| e.into_inner()).take();
-        if let Some(p) = own {
-            if let Some(h) = helpers {
-                std::mem::forget(h);
-            }
-            resume_unwind(p);
+        // The caller's own panic first, else a helper's.
+        if let Some(h) = shared.panic.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            keep_first(&mut own, h);
         }
-        if let Some(p) = helpers {
+        if let Some(p) = own {
             resume_unwind(p);
         }
     }
