@@ -11,6 +11,10 @@ import csv, glob, json, math, os, re, statistics, sys
 here = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
 EQ14_CENTRE = 1.61  # kPa, Eq. 14 at the centre point (spec §6)
 
+def gap_d(geometry):
+    """The head–wall gap in smallest diameters."""
+    return (geometry["vessel_radius_m"] - geometry["head_radius_m"]) / geometry["d_min_m"]
+
 runs = []
 for path in sorted(glob.glob(os.path.join(here, "n*-s*", "responses.json"))):
     n, seed = map(int, re.search(r"n(\d+)-s(\d+)", path).groups())
@@ -22,7 +26,7 @@ for path in sorted(glob.glob(os.path.join(here, "n*-s*", "responses.json"))):
     runs.append({
         "n": n, "seed": seed, "particles": d["bed"]["particles"],
         "vessel_d_mm": 2e3 * d["geometry"]["vessel_radius_m"],
-        "gap_d": (d["geometry"]["vessel_radius_m"] - d["geometry"]["head_radius_m"]) / d["geometry"]["d_min_m"],
+        "gap_d": gap_d(d["geometry"]),
         "tau": r["responses"]["pre_shear_stress"], "slope": r["responses"]["yield_slope"],
         "tau0": r["responses"]["yield_intercept"], "rho": r["responses"]["bulk_density"],
         "pinch": cond["max_vessel_overlap_d"] or 0.0,
@@ -52,7 +56,7 @@ for n in sizes:
     s, _, sse = stats([r["slope"] for r in g])
     rho, _, rse = stats([r["rho"] for r in g])
     p = statistics.mean(r["particles"] for r in g)
-    points.append((p, t, se, [r["tau"] for r in g]))
+    points.append((p, t, se))
     print(f"| {n} | {len(g)} | {p:.0f} | {t:.3f} ± {se:.3f} | {statistics.median(r['tau'] for r in g):.3f} | {sd:.3f} | {t / EQ14_CENTRE:.2f} | {s:.3f} ± {sse:.3f} | {rho:.1f} ± {rse:.1f} |")
 
 # Least squares of τ_pre on N^(-1/3) (a boundary layer of fixed thickness
@@ -75,7 +79,6 @@ def fit(sel, label):
 print()
 fit(runs, "all runs")
 fit([r for r in runs if r["particles"] >= 2000], "beds of 2 000 particles or more")
-ys = [r["tau"] for r in runs]
 
 # Variants on the same conditioned beds, seed by seed: hN-sS is the scene
 # nN with a narrower head (`geometry.head_diameter_m`), tN-sS with a longer
@@ -99,12 +102,11 @@ def trace(run_dir, head_radius_m):
 def variant_row(n, seed, label, run_dir):
     r = json.load(open(os.path.join(run_dir, "responses.json")))
     g = r["details"]["geometry"]
-    gap = (g["vessel_radius_m"] - g["head_radius_m"]) / g["d_min_m"]
     outcome = r["status"] + "".join(f": {f['message'][:60]}…" for f in r["failures"])
     tau = f"{r['responses']['pre_shear_stress']:.3f}" if "pre_shear_stress" in r["responses"] else "–"
     t = trace(run_dir, g["head_radius_m"])
     tenths, heights, half = (" ".join(f"{x:.2f}" for x in t[0]), f"{t[1]:.3f} → {t[2]:.3f}", f"{t[3]:.3f}") if t else ("(stage files not kept)", "", "")
-    print(f"| {n} | {seed} | {label} | {gap:.2f} | {outcome} | {tau} | {half} | {tenths} | {heights} |")
+    print(f"| {n} | {seed} | {label} | {gap_d(g):.2f} | {outcome} | {tau} | {half} | {tenths} | {heights} |")
     return t[3] if t else None
 
 for prefix, title in VARIANTS.items():
@@ -149,6 +151,7 @@ for label, rows in (("1 200 requested, μ 0.10 and 0.15 (`../friction-1200/condi
 # Figure: τ_pre against particles (log axis), each run and each size's mean ± SE.
 W, H, L, R, T, B = 560, 360, 70, 20, 20, 50
 pmin, pmax = min(r["particles"] for r in runs) / 1.3, max(r["particles"] for r in runs) * 1.3
+ys = [r["tau"] for r in runs]
 ymin = min(min(ys), EQ14_CENTRE) - 0.1
 ymax = max(max(ys), EQ14_CENTRE) + 0.1
 X = lambda p: L + (W - L - R) * (math.log(p) - math.log(pmin)) / (math.log(pmax) - math.log(pmin))
@@ -169,7 +172,7 @@ for r in runs:
 for p, t, se in liggghts:
     svg.append(f'<line x1="{X(p) + 6:.1f}" y1="{Y(t - se):.1f}" x2="{X(p) + 6:.1f}" y2="{Y(t + se):.1f}" stroke="#c60" stroke-width="2"/>'
                f'<circle cx="{X(p) + 6:.1f}" cy="{Y(t):.1f}" r="4.5" fill="none" stroke="#c60" stroke-width="2"/>')
-for p, t, se, _ in points:
+for p, t, se in points:
     svg.append(f'<line x1="{X(p):.1f}" y1="{Y(t - se):.1f}" x2="{X(p):.1f}" y2="{Y(t + se):.1f}" stroke="#036" stroke-width="2"/>'
                f'<rect x="{X(p) - 4:.1f}" y="{Y(t) - 4:.1f}" width="8" height="8" fill="#036"/>')
 svg.append(f'<text x="{(L + W - R) / 2}" y="{H - 12}" text-anchor="middle">particles after the split (log)</text>')
