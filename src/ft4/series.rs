@@ -13,7 +13,7 @@ use crate::deck::Manifest;
 use crate::parse::Table;
 use crate::responses::series::columns;
 use crate::responses::{
-    DriftReference, ExtractOptions, ResponseError, StageSeries, SteadyCriterion, SteadyWindow, normal_stress_series_pa, shear_stress_series_pa,
+    DriftReference, ExtractOptions, ReadingWindow, ResponseError, StageSeries, SteadyCriterion, SteadyWindow, normal_stress_series_pa, shear_stress_series_pa,
 };
 
 /// A stage's series table with the tool radius and torque factor k
@@ -123,6 +123,9 @@ pub fn options_at(manifest: &Manifest, scene: &Scene, dt_s: f64) -> ExtractOptio
         min_samples: 20,
         reference: DriftReference::Scale(manifest.geometry.vessel_height_m),
     });
+    let s = &scene.shear;
+    let read_s = s.pre_shear_read_s(scene.material.diameter_m, scene.geometry.blade_inner_radius_fraction);
+    o.pre_shear_reading = read_s.map(|seconds| ReadingWindow { seconds, travel_d: s.pre_shear_read_travel_d });
     o
 }
 

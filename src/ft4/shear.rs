@@ -47,13 +47,9 @@ fn plan_pre_shear(p: &mut Planner) -> Result<(), DeckError> {
     c.insert("relax_windows", &s.relax_windows);
     let inner = p.scene.geometry.blade_inner_radius_fraction;
     let min_windows = s.pre_shear_min_windows(p.scene.material.diameter_m, n.window_steps, p.stage_dt_s("shear_pre"), inner);
-    if min_windows + n.steady_windows > 2 * n.max_windows {
-        return Err(DeckError::Scene(format!(
-            "shear.pre_shear_min_travel_d = {} d needs {min_windows} pre-shear windows at {} m/s, more than the pre-shear cap 2·max_windows = {} leaves for the {} steady windows; raise numerics.max_windows or lower the travel",
-            s.pre_shear_min_travel_d, s.tip_speed_m_s, 2 * n.max_windows, n.steady_windows
-        )));
-    }
+    let max_windows = crate::config::scene::ShearTest::pre_shear_max_windows(min_windows, n.max_windows);
     c.insert("preshear_min_windows", &min_windows);
+    c.insert("preshear_max_windows", &max_windows);
     // Critical state: τ and the head height both steady over the steady windows.
     let steady = json!([
         {"q": "tauw", "scale": "abs(v_tauw)", "tol": n.steady_tolerance},
@@ -65,7 +61,7 @@ fn plan_pre_shear(p: &mut Planner) -> Result<(), DeckError> {
         kind: StageKind::ShearPre { sigma_pa: s.pre_shear_pa },
         depends_on: Some(p.start()?.stage.clone()),
         restart: Some(PRE_RESTART.into()),
-        max_steps: 3 * p.loop_cap_steps() + (1 + s.relax_windows as u64) * p.window_steps(),
+        max_steps: p.loop_cap_steps() + (max_windows + 1 + s.relax_windows) as u64 * p.window_steps(),
         reference_speed_m_s: s.tip_speed_m_s.max(p.tool_speed_m_s(s.pre_shear_pa)),
     };
     p.stage(spec, "shear_pre.tera", &c)

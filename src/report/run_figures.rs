@@ -71,7 +71,8 @@ pub fn circle_lines(circles: &[MohrCircle]) -> Vec<Vec<(f64, f64)>> {
 /// the Mohr analysis succeeded, the consolidation and UYS circles.
 pub fn shear_locus(path: &Path, t: &ShearTest) -> Result<(), FigureError> {
     let points = t.locus.points.iter().map(|p| (p.normal_stress_pa / KPA, p.shear_stress_pa / KPA)).collect();
-    let pre = (t.pre_shear.normal_stress_pa / KPA, t.pre_shear.steady.mean / KPA);
+    let (sigma_pre, tau_pre) = t.pre_shear_point_pa();
+    let pre = (sigma_pre / KPA, tau_pre / KPA);
     let circles = circle_lines(&t.mohr.iter().flat_map(|m| [m.consolidation_circle, m.uys_circle]).collect::<Vec<_>>());
     let (slope, tau0) = (t.locus.slope(), t.locus.intercept_pa() / KPA);
     let title = match &t.mohr {

@@ -33,6 +33,10 @@ pub struct ExtractOptions {
     /// (critical state: τ and the bed volume steady); `None`: not tested.
     /// Its window is replaced by the one τ was steady over.
     pub pre_shear_height: Option<SteadyCriterion>,
+    /// Read τ_pre and σ_pre as means over this trailing part of the
+    /// pre-shear rotation ([`PreShearReading`]); `None`: over the steady
+    /// window of τ.
+    pub pre_shear_reading: Option<ReadingWindow>,
     /// Every hold of the stage ended on the deck's own window-mean test (no
     /// loop reached its cap). A steady window that then fails the re-test
     /// on the printed samples, which scatter more than the deck's window
@@ -57,6 +61,7 @@ impl Default for ExtractOptions {
             set_point_tolerance: DEFAULT_SET_POINT_TOLERANCE,
             min_yield_points: None,
             pre_shear_height: None,
+            pre_shear_reading: None,
             deck_accepted: false,
         }
     }
@@ -176,11 +181,58 @@ pub struct MissingYieldPoint {
     pub reason: String,
 }
 
+/// The trailing part of a pre-shear rotation τ_pre is read over.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ReadingWindow {
+    /// Its length in simulated time \[s\] …
+    pub seconds: f64,
+    /// … and the travel at mid-blade radius that is \[nominal diameters\].
+    pub travel_d: f64,
+}
+
+/// τ_pre and σ_pre read as means over the last part of the pre-shear
+/// rotation ([`ReadingWindow`]), longer than the steady windows: past the
+/// bed's contraction τ wanders by several per cent over a fraction of a
+/// diameter of travel, so a short window samples one phase of it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PreShearReading {
+    /// The travel asked for \[d\].
+    pub travel_d: f64,
+    /// τ over the window: mean, batch-means standard error `mean_se`, and
+    /// drift (`drift_per_s` with its sign). The drift is reported, not
+    /// tested (its limit is infinite, `null` in JSON): over 1.5 d the wander
+    /// alone tilts the line by −15 to +17 % of the mean, both signs, in
+    /// seven measured runs, so one run's drift cannot tell a bed still
+    /// contracting; the mean signed drift over a sweep's seeds can. The
+    /// deck's steady windows at the end are what is tested.
+    pub shear: SteadyState,
+    /// Mean σ over the same window \[Pa\].
+    pub normal_stress_pa: f64,
+}
+
+/// Read τ and σ of the pre-shear series over window `w`.
+fn pre_shear_reading(series: &StageSeries, w: &ReadingWindow) -> Result<PreShearReading, ResponseError> {
+    let t = series.column(columns::TIME_S)?;
+    let criterion = SteadyCriterion {
+        window: SteadyWindow::LastSeconds(w.seconds),
+        max_relative_drift: f64::INFINITY,
+        min_samples: 20,
+        reference: DriftReference::Mean,
+    };
+    let what = format!("stage `{}` pre-shear reading over {} d", series.stage, w.travel_d);
+    let shear = steady_state_kept(&what, t, series.column(columns::SHEAR_STRESS_PA)?, &criterion)?;
+    let sigma = series.column(columns::NORMAL_STRESS_PA)?;
+    Ok(PreShearReading { travel_d: w.travel_d, shear, normal_stress_pa: mean(&sigma[shear.start_index..=shear.end_index]) })
+}
+
 /// Result of a shear-cell test.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ShearTest {
     /// Pre-shear stage (steady τ).
     pub pre_shear: SteadyStage,
+    /// τ_pre and σ_pre over the reading travel, when one is set
+    /// ([`ExtractOptions::pre_shear_reading`]).
+    pub pre_shear_reading: Option<PreShearReading>,
     /// The yield stages with a yield point; the locus goes through these.
     pub yield_stages: Vec<YieldStage>,
     /// The yield stages without one (only when
@@ -197,10 +249,26 @@ impl ShearTest {
     /// `pre_shear_stress` \[kPa\], `yield_slope` \[-\], `yield_intercept` \[kPa\].
     pub fn responses(&self) -> Vec<(ResponseKey, f64)> {
         vec![
-            (ResponseKey::PreShearStress, self.pre_shear.steady.mean / 1e3),
+            (ResponseKey::PreShearStress, self.pre_shear_point_pa().1 / 1e3),
             (ResponseKey::YieldSlope, self.locus.slope()),
             (ResponseKey::YieldIntercept, self.locus.intercept_kpa()),
         ]
+    }
+}
+
+impl ShearTest {
+    /// The pre-shear point (σ_pre, τ_pre) \[Pa\]: the reading's means, else
+    /// those of the steady window.
+    pub fn pre_shear_point_pa(&self) -> (f64, f64) {
+        pre_shear_point_pa(&self.pre_shear, self.pre_shear_reading.as_ref())
+    }
+}
+
+/// (σ_pre, τ_pre) \[Pa\] of `reading`, else of `pre`'s steady window.
+fn pre_shear_point_pa(pre: &SteadyStage, reading: Option<&PreShearReading>) -> (f64, f64) {
+    match reading {
+        Some(r) => (r.normal_stress_pa, r.shear.mean),
+        None => (pre.normal_stress_pa, pre.steady.mean),
     }
 }
 
@@ -226,6 +294,7 @@ pub fn shear_test(
         let window = SteadyCriterion { window: SteadyWindow::LastSeconds(pre.steady.end_s - pre.steady.start_s), ..c };
         pre.height = Some(steady_of(&format!("stage `{}` head height", pre_shear.stage), t, z, &window, opts.deck_accepted)?);
     }
+    let reading = opts.pre_shear_reading.map(|w| pre_shear_reading(pre_shear, &w)).transpose()?;
     let required = opts.min_yield_points.unwrap_or(yields.len() + unavailable.len());
     let (mut stages, mut missing) = (Vec::new(), unavailable);
     for (s, target) in yields {
@@ -245,7 +314,7 @@ pub fn shear_test(
     }
     let points: Vec<YieldPoint> = stages.iter().map(|s| s.point).collect();
     let locus = yield_locus(&points)?;
-    let (sigma_pre, tau_pre) = (pre.normal_stress_pa, pre.steady.mean);
+    let (sigma_pre, tau_pre) = pre_shear_point_pa(&pre, reading.as_ref());
     let (mohr, mohr_note) = match MohrAnalysis::from_locus(&locus, sigma_pre, tau_pre) {
         Ok(m) => (Some(m), None),
         Err(first) => match mohr_analysis_on_locus(locus.slope(), locus.intercept_pa(), sigma_pre) {
@@ -258,6 +327,7 @@ pub fn shear_test(
     };
     Ok(ShearTest {
         pre_shear: pre,
+        pre_shear_reading: reading,
         yield_stages: stages,
         missing_yield_points: missing,
         locus,
@@ -362,6 +432,77 @@ mod tests {
         StageSeries::new(name, cols.into_iter().map(|(n, v)| (n.to_string(), v)).collect()).unwrap()
     }
 
+    /// Five yield stages peaking at τ = 0.6σ_k + 140 Pa, noise 0.5 % on τ and σ.
+    fn synthetic_yields(n: &mut Noise) -> Vec<(StageSeries, f64)> {
+        [2000.0, 1750.0, 1500.0, 1250.0, 1000.0]
+            .iter()
+            .map(|&s| {
+                let tau_y = 0.6 * s + 140.0;
+                let tt = times(600, 0.3);
+                let tau: Vec<f64> = tt.iter().map(|t| tau_y * (t / 0.1) * (1.0 - t / 0.1).exp()).collect();
+                let st = stage(
+                    &format!("yield_{s}"),
+                    vec![
+                        ("time_s", tt),
+                        ("normal_stress_pa", n.add(&[s; 600], 0.005 * s)),
+                        ("shear_stress_pa", n.add(&tau, 0.005 * tau_y)),
+                    ],
+                );
+                (st, s)
+            })
+            .collect()
+    }
+
+    /// Pre-shear τ wandering as DEM's does past the contraction:
+    /// 1840 + 100·sin(2πt/0.2) Pa over 2 s (2001 samples), noise 9.2 Pa; σ
+    /// 3000 Pa, noise 15 Pa. A 0.1 s steady window (half a period, from
+    /// t = 1.9 s, where the sine turns negative) reads the lower half wave,
+    /// 1840 − 2·100/π = 1776.3 Pa; the reading over the last 1 s (five periods)
+    /// averages the wave out: 1840 Pa within 4 SE of white noise over 1001
+    /// samples (4·9.2/√1001 = 1.16 Pa; the sine's leftover over 5 periods
+    /// on samples, one sample in 1001 counted twice, is < 0.1 Pa): 1.2 Pa.
+    /// The response, the Mohr point and σ_pre follow the reading. A 20 %
+    /// rise across the reading is reported with its sign, not refused:
+    /// 1840 to 2208 Pa, a drift of 368 Pa/s on the mean 2024 Pa, 0.2/1.1 =
+    /// 18.2 % across the window.
+    #[test]
+    fn pre_shear_reading_averages_a_wandering_tau_over_its_travel() {
+        let mut n = Noise::new(7);
+        let t = times(2001, 2.0);
+        let series = |tau: &dyn Fn(f64) -> f64, n: &mut Noise| {
+            stage(
+                "preshear",
+                vec![
+                    ("time_s", t.clone()),
+                    ("normal_stress_pa", n.add(&vec![3000.0; t.len()], 15.0)),
+                    ("shear_stress_pa", n.add(&t.iter().map(|&t| tau(t)).collect::<Vec<_>>(), 9.2)),
+                ],
+            )
+        };
+        let wave = series(&|t| 1840.0 + 100.0 * (2.0 * std::f64::consts::PI * t / 0.2).sin(), &mut n);
+        let yields = synthetic_yields(&mut n);
+        let mut opts = ExtractOptions { deck_accepted: true, ..ExtractOptions::default() };
+        opts.steady.window = SteadyWindow::LastSeconds(0.1);
+        let short = shear_test(&wave, 3000.0, &yields, Vec::new(), &opts).unwrap();
+        assert!(short.pre_shear_reading.is_none());
+        assert!((short.pre_shear.steady.mean - 1776.3).abs() < 4.0 * 9.2 / 10.0, "{:?}", short.pre_shear.steady);
+        opts.pre_shear_reading = Some(ReadingWindow { seconds: 1.0, travel_d: 1.5 });
+        let r = shear_test(&wave, 3000.0, &yields, Vec::new(), &opts).unwrap();
+        let reading = r.pre_shear_reading.as_ref().unwrap();
+        assert_eq!((reading.shear.samples, reading.travel_d), (1001, 1.5));
+        assert!((reading.shear.mean - 1840.0).abs() < 1.2, "{:?}", reading.shear);
+        assert!((reading.normal_stress_pa - 3000.0).abs() < 4.0 * 15.0 / 1001f64.sqrt());
+        assert!(reading.shear.mean_se.unwrap() > 0.0 && !reading.shear.over_limit);
+        assert_eq!(r.responses()[0].1, reading.shear.mean / 1e3);
+        assert_eq!(r.pre_shear_point_pa(), (reading.normal_stress_pa, reading.shear.mean));
+        assert_eq!(r.pre_shear, short.pre_shear, "the steady test itself is unchanged");
+        let rising = series(&|t| 1840.0 * (1.0 + 0.2 * (t - 1.0)), &mut n);
+        let r = shear_test(&rising, 3000.0, &yields, Vec::new(), &opts).unwrap();
+        let reading = r.pre_shear_reading.unwrap();
+        let s = reading.shear;
+        assert!((s.relative_drift - 0.2 / 1.1).abs() < 0.005 && (s.drift_per_s - 368.0).abs() < 2.0 && !s.over_limit, "{s:?}");
+    }
+
     /// A synthetic shear test on the locus τ = 0.6σ + 140 Pa: pre-shear at
     /// σ_pre = 3 kPa levelling off at τ_pre = 1840 Pa (100 Pa below the
     /// locus), five yield stages peaking at 0.6σ_k + 140. Noise 0.5 % on τ
@@ -391,23 +532,7 @@ mod tests {
                 ),
             ],
         );
-        let yields: Vec<(StageSeries, f64)> = [2000.0, 1750.0, 1500.0, 1250.0, 1000.0]
-            .iter()
-            .map(|&s| {
-                let tau_y = 0.6 * s + 140.0;
-                let tt = times(600, 0.3);
-                let tau: Vec<f64> = tt.iter().map(|t| tau_y * (t / 0.1) * (1.0 - t / 0.1).exp()).collect();
-                let st = stage(
-                    &format!("yield_{s}"),
-                    vec![
-                        ("time_s", tt),
-                        ("normal_stress_pa", n.add(&[s; 600], 0.005 * s)),
-                        ("shear_stress_pa", n.add(&tau, 0.005 * tau_y)),
-                    ],
-                );
-                (st, s)
-            })
-            .collect();
+        let yields = synthetic_yields(&mut n);
         let r = shear_test(&pre, 3000.0, &yields, Vec::new(), &ExtractOptions::default()).unwrap();
         assert!(
             (r.pre_shear.steady.mean - 1840.0).abs() < 4.0 * 9.2 / 20.0,

@@ -69,7 +69,7 @@ pub use compress::{
 };
 pub use error::ResponseError;
 pub use extract::{
-    CompressTest, ExtractOptions, MissingYieldPoint, ShearTest, SteadyStage, WallFrictionTest, YieldStage, compress_test,
+    CompressTest, ExtractOptions, MissingYieldPoint, PreShearReading, ReadingWindow, ShearTest, SteadyStage, WallFrictionTest, YieldStage, compress_test,
     shear_test,
     steady_stage, wall_friction_test, yield_stage,
 };

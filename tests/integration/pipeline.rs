@@ -317,8 +317,16 @@ fn smoke_scene_runs_all_three_tests_with_physical_sense() {
     }
     // pre-shear ratio
     let shear = &r["details"]["shear"];
-    let sigma_pre = shear["pre_shear"]["normal_stress_pa"].as_f64().unwrap();
-    let tau_pre = shear["pre_shear"]["steady"]["mean"].as_f64().unwrap();
+    // τ_pre is read over the last 1.5 d of the pre-shear (the default), a
+    // longer window than the steady one, with its batch-means error.
+    let reading = &shear["pre_shear_reading"];
+    assert_eq!(reading["travel_d"], 1.5, "{reading}");
+    let samples = |v: &Value| v["samples"].as_u64().unwrap();
+    assert!(samples(&reading["shear"]) > samples(&shear["pre_shear"]["steady"]), "{reading}");
+    assert!(reading["shear"]["mean_se"].as_f64().is_some_and(|se| se > 0.0 && se.is_finite()), "{reading}");
+    let sigma_pre = reading["normal_stress_pa"].as_f64().unwrap();
+    let tau_pre = reading["shear"]["mean"].as_f64().unwrap();
+    assert!((resp["pre_shear_stress"].as_f64().unwrap() - tau_pre / 1e3).abs() < 1e-9, "{resp}");
     let ratio = tau_pre / sigma_pre;
     assert!((0.2..=1.2).contains(&ratio), "τ_pre/σ_pre = {ratio}");
     // yield points increase with σ

@@ -341,13 +341,35 @@ mod tests {
     /// 7.904 µm) = 21.76 → 22 windows, as 1.5 d of tip travel; 0 d → 0.
     #[test]
     fn pre_shear_min_windows_by_hand() {
-        let s = scene("[shear]\ntip_speed_m_s = 0.01\npre_shear_min_travel_d = 0.86\n").unwrap().shear;
+        let s = scene("[shear]\ntip_speed_m_s = 0.01\npre_shear_min_travel_d = 0.86\npre_shear_read_travel_d = 0\n").unwrap().shear;
         assert_eq!(s.pre_shear_min_windows(200e-6, 2000, 6.873e-7, 0.15), 22);
         assert_eq!(s.pre_shear_min_windows(200e-6, 2000, 6.873e-7, 1.0), 13, "at the tip: 0.86·200/13.746 = 12.5");
-        let off = scene("[shear]\npre_shear_min_travel_d = 0\n").unwrap().shear;
+        let off = scene("[shear]\npre_shear_min_travel_d = 0\npre_shear_read_travel_d = 0\n").unwrap().shear;
         assert_eq!(off.pre_shear_min_windows(200e-6, 2000, 6.873e-7, 0.15), 0);
         let e = scene("[shear]\npre_shear_min_travel_d = -1\n").unwrap_err().to_string();
         assert!(e.contains("shear.pre_shear_min_travel_d") && e.contains("≥ 0"), "{e}");
+        // Default 3 d: 600 µm / 7.904 µm = 75.9 → 76 windows; the cap is
+        // 76 + 30 = 106 (above 2·30); 22 windows keep the old cap 60.
+        let d = scene("").unwrap().shear;
+        assert_eq!(d.pre_shear_min_windows(200e-6, 2000, 6.873e-7, 0.15), 76);
+        assert_eq!(ShearTest::pre_shear_max_windows(76, 30), 106);
+        assert_eq!(ShearTest::pre_shear_max_windows(22, 30), 60);
+    }
+
+    /// Hand value: the default reading, 1.5 d = 300 µm at mid-blade radius
+    /// (0.575·0.01 m/s with blades from 0.15 R), lasts 300e-6/5.75e-3 =
+    /// 0.052174 s; 0 reads the steady windows; a reading longer than the
+    /// minimum travel, or negative, is refused with the accepted range.
+    #[test]
+    fn pre_shear_reading_by_hand() {
+        let s = scene("").unwrap().shear;
+        assert!((s.pre_shear_read_s(200e-6, 0.15).unwrap() - 300e-6 / 5.75e-3).abs() < 1e-15);
+        let off = scene("[shear]\npre_shear_read_travel_d = 0\n").unwrap().shear;
+        assert_eq!(off.pre_shear_read_s(200e-6, 0.15), None);
+        for bad in ["pre_shear_read_travel_d = 3.5", "pre_shear_read_travel_d = -0.1", "pre_shear_min_travel_d = 1.0"] {
+            let e = scene(&format!("[shear]\n{bad}\n")).unwrap_err().to_string();
+            assert!(e.contains("shear.pre_shear_read_travel_d") && e.contains("must be in [0, pre_shear_min_travel_d"), "{bad}: {e}");
+        }
     }
 
     /// Hand value: 1 d = 200 µm of rim travel at 0.01 m/s over windows of

@@ -112,8 +112,22 @@ pub struct ShearTest {
     /// radius, 0.575 of the tip's with the default blade start) and pauses
     /// on the way; on 1 200-particle beds the drift test alone accepted such
     /// pauses (two of three seeds stopped at 0.9–1.0 d of tip travel with τ
-    /// 22–29 % below the seed that went on). 0 disables it.
+    /// 22–29 % below the seed that went on). Past it τ wanders by
+    /// ±0.1 kPa over about 0.3–0.5 d of travel (thesis centre point, 4 595
+    /// particles, `validation/thesis-none/bed-size/`), so the default 3 d
+    /// leaves room for the reading below after τ has stopped rising (≈ 1 d).
+    /// 0 disables it.
     pub pre_shear_min_travel_d: f64,
+    /// τ_pre and σ_pre are read as means over the last this-many nominal
+    /// diameters of travel at mid-blade radius, with a batch-means standard
+    /// error **\[decision\]**; at most `pre_shear_min_travel_d`. 0 reads them
+    /// over the deck's steady windows (`numerics.steady_windows`, about
+    /// 0.2 d) as before. Measured on five seeds (same bed-size study): the
+    /// mean over the last 1.5 d of a 3 d pre-shear scatters 0.025 kPa from
+    /// seed to seed, the steady windows' 0.127 kPa, and the readings'
+    /// batch-means errors (0.021 kPa) match the seed scatter.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub pre_shear_read_travel_d: f64,
     /// Pre-shear reaches critical state only when the head height is steady
     /// too: the least-squares drift of its window means over the steady
     /// windows below this fraction of the vessel height **\[decision\]**.
@@ -169,7 +183,26 @@ impl ShearTest {
     /// blades (from `inner_fraction`·R to R) move at v_mid = v·(1 + inner_fraction)/2
     /// for the tip speed v.
     pub fn pre_shear_min_windows(&self, diameter_m: f64, window_steps: usize, dt_s: f64, inner_fraction: f64) -> usize {
-        travel_windows(self.pre_shear_min_travel_d * diameter_m, self.tip_speed_m_s * 0.5 * (1.0 + inner_fraction), window_steps, dt_s)
+        travel_windows(self.pre_shear_min_travel_d * diameter_m, self.mid_blade_speed_m_s(inner_fraction), window_steps, dt_s)
+    }
+
+    /// Pre-shear speed at mid-blade radius, v·(1 + inner_fraction)/2, for
+    /// blades from `inner_fraction`·R to R at tip speed v [m/s].
+    pub fn mid_blade_speed_m_s(&self, inner_fraction: f64) -> f64 {
+        self.tip_speed_m_s * 0.5 * (1.0 + inner_fraction)
+    }
+
+    /// Duration of the pre-shear reading, `pre_shear_read_travel_d`·d at
+    /// mid-blade radius [s]; `None` when it is 0 (read over the steady windows).
+    pub fn pre_shear_read_s(&self, diameter_m: f64, inner_fraction: f64) -> Option<f64> {
+        (self.pre_shear_read_travel_d > 0.0).then(|| self.pre_shear_read_travel_d * diameter_m / self.mid_blade_speed_m_s(inner_fraction))
+    }
+
+    /// The pre-shear loop's window cap: twice `max_windows`, or the minimum
+    /// travel's windows and `max_windows` more for τ and the height to
+    /// settle, whichever is larger.
+    pub fn pre_shear_max_windows(min_windows: usize, max_windows: usize) -> usize {
+        (2 * max_windows).max(min_windows + max_windows)
     }
 }
 
@@ -188,7 +221,8 @@ impl Default for ShearTest {
             relax_windows: 1,
             scale_tip_speed: false,
             min_yield_points: None,
-            pre_shear_min_travel_d: 0.86,
+            pre_shear_min_travel_d: 3.0,
+            pre_shear_read_travel_d: 1.5,
             height_tolerance: 2e-3,
             torque_convention: TorqueConvention::Uniform,
         }

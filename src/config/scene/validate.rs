@@ -214,6 +214,15 @@ impl Scene {
             if !(s.pre_shear_min_travel_d >= 0.0 && s.pre_shear_min_travel_d.is_finite()) {
                 return self.bad("shear.pre_shear_min_travel_d", format!("{} must be ≥ 0 (particle diameters)", s.pre_shear_min_travel_d));
             }
+            if !(s.pre_shear_read_travel_d >= 0.0 && s.pre_shear_read_travel_d <= s.pre_shear_min_travel_d) {
+                return self.bad(
+                    "shear.pre_shear_read_travel_d",
+                    format!(
+                        "{} must be in [0, pre_shear_min_travel_d = {}] particle diameters: the reading covers travel the pre-shear is sure to have made (0: read over the steady windows)",
+                        s.pre_shear_read_travel_d, s.pre_shear_min_travel_d
+                    ),
+                );
+            }
             if let Some(m) = s.min_yield_points.filter(|m| !(2..=s.yield_pa.len()).contains(m)) {
                 return self.bad("shear.min_yield_points", format!("{m} must be in [2, {}] (the number of yield_pa)", s.yield_pa.len()));
             }

@@ -209,6 +209,7 @@ pub struct ShearPre {
     pub omega: f64,
     pub relax_windows: usize,
     pub preshear_min_windows: u64,
+    pub preshear_max_windows: u64,
     pub preshear_steady: Vec<Steadiness>,
 }
 

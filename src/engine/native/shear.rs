@@ -19,8 +19,8 @@ pub fn pre<C: Cohesion>(run: &mut StageRun<C>, p: &ShearPre, head_stl: &str, law
     ctl.set(p.pre_shear_pa, p.vmax);
     hold(run, &mut ctl, "consolidate", &[], HoldLimits { max_windows: c.max_windows, min_windows: 0, span: 1 })?;
     ctl.spin = Spin::At(p.omega);
-    // Up to twice the usual cap, and not before the minimum travel.
-    let limits = HoldLimits { max_windows: 2 * c.max_windows, min_windows: p.preshear_min_windows, span: c.steady_windows };
+    // Not before the minimum travel, and up to the deck's cap.
+    let limits = HoldLimits { max_windows: p.preshear_max_windows, min_windows: p.preshear_min_windows, span: c.steady_windows };
     hold(run, &mut ctl, "preshear", &p.preshear_steady, limits)?;
     // T_ref: the last window's mean torque (the deck's `f_sw[2]`).
     ctl.spin = Spin::Relax { omega: p.omega, tz_ref: ctl.last_tz_n_m };
