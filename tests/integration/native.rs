@@ -6,7 +6,10 @@
 use crate::helpers::{ft4cal, read_json, scene_file};
 
 /// A 200-particle SJKR2 bed, conditioned and split, with every test cut
-/// short (two yield points, two wall-friction steps): about 25 s of one core.
+/// short (two yield points, two wall-friction steps, the pre-shear's 0.86 d
+/// minimum travel of before 9046a41 read over its last 0.5 d): about 25 s
+/// of one core. (τ of a bed this small wanders so much that the default 3 d
+/// pre-shear met no 5-window steady test in its 106 windows.)
 const SCENE: &str = r#"name = "native-tiny"
 seed = 7
 tests = ["shear", "compress", "wallfric"]
@@ -23,6 +26,8 @@ particles = 200
 max_settle_windows = 60
 [shear]
 yield_pa = [2000.0, 1000.0]
+pre_shear_min_travel_d = 0.86
+pre_shear_read_travel_d = 0.5
 [compress]
 steps_pa = [1000.0, 4000.0]
 [wallfric]
