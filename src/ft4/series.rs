@@ -126,6 +126,7 @@ pub fn options_at(manifest: &Manifest, scene: &Scene, dt_s: f64) -> ExtractOptio
     let s = &scene.shear;
     let read_s = s.pre_shear_read_s(scene.material.diameter_m, scene.geometry.blade_inner_radius_fraction);
     o.pre_shear_reading = read_s.map(|seconds| ReadingWindow { seconds, travel_d: s.pre_shear_read_travel_d });
+    o.normalise_yields = s.normalise_yields;
     o
 }
 

@@ -37,6 +37,9 @@ pub struct ExtractOptions {
     /// pre-shear rotation ([`PreShearReading`]); `None`: over the steady
     /// window of τ.
     pub pre_shear_reading: Option<ReadingWindow>,
+    /// Scale the yield points' τ by the reading's τ over the steady
+    /// window's ([`ShearTest::yield_scale`]); needs `pre_shear_reading`.
+    pub normalise_yields: bool,
     /// Every hold of the stage ended on the deck's own window-mean test (no
     /// loop reached its cap). A steady window that then fails the re-test
     /// on the printed samples, which scatter more than the deck's window
@@ -62,6 +65,7 @@ impl Default for ExtractOptions {
             min_yield_points: None,
             pre_shear_height: None,
             pre_shear_reading: None,
+            normalise_yields: false,
             deck_accepted: false,
         }
     }
@@ -136,7 +140,8 @@ fn steady_stage_with(
 pub struct YieldStage {
     pub stage: String,
     pub detection: YieldDetection,
-    /// (σ, τ) of the yield point: means over its window \[Pa\].
+    /// (σ, τ) of the yield point: means over its window \[Pa\], τ scaled
+    /// by [`ShearTest::yield_scale`] when that is set.
     pub point: YieldPoint,
     /// Set-point check over the same window.
     pub set_point: SetPointCheck,
@@ -233,6 +238,10 @@ pub struct ShearTest {
     /// τ_pre and σ_pre over the reading travel, when one is set
     /// ([`ExtractOptions::pre_shear_reading`]).
     pub pre_shear_reading: Option<PreShearReading>,
+    /// The factor every yield point's τ was scaled by: τ_pre of the reading
+    /// over the steady window's τ, the state the yield stages start from
+    /// (`None`: not scaled). The detections keep the τ measured.
+    pub yield_scale: Option<f64>,
     /// The yield stages with a yield point; the locus goes through these.
     pub yield_stages: Vec<YieldStage>,
     /// The yield stages without one (only when
@@ -312,6 +321,10 @@ pub fn shear_test(
             got: stages.len(),
         });
     }
+    let yield_scale = reading.as_ref().filter(|_| opts.normalise_yields).map(|r| r.shear.mean / pre.steady.mean);
+    for s in &mut stages {
+        s.point.shear_stress_pa *= yield_scale.unwrap_or(1.0);
+    }
     let points: Vec<YieldPoint> = stages.iter().map(|s| s.point).collect();
     let locus = yield_locus(&points)?;
     let (sigma_pre, tau_pre) = pre_shear_point_pa(&pre, reading.as_ref());
@@ -328,6 +341,7 @@ pub fn shear_test(
     Ok(ShearTest {
         pre_shear: pre,
         pre_shear_reading: reading,
+        yield_scale,
         yield_stages: stages,
         missing_yield_points: missing,
         locus,
@@ -501,6 +515,41 @@ mod tests {
         let reading = r.pre_shear_reading.unwrap();
         let s = reading.shear;
         assert!((s.relative_drift - 0.2 / 1.1).abs() < 0.005 && (s.drift_per_s - 368.0).abs() < 2.0 && !s.over_limit, "{s:?}");
+    }
+
+    /// `normalise_yields`: on the wandering pre-shear above (the steady
+    /// window at 1776.3 Pa, the reading at 1840 Pa), every yield τ is
+    /// scaled by reading/steady, exactly, and the locus with it (slope and
+    /// τ0 by the same factor, the fit being linear in τ); the detections
+    /// keep the τ measured; without a reading nothing is scaled.
+    #[test]
+    fn normalised_yields_are_scaled_by_the_reading_over_the_steady_window() {
+        let mut n = Noise::new(7);
+        let t = times(2001, 2.0);
+        let wave = stage(
+            "preshear",
+            vec![
+                ("time_s", t.clone()),
+                ("normal_stress_pa", n.add(&vec![3000.0; t.len()], 15.0)),
+                ("shear_stress_pa", n.add(&t.iter().map(|&t| 1840.0 + 100.0 * (2.0 * std::f64::consts::PI * t / 0.2).sin()).collect::<Vec<_>>(), 9.2)),
+            ],
+        );
+        let yields = synthetic_yields(&mut n);
+        let mut opts = ExtractOptions { deck_accepted: true, pre_shear_reading: Some(ReadingWindow { seconds: 1.0, travel_d: 1.5 }), ..ExtractOptions::default() };
+        opts.steady.window = SteadyWindow::LastSeconds(0.1);
+        let raw = shear_test(&wave, 3000.0, &yields, Vec::new(), &opts).unwrap();
+        opts.normalise_yields = true;
+        let scaled = shear_test(&wave, 3000.0, &yields, Vec::new(), &opts).unwrap();
+        let f = scaled.pre_shear_reading.as_ref().unwrap().shear.mean / scaled.pre_shear.steady.mean;
+        assert!(raw.yield_scale.is_none() && (f - 1840.0 / 1776.3).abs() < 0.002, "{f}");
+        assert_eq!(scaled.yield_scale, Some(f));
+        for (a, b) in raw.yield_stages.iter().zip(&scaled.yield_stages) {
+            assert_eq!(b.point.shear_stress_pa, a.point.shear_stress_pa * f);
+            assert_eq!((b.point.normal_stress_pa, b.detection.shear_stress_pa), (a.point.normal_stress_pa, a.detection.shear_stress_pa));
+        }
+        assert!((scaled.locus.slope() / raw.locus.slope() - f).abs() < 1e-12 && (scaled.locus.intercept_pa() / raw.locus.intercept_pa() - f).abs() < 1e-9);
+        opts.pre_shear_reading = None;
+        assert!(shear_test(&wave, 3000.0, &yields, Vec::new(), &opts).unwrap().yield_scale.is_none());
     }
 
     /// A synthetic shear test on the locus τ = 0.6σ + 140 Pa: pre-shear at

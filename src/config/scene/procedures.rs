@@ -128,6 +128,18 @@ pub struct ShearTest {
     /// batch-means errors (0.021 kPa) match the seed scatter.
     #[serde(skip_serializing_if = "is_zero")]
     pub pre_shear_read_travel_d: f64,
+    /// Scale every yield point's τ by τ_pre (the reading) over the τ of
+    /// the steady windows the yield stages start from, as Jenike-type
+    /// testers scale each shear to failure by its own pre-shear
+    /// **\[decision\]**, default off. All yield stages here start from one
+    /// pre-shear restart, so its momentary τ (the wander's phase at the
+    /// end) shifts every yield point alike: on two sets of five seeds of the
+    /// thesis centre point at 4 600 particles the slope scattered 0.052 and
+    /// 0.042 from seed to seed, 0.027 and 0.030 so scaled; at 1 340
+    /// particles 0.051 and 0.052 (`validation/thesis-none/pre-shear-reading/`).
+    /// Needs a reading (`pre_shear_read_travel_d` > 0).
+    #[serde(skip_serializing_if = "is_false")]
+    pub normalise_yields: bool,
     /// Pre-shear reaches critical state only when the head height is steady
     /// too: the least-squares drift of its window means over the steady
     /// windows below this fraction of the vessel height **\[decision\]**.
@@ -223,6 +235,7 @@ impl Default for ShearTest {
             min_yield_points: None,
             pre_shear_min_travel_d: 3.0,
             pre_shear_read_travel_d: 1.5,
+            normalise_yields: false,
             height_tolerance: 2e-3,
             torque_convention: TorqueConvention::Uniform,
         }
@@ -307,6 +320,10 @@ pub struct WallfricTest {
     /// comparable).
     #[serde(skip_serializing_if = "is_zero")]
     pub min_travel_d: f64,
+}
+
+fn is_false(v: &bool) -> bool {
+    !*v
 }
 
 fn is_zero(v: &f64) -> bool {
