@@ -446,6 +446,24 @@ mod tests {
         StageSeries::new(name, cols.into_iter().map(|(n, v)| (n.to_string(), v)).collect()).unwrap()
     }
 
+    /// A pre-shear at σ = 3000 Pa (noise 15 Pa) with τ(t) (noise 9.2 Pa)
+    /// sampled at `t`.
+    fn pre_shear_series(t: &[f64], tau: impl Fn(f64) -> f64, n: &mut Noise) -> StageSeries {
+        stage(
+            "preshear",
+            vec![
+                ("time_s", t.to_vec()),
+                ("normal_stress_pa", n.add(&vec![3000.0; t.len()], 15.0)),
+                ("shear_stress_pa", n.add(&t.iter().map(|&t| tau(t)).collect::<Vec<_>>(), 9.2)),
+            ],
+        )
+    }
+
+    /// τ wandering past the contraction: 1840 + 100·sin(2πt/0.2) Pa.
+    fn wandering_tau(t: f64) -> f64 {
+        1840.0 + 100.0 * (2.0 * std::f64::consts::PI * t / 0.2).sin()
+    }
+
     /// Five yield stages peaking at τ = 0.6σ_k + 140 Pa, noise 0.5 % on τ and σ.
     fn synthetic_yields(n: &mut Noise) -> Vec<(StageSeries, f64)> {
         [2000.0, 1750.0, 1500.0, 1250.0, 1000.0]
@@ -483,17 +501,7 @@ mod tests {
     fn pre_shear_reading_averages_a_wandering_tau_over_its_travel() {
         let mut n = Noise::new(7);
         let t = times(2001, 2.0);
-        let series = |tau: &dyn Fn(f64) -> f64, n: &mut Noise| {
-            stage(
-                "preshear",
-                vec![
-                    ("time_s", t.clone()),
-                    ("normal_stress_pa", n.add(&vec![3000.0; t.len()], 15.0)),
-                    ("shear_stress_pa", n.add(&t.iter().map(|&t| tau(t)).collect::<Vec<_>>(), 9.2)),
-                ],
-            )
-        };
-        let wave = series(&|t| 1840.0 + 100.0 * (2.0 * std::f64::consts::PI * t / 0.2).sin(), &mut n);
+        let wave = pre_shear_series(&t, wandering_tau, &mut n);
         let yields = synthetic_yields(&mut n);
         let mut opts = ExtractOptions { deck_accepted: true, ..ExtractOptions::default() };
         opts.steady.window = SteadyWindow::LastSeconds(0.1);
@@ -510,7 +518,7 @@ mod tests {
         assert_eq!(r.responses()[0].1, reading.shear.mean / 1e3);
         assert_eq!(r.pre_shear_point_pa(), (reading.normal_stress_pa, reading.shear.mean));
         assert_eq!(r.pre_shear, short.pre_shear, "the steady test itself is unchanged");
-        let rising = series(&|t| 1840.0 * (1.0 + 0.2 * (t - 1.0)), &mut n);
+        let rising = pre_shear_series(&t, |t| 1840.0 * (1.0 + 0.2 * (t - 1.0)), &mut n);
         let r = shear_test(&rising, 3000.0, &yields, Vec::new(), &opts).unwrap();
         let reading = r.pre_shear_reading.unwrap();
         let s = reading.shear;
@@ -525,15 +533,7 @@ mod tests {
     #[test]
     fn normalised_yields_are_scaled_by_the_reading_over_the_steady_window() {
         let mut n = Noise::new(7);
-        let t = times(2001, 2.0);
-        let wave = stage(
-            "preshear",
-            vec![
-                ("time_s", t.clone()),
-                ("normal_stress_pa", n.add(&vec![3000.0; t.len()], 15.0)),
-                ("shear_stress_pa", n.add(&t.iter().map(|&t| 1840.0 + 100.0 * (2.0 * std::f64::consts::PI * t / 0.2).sin()).collect::<Vec<_>>(), 9.2)),
-            ],
-        );
+        let wave = pre_shear_series(&times(2001, 2.0), wandering_tau, &mut n);
         let yields = synthetic_yields(&mut n);
         let mut opts = ExtractOptions { deck_accepted: true, pre_shear_reading: Some(ReadingWindow { seconds: 1.0, travel_d: 1.5 }), ..ExtractOptions::default() };
         opts.steady.window = SteadyWindow::LastSeconds(0.1);
@@ -566,21 +566,7 @@ mod tests {
     #[test]
     fn shear_test_recovers_the_locus_and_mohr_quantities() {
         let mut n = Noise::new(42);
-        let t = times(1000, 1.0);
-        let pre = stage(
-            "preshear",
-            vec![
-                ("time_s", t.clone()),
-                ("normal_stress_pa", n.add(&vec![3000.0; 1000], 15.0)),
-                (
-                    "shear_stress_pa",
-                    n.add(
-                        &t.iter().map(|t| 1840.0 * (1.0 - (-t / 0.05).exp())).collect::<Vec<_>>(),
-                        9.2,
-                    ),
-                ),
-            ],
-        );
+        let pre = pre_shear_series(&times(1000, 1.0), |t| 1840.0 * (1.0 - (-t / 0.05).exp()), &mut n);
         let yields = synthetic_yields(&mut n);
         let r = shear_test(&pre, 3000.0, &yields, Vec::new(), &ExtractOptions::default()).unwrap();
         assert!(
