@@ -367,11 +367,12 @@ fn locus_picture(shear: &Value, inv: &InversionReport) -> Option<LocusPicture> {
         .filter_map(|p| Some((f(p, "/normal_stress_pa")? / 1e3, f(p, "/shear_stress_pa")? / 1e3)))
         .collect();
     // The reading over a travel when the run has one, else the steady window.
-    let (sigma_pre, tau_pre) = match shear.get("pre_shear_reading").filter(|r| !r.is_null()) {
-        Some(r) => (f(r, "/normal_stress_pa")?, f(r, "/shear/mean")?),
-        None => (f(shear, "/pre_shear/normal_stress_pa")?, f(shear, "/pre_shear/steady/mean")?),
+    // (Files of runs before the reading existed have none, hence the JSON fallback.)
+    let pre = match shear.get("pre_shear_reading").filter(|r| !r.is_null()) {
+        Some(r) => (f(r, "/normal_stress_pa")? / 1e3, f(r, "/shear/mean")? / 1e3),
+        None => (f(shear, "/pre_shear/normal_stress_pa")? / 1e3, f(shear, "/pre_shear/steady/mean")? / 1e3),
     };
-    let (sigma_pre, pre) = (sigma_pre / 1e3, (sigma_pre / 1e3, tau_pre / 1e3));
+    let sigma_pre = pre.0;
     let (slope, tau0) = (f(shear, "/locus/fit/slope")?, f(shear, "/locus/fit/intercept")? / 1e3);
     let mohr = shear.get("mohr").filter(|m| !m.is_null());
     let circles: Vec<MohrCircle> =

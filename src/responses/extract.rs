@@ -206,8 +206,8 @@ pub struct PreShearReading {
     /// τ over the window: mean, batch-means standard error `mean_se`, and
     /// drift (`drift_per_s` with its sign). The drift is reported, not
     /// tested (its limit is infinite, `null` in JSON): over 1.5 d the wander
-    /// alone tilts the line by −15 to +17 % of the mean, both signs, in
-    /// seven measured runs, so one run's drift cannot tell a bed still
+    /// alone tilts the line by −16 to +17 % of the mean, both signs, in ten
+    /// runs at 4 600 particles (to +45 % at 1 340), so one run's drift cannot tell a bed still
     /// contracting; the mean signed drift over a sweep's seeds can. The
     /// deck's steady windows at the end are what is tested.
     pub shear: SteadyState,
@@ -263,9 +263,7 @@ impl ShearTest {
             (ResponseKey::YieldIntercept, self.locus.intercept_kpa()),
         ]
     }
-}
 
-impl ShearTest {
     /// The pre-shear point (σ_pre, τ_pre) \[Pa\]: the reading's means, else
     /// those of the steady window.
     pub fn pre_shear_point_pa(&self) -> (f64, f64) {
@@ -322,8 +320,8 @@ pub fn shear_test(
         });
     }
     let yield_scale = reading.as_ref().filter(|_| opts.normalise_yields).map(|r| r.shear.mean / pre.steady.mean);
-    for s in &mut stages {
-        s.point.shear_stress_pa *= yield_scale.unwrap_or(1.0);
+    if let Some(f) = yield_scale {
+        stages.iter_mut().for_each(|s| s.point.shear_stress_pa *= f);
     }
     let points: Vec<YieldPoint> = stages.iter().map(|s| s.point).collect();
     let locus = yield_locus(&points)?;

@@ -122,10 +122,12 @@ pub struct ShearTest {
     /// diameters of travel at mid-blade radius, with a batch-means standard
     /// error **\[decision\]**; at most `pre_shear_min_travel_d`. 0 reads them
     /// over the deck's steady windows (`numerics.steady_windows`, about
-    /// 0.2 d) as before. Measured on five seeds (same bed-size study): the
-    /// mean over the last 1.5 d of a 3 d pre-shear scatters 0.025 kPa from
-    /// seed to seed, the steady windows' 0.127 kPa, and the readings'
-    /// batch-means errors (0.021 kPa) match the seed scatter.
+    /// 0.2 d) as before. Measured on ten seeds of the thesis centre point
+    /// at 4 600 particles (`validation/thesis-none/pre-shear-reading/`):
+    /// the reading scatters 0.051 kPa from seed to seed, the same runs'
+    /// steady windows 0.143 kPa; a run's batch-means error (about
+    /// 0.025 kPa) is a lower bound, up to 2.5× below the seed scatter. At
+    /// 1 340 particles the reading does not help (0.105 against 0.040).
     #[serde(skip_serializing_if = "is_zero")]
     pub pre_shear_read_travel_d: f64,
     /// Scale every yield point's τ by τ_pre (the reading) over the τ of
