@@ -89,6 +89,12 @@ pub struct Stage {
     /// Upper bound of the steps the deck can run (all loops capped): the
     /// cost is known before the run.
     pub max_steps: u64,
+    /// The steps the critical path weighs the stage by: `max_steps` without
+    /// the loading allowance of its holds ([`Planner::loading_max_windows`]),
+    /// the bound for a bed that reaches its set points at the speed bound
+    /// within `numerics.max_windows` (as every bed the tests and sweeps
+    /// measured does); a collapsing bed uses the allowance.
+    pub cost_steps: u64,
     /// What the stage's numerical figures are measured against.
     pub figures: FigureScales,
     /// Its time step as a fraction of the Rayleigh time
@@ -153,6 +159,8 @@ pub struct StageSpec {
     pub depends_on: Option<String>,
     pub restart: Option<String>,
     pub max_steps: u64,
+    /// [`Stage::cost_steps`].
+    pub cost_steps: u64,
     /// The fastest the stage moves anything on purpose [m/s] ([`FigureScales`]).
     pub reference_speed_m_s: f64,
 }
@@ -396,6 +404,20 @@ impl<'a> Planner<'a> {
         self.scene.numerics.max_windows as u64 * self.window_steps()
     }
 
+    /// The window cap of a hold that loads the bed to `sigma_pa` in a
+    /// stage of kind `kind` from wherever its tool stands:
+    /// `numerics.max_windows` plus ⌈f·H / (v·w·Δt)⌉, the windows the tool
+    /// needs to travel f = `numerics.loading_travel_fraction` of the vessel
+    /// height H at its speed bound v ([`Planner::tool_speed_m_s`]), with w
+    /// the window's steps and Δt the kind's time step. v ∝ H, so the
+    /// allowance is the same number of windows at any vessel size.
+    pub fn loading_max_windows(&self, kind: &str, sigma_pa: f64) -> u64 {
+        let n = &self.scene.numerics;
+        let travel_m = n.loading_travel_fraction * self.geometry.vessel_height_m;
+        let per_window_m = self.tool_speed_m_s(sigma_pa) * n.window_steps as f64 * self.stage_dt_s(kind);
+        n.max_windows as u64 + (travel_m / per_window_m).ceil() as u64
+    }
+
     /// Rows `fix print` writes per window.
     pub fn rows_per_window(&self) -> usize {
         20
@@ -492,6 +514,7 @@ impl<'a> Planner<'a> {
             deck: "in.deck".into(),
             sha256: crate::util::sha256_hex(text.as_bytes()),
             max_steps: spec.max_steps,
+            cost_steps: spec.cost_steps,
             figures,
             dt_fraction: fraction,
             meshes: meshes_read_by(&text),

@@ -393,6 +393,7 @@ mod tests {
             deck: "in.deck".into(),
             sha256: String::new(),
             max_steps: 0,
+            cost_steps: 0,
             figures: crate::deck::FigureScales { d_min_m: 1e-4, reference_speed_m_s: 0.1, overlap_warning_d: 0.01, stress_pa: 3e3, static_overlap_d: 0.0043 },
             dt_fraction: 0.2,
             meshes: Vec::new(),

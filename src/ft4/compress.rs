@@ -69,7 +69,8 @@ impl Ft4Test for Compress {
         let cs = &p.scene.compress;
         let mut c = p.test_context(COMPRESS)?;
         c.insert("tool", &p.disc_tool("piston"));
-        let steps: Vec<_> = cs.steps_pa.iter().map(|&s| json!({"pa": s, "vmax": p.tool_speed_m_s(s)})).collect();
+        let caps: Vec<u64> = cs.steps_pa.iter().map(|&s| p.loading_max_windows(COMPRESS, s)).collect();
+        let steps: Vec<_> = cs.steps_pa.iter().zip(&caps).map(|(&s, cap)| json!({"pa": s, "vmax": p.tool_speed_m_s(s), "max_windows": cap})).collect();
         c.insert("vmax", &steps[0]["vmax"]);
         c.insert("steps", &steps);
         c.insert("creep_tolerance", &cs.creep_tolerance);
@@ -80,7 +81,8 @@ impl Ft4Test for Compress {
             kind: StageKind::Compress { steps_pa: cs.steps_pa.clone() },
             depends_on: Some(p.start()?.stage.clone()),
             restart: None,
-            max_steps: cs.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
+            max_steps: caps.iter().map(|cap| (cap + 1) * p.window_steps()).sum(),
+            cost_steps: cs.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
             reference_speed_m_s: cs.steps_pa.iter().map(|&s| p.tool_speed_m_s(s)).fold(0.0, f64::max),
         };
         p.stage(spec, "compress.tera", &c)?;

@@ -75,12 +75,13 @@ pub fn plan(scene: &Scene, tests: Option<&[TestKind]>, ranks: Ranks, jobs: usize
     Ok(plan)
 }
 
-/// The stages of a plan as [`critical_path`] tasks: each costs its step cap.
+/// The stages of a plan as [`critical_path`] tasks: each costs its
+/// [`crate::deck::Stage::cost_steps`].
 pub fn tasks_of(m: &Manifest) -> Vec<critical_path::Task> {
     let index = |name: &str| m.stages.iter().position(|s| s.name == name);
     m.stages
         .iter()
-        .map(|s| critical_path::Task { depends_on: s.depends_on.as_deref().and_then(index), cost: s.max_steps as f64 })
+        .map(|s| critical_path::Task { depends_on: s.depends_on.as_deref().and_then(index), cost: s.cost_steps as f64 })
         .collect()
 }
 
@@ -394,6 +395,38 @@ mod tests {
         assert_eq!(p.tool_speed_m_s(1e12), 0.05);
         let deck = &plan(&s, Some(&[TestKind::Compress]), Ranks::Fixed(1), 1).unwrap().decks[2];
         assert!(deck.contains(&format!("variable vmax equal {v}")), "{deck}");
+    }
+
+    /// The loading allowance by hand: a hold that loads to σ may also run
+    /// ⌈f·H/(v·w·Δt)⌉ windows, the tool's travel over f = 0.5 of the vessel
+    /// height at its speed bound v (w = 2000 steps, Δt the compression's
+    /// time step), beyond `max_windows` (30). As v ∝ H, the count is
+    /// f·d/(1e-3·√(σ/ρ)·w·Δt) whatever the vessel. The deck's hold loops
+    /// run to those caps, the stage's bound counts them, and the critical
+    /// path weighs the stage without them; `loading_travel_fraction = 0`
+    /// gives the plain cap.
+    #[test]
+    fn loading_holds_may_run_the_windows_of_their_travel() {
+        let s = scene("");
+        let p = crate::deck::Planner::new(&s, vec![TestKind::Compress], StageRanks::all(1)).unwrap();
+        let dt = p.stage_dt_s("compress");
+        let travel = |sigma: f64| 0.5 * 200e-6 / (1e-3 * (sigma / 1540.0f64).sqrt() * 2000.0 * dt);
+        let steps = &s.compress.steps_pa;
+        let caps: Vec<u64> = steps.iter().map(|&sigma| 30 + travel(sigma).ceil() as u64).collect();
+        assert!(caps[0] > caps[caps.len() - 1] && caps[caps.len() - 1] > 30, "{caps:?}");
+        let planned = plan(&s, Some(&[TestKind::Compress]), Ranks::Fixed(1), 1).unwrap();
+        let deck = &planned.decks[2];
+        for (k, cap) in caps.iter().enumerate() {
+            assert!(deck.contains(&format!("variable n_step{} loop {cap}\n", k + 1)), "step {}: {cap}\n{deck}", k + 1);
+        }
+        let st = planned.manifest.stage("compress").unwrap();
+        assert_eq!(st.max_steps, caps.iter().map(|c| (c + 1) * 2000).sum::<u64>());
+        assert_eq!(st.cost_steps, steps.len() as u64 * 31 * 2000);
+        let plain = plan(&scene("[numerics]\nloading_travel_fraction = 0\n"), Some(&[TestKind::Compress]), Ranks::Fixed(1), 1).unwrap();
+        assert!(plain.decks[2].contains("variable n_step1 loop 30\n"));
+        assert_eq!(plain.manifest.stage("compress").unwrap().max_steps, plain.manifest.stage("compress").unwrap().cost_steps);
+        let e = Scene::parse(Path::new("s.toml"), "[numerics]\nloading_travel_fraction = 1.5\n").unwrap_err().to_string();
+        assert!(e.contains("numerics.loading_travel_fraction") && e.contains("[0, 1]"), "{e}");
     }
 
     #[test]

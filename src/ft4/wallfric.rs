@@ -35,6 +35,8 @@ impl Ft4Test for WallFriction {
         c.insert("tool", &p.disc_tool("disc"));
         c.insert("consolidation_pa", &wf.consolidation_pa);
         c.insert("vmax", &p.tool_speed_m_s(wf.consolidation_pa));
+        let consolidate = p.loading_max_windows(WALLFRIC, wf.consolidation_pa);
+        c.insert("consolidate_max_windows", &consolidate);
         let r = p.geometry.tool_radius_m;
         let n = &p.scene.numerics;
         let first_min = wf.first_step_min_windows(p.scene.material.diameter_m, n.window_steps, p.stage_dt_s(WALLFRIC));
@@ -53,7 +55,8 @@ impl Ft4Test for WallFriction {
             kind: StageKind::Wallfric { consolidation_pa: wf.consolidation_pa, steps_pa: wf.steps_pa.clone() },
             depends_on: Some(p.start()?.stage.clone()),
             restart: None,
-            max_steps: p.loop_cap_steps() + wf.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
+            max_steps: consolidate * p.window_steps() + wf.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
+            cost_steps: p.loop_cap_steps() + wf.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
             reference_speed_m_s: wf.steps_pa.iter().map(|&s| wf.step_tip_speed_m_s(s).max(p.tool_speed_m_s(s))).fold(p.tool_speed_m_s(wf.consolidation_pa), f64::max),
         };
         p.stage(spec, "wallfric.tera", &c)?;

@@ -49,20 +49,27 @@ pub enum ResponseError {
 }
 
 impl ResponseError {
-    /// The error as the pre-shear reports it: a missing steady window
-    /// says why a small bed may never pass; any other error is unchanged.
-    pub fn on_the_pre_shear(self) -> ResponseError {
+    /// The error with `hint` added to a missing steady window (what the
+    /// stage that asks knows of why); any other error is unchanged.
+    fn with_hint(self, hint: &'static str) -> ResponseError {
         match self {
-            ResponseError::NoSteadyWindow { what, window_s, samples, relative_drift, max_relative_drift, .. } => ResponseError::NoSteadyWindow {
-                what,
-                window_s,
-                samples,
-                relative_drift,
-                max_relative_drift,
-                hint: ": on a bed of a few hundred particles τ wanders by more than the tolerance (docs/ft4-procedures.md#pre-shear)",
-            },
+            ResponseError::NoSteadyWindow { what, window_s, samples, relative_drift, max_relative_drift, .. } => {
+                ResponseError::NoSteadyWindow { what, window_s, samples, relative_drift, max_relative_drift, hint }
+            }
             other => other,
         }
+    }
+
+    /// The error as the pre-shear reports it: a missing steady window
+    /// says why a small bed may never pass.
+    pub fn on_the_pre_shear(self) -> ResponseError {
+        self.with_hint(": on a bed of a few hundred particles τ wanders by more than the tolerance (docs/ft4-procedures.md#pre-shear)")
+    }
+
+    /// The error as a compression step reports it: a missing steady window
+    /// says that a loose bed may still be collapsing under the piston.
+    pub fn on_the_compression(self) -> ResponseError {
+        self.with_hint(": a loose bed may still be collapsing under the piston, which moves at most at its quasi-static speed; `numerics.loading_travel_fraction` gives each step the windows of that travel (docs/ft4-procedures.md#compressibility)")
     }
 }
 
@@ -75,12 +82,16 @@ mod tests {
     }
 
     /// The limit in 3 significant digits (a derived limit used to print as
-    /// 0.049999999999999996); the small-bed hint where the pre-shear asks.
+    /// 0.049999999999999996); the small-bed hint where the pre-shear asks, the
+    /// collapsing-bed hint where the compression asks, nothing elsewhere.
     #[test]
-    fn the_no_steady_window_message_rounds_its_limit_and_hints_small_beds_at_the_pre_shear() {
+    fn the_no_steady_window_message_rounds_its_limit_and_hints_where_the_stage_knows_why() {
         let pre = no_steady("stage `shear_pre:preshear` column `shear_stress_pa`", 0.049999999999999996).on_the_pre_shear().to_string();
         assert!(pre.contains("accepted ≤ 0.05)") && pre.contains("numerics.max_windows") && pre.contains("a few hundred particles"), "{pre}");
-        let creep = no_steady("stage `compress:500Pa` column `head_z_m`", 1e-4).to_string();
-        assert!(creep.contains("accepted ≤ 0.0001)") && !creep.contains("a few hundred particles"), "{creep}");
+        let creep = no_steady("stage `compress:500Pa` column `head_z_m`", 1e-4).on_the_compression().to_string();
+        assert!(creep.contains("accepted ≤ 0.0001)") && !creep.contains("a few hundred particles") && creep.contains("loading_travel_fraction"), "{creep}");
+        assert!(!no_steady("x", 1e-4).to_string().contains("loading_travel_fraction"));
+        let other = ResponseError::NoPeak { what: "x".into(), reason: "r".into() };
+        assert_eq!(other.clone().on_the_compression().to_string(), other.to_string());
     }
 }

@@ -385,7 +385,7 @@ pub fn compress_test(
     };
     let holds = holds
         .iter()
-        .map(|(s, target)| steady_stage_with(s, columns::HEAD_Z_M, *target, &criterion, opts))
+        .map(|(s, target)| steady_stage_with(s, columns::HEAD_Z_M, *target, &criterion, opts).map_err(ResponseError::on_the_compression))
         .collect::<Result<Vec<_>, _>>()?;
     let steps: Vec<CompressionStep> = holds
         .iter()
@@ -665,8 +665,8 @@ mod tests {
         );
         let e = compress_test(0.0, 0.02, &[(creeping.clone(), 15e3)], &ExtractOptions::default()).unwrap_err();
         assert!(
-            matches!(e, ResponseError::NoSteadyWindow { relative_drift, window_s, hint: "", .. }
-                if (relative_drift - 2e-3 * window_s / 0.02).abs() < 1e-9),
+            matches!(e, ResponseError::NoSteadyWindow { relative_drift, window_s, hint, .. }
+                if (relative_drift - 2e-3 * window_s / 0.02).abs() < 1e-9 && hint.contains("loading_travel_fraction")),
             "{e}"
         );
         // When the deck's own test ended the hold, the window is kept and flagged.

@@ -155,6 +155,14 @@ pub struct Numerics {
     /// Largest number of windows in any one loop of a stage (cap; a capped
     /// loop is reported as a warning).
     pub max_windows: usize,
+    /// A hold that loads the bed from where the tool stands (the compression
+    /// steps, the consolidations of the shear cell and the wall-friction
+    /// test) may also run the windows its tool needs to travel this fraction
+    /// of the vessel height at its quasi-static speed bound, beyond
+    /// `max_windows` **\[decision\]**: a loose, cohesive bed that collapses
+    /// under the tool is still being loaded, not creeping (0: the cap is
+    /// `max_windows`).
+    pub loading_travel_fraction: f64,
     /// Largest number of windows of the fill's settling loop.
     pub max_settle_windows: usize,
     /// Terminal velocity of the settling drag F = -m (g/v_t) v [m/s] (`docs/ft4-procedures.md#fill`: 0.1).
@@ -211,6 +219,7 @@ impl Default for Numerics {
             steady_windows: 5,
             setpoint_tolerance: 0.02,
             max_windows: 30,
+            loading_travel_fraction: 0.5,
             max_settle_windows: 80,
             terminal_velocity_m_s: 0.1,
             controller_gain_m_s: 0.05,

@@ -165,6 +165,9 @@ impl Scene {
         if n.max_windows < 3 || n.max_settle_windows < 1 {
             return self.bad("numerics.max_windows", "max_windows ≥ 3 and max_settle_windows ≥ 1".into());
         }
+        if !(0.0..=1.0).contains(&n.loading_travel_fraction) {
+            return self.bad("numerics.loading_travel_fraction", format!("{} must be in [0, 1] (a fraction of the vessel height)", n.loading_travel_fraction));
+        }
         if n.steady_windows < 3 || n.steady_windows > n.max_windows {
             return self.bad("numerics.steady_windows", format!("{} must be in [3, max_windows = {}]", n.steady_windows, n.max_windows));
         }

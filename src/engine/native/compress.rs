@@ -13,9 +13,9 @@ use crate::dem::model::cohesion::Cohesion;
 /// piston's mesh, `law` its contact law.
 pub fn run<C: Cohesion>(run: &mut StageRun<C>, p: &Compress, disc_stl: &str, law: ContactLaw<C>) -> Result<(), Stop> {
     let mut ctl = place(run, &p.tool, disc_stl, law)?;
-    let limits = HoldLimits { max_windows: p.common.max_windows, min_windows: 0, span: p.creep_windows };
     for (k, s) in p.steps.iter().enumerate() {
         ctl.set(s.pa, s.vmax);
+        let limits = HoldLimits { max_windows: s.max_windows, min_windows: 0, span: p.creep_windows };
         hold(run, &mut ctl, &format!("step{}", k + 1), &p.creep, limits)?;
     }
     Ok(())

@@ -132,6 +132,8 @@ pub struct SetPoint {
     pub pa: f64,
     /// The fastest the tool may move towards it [m/s].
     pub vmax: f64,
+    /// The hold's window cap ([`crate::deck::Planner::loading_max_windows`]).
+    pub max_windows: u64,
 }
 
 /// A quantity whose least-squares drift a hold tests (`macros.tera`, `hold`).
@@ -207,6 +209,8 @@ pub struct ShearPre {
     /// The approach speed bound [m/s] and the head's spin [rad/s].
     pub vmax: f64,
     pub omega: f64,
+    /// The consolidation's window cap ([`crate::deck::Planner::loading_max_windows`]).
+    pub consolidate_max_windows: u64,
     pub relax_windows: usize,
     pub preshear_min_windows: u64,
     pub preshear_max_windows: u64,
@@ -249,6 +253,8 @@ pub struct Wallfric {
     pub tool: Tool,
     pub consolidation_pa: f64,
     pub vmax: f64,
+    /// The consolidation's window cap ([`crate::deck::Planner::loading_max_windows`]).
+    pub consolidate_max_windows: u64,
     pub steps: Vec<SpinStep>,
     pub steady_tau: Vec<Steadiness>,
 }

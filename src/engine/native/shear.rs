@@ -17,7 +17,7 @@ pub fn pre<C: Cohesion>(run: &mut StageRun<C>, p: &ShearPre, head_stl: &str, law
     let mut ctl = place(run, &p.tool, head_stl, law)?;
     let c = &p.common;
     ctl.set(p.pre_shear_pa, p.vmax);
-    hold(run, &mut ctl, "consolidate", &[], HoldLimits { max_windows: c.max_windows, min_windows: 0, span: 1 })?;
+    hold(run, &mut ctl, "consolidate", &[], HoldLimits { max_windows: p.consolidate_max_windows, min_windows: 0, span: 1 })?;
     ctl.spin = Spin::At(p.omega);
     // Not before the minimum travel, and up to the deck's cap.
     let limits = HoldLimits { max_windows: p.preshear_max_windows, min_windows: p.preshear_min_windows, span: c.steady_windows };

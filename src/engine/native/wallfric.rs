@@ -15,7 +15,7 @@ pub fn run<C: Cohesion>(run: &mut StageRun<C>, p: &Wallfric, disc_stl: &str, law
     let mut ctl = place(run, &p.tool, disc_stl, law)?;
     let c = &p.common;
     ctl.set(p.consolidation_pa, p.vmax);
-    hold(run, &mut ctl, "consolidate", &[], HoldLimits { max_windows: c.max_windows, min_windows: 0, span: 1 })?;
+    hold(run, &mut ctl, "consolidate", &[], HoldLimits { max_windows: p.consolidate_max_windows, min_windows: 0, span: 1 })?;
     for (k, s) in p.steps.iter().enumerate() {
         ctl.set(s.pa, s.vmax);
         ctl.spin = Spin::At(s.omega);
