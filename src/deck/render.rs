@@ -89,11 +89,12 @@ pub struct Stage {
     /// Upper bound of the steps the deck can run (all loops capped): the
     /// cost is known before the run.
     pub max_steps: u64,
-    /// The steps the critical path weighs the stage by: `max_steps` without
-    /// the loading allowance of its holds ([`Planner::loading_max_windows`]),
-    /// the bound for a bed that reaches its set points at the speed bound
-    /// within `numerics.max_windows` (as every bed the tests and sweeps
-    /// measured does); a collapsing bed uses the allowance.
+    /// The steps the critical path and the run's progress weigh the stage
+    /// by: `max_steps` without the loading allowance of its holds
+    /// ([`Planner::loading_max_windows`]), the bound for a bed that reaches
+    /// each set point within `numerics.max_windows`, the typical bed (of the
+    /// runs kept so far only a collapsing cohesive corner needed more,
+    /// `validation/loading-allowance/`).
     pub cost_steps: u64,
     /// What the stage's numerical figures are measured against.
     pub figures: FigureScales,
@@ -105,7 +106,7 @@ pub struct Stage {
     /// MPI ranks it runs on (its deck's processor grid is fitted to them).
     pub ranks: usize,
     /// Its priority on the run's critical path (higher starts first among
-    /// ready stages), in step caps ([`crate::engine::critical_path`]).
+    /// ready stages), in steps ([`Stage::cost_steps`], [`crate::engine::critical_path`]).
     pub priority: f64,
 }
 
@@ -409,8 +410,10 @@ impl<'a> Planner<'a> {
     /// `numerics.max_windows` plus ⌈f·H / (v·w·Δt)⌉, the windows the tool
     /// needs to travel f = `numerics.loading_travel_fraction` of the vessel
     /// height H at its speed bound v ([`Planner::tool_speed_m_s`]), with w
-    /// the window's steps and Δt the kind's time step. v ∝ H, so the
-    /// allowance is the same number of windows at any vessel size.
+    /// the window's steps and Δt the kind's time step. While v is below
+    /// `numerics.approach_speed_m_s`, v ∝ H, and the allowance is the same
+    /// number of windows at any vessel size; where that speed caps v (the
+    /// standard preset from about 10 kPa), the allowance grows with H.
     pub fn loading_max_windows(&self, kind: &str, sigma_pa: f64) -> u64 {
         let n = &self.scene.numerics;
         let travel_m = n.loading_travel_fraction * self.geometry.vessel_height_m;

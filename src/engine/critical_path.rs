@@ -3,8 +3,9 @@
 //!
 //! The stages of a run form a forest: every stage reads the restart of at
 //! most one earlier stage (the fill, then conditioning, then the tests'
-//! chains). Each stage's cost is its cost bound (its step cap: every stage
-//! of a run moves about the same particles), known before anything runs.
+//! chains). Each stage's cost is its step cap without the loading allowance
+//! of its holds (`Stage::cost_steps`: every stage of a run moves about the
+//! same particles), known before anything runs.
 //!
 //! The plan is a list schedule simulated on those costs:
 //! - **priority** of a stage: its cost plus, over the stages that start
@@ -28,7 +29,7 @@
 pub struct Task {
     /// The index of the stage whose restart it reads (an earlier one).
     pub depends_on: Option<usize>,
-    /// Its cost at one rank, in any unit shared by all tasks (step caps).
+    /// Its cost at one rank, in any unit shared by all tasks (steps).
     pub cost: f64,
 }
 

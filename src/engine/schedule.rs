@@ -112,9 +112,10 @@ pub fn run_stages(
         }
     };
     let slots = (budget.total() / manifest.stages.iter().map(|s| s.ranks).min().unwrap_or(1).max(1)).max(1);
-    // A stage's cost bound is its step cap (every stage of a run moves
-    // about the same particles).
-    let bounds: Vec<f64> = manifest.stages.iter().map(|s| s.max_steps as f64).collect();
+    // The progress weighs each stage by its cost (`cost_steps`: the step cap
+    // without the loading allowance a collapsing bed may use; every stage
+    // of a run moves about the same particles).
+    let bounds: Vec<f64> = manifest.stages.iter().map(|s| s.cost_steps as f64).collect();
     let progress = Progress::new(opts.progress, &format!("run ({})", engine.name()), "stages", 0, &bounds, slots);
     let say = |line: String| progress.say(&line);
     let identity = super::identity::ProgramIdentity::of(engine.program()).map_err(|e| EngineError::io(engine.program(), e))?;
@@ -146,7 +147,7 @@ pub fn run_stages(
                     continue;
                 }
                 Some(false) => {
-                    progress.skipped(&format!("{}: skipped (its input failed)", st.name), st.max_steps as f64);
+                    progress.skipped(&format!("{}: skipped (its input failed)", st.name), st.cost_steps as f64);
                     done.insert(st.name.clone(), StageOutcome::skipped(&st.name));
                     pending.remove(i);
                     continue;
@@ -158,7 +159,7 @@ pub fn run_stages(
             if !fresh.contains(&st.name.as_str()) {
                 if let Some(o) = (opts.reuse_stages && input_reused).then(|| reuse::reuse(engine, st, &dir, &key_of(st))).flatten() {
                     pending.remove(i);
-                    progress.skipped(&format!("{}: reused (finished earlier with this deck)", st.name), st.max_steps as f64);
+                    progress.skipped(&format!("{}: reused (finished earlier with this deck)", st.name), st.cost_steps as f64);
                     reused.push(st.name.clone());
                     done.insert(st.name.clone(), o);
                     continue;
@@ -189,11 +190,11 @@ pub fn run_stages(
                     reuse::stamp(st, &out_dir.join(&st.name), &key_of(st), o.report.wall_time_s)?;
                     let r = &o.report;
                     let line = format!("{}: ok in {:.0} s ({} steps, {:.2} M atom-steps/s)", st.name, r.wall_time_s, r.steps, r.atom_steps_per_s / 1e6);
-                    progress.finished(&line, st.max_steps as f64, r.wall_time_s, true);
+                    progress.finished(&line, st.cost_steps as f64, r.wall_time_s, true);
                 }
                 Some(f) => {
                     let line = format!("{}: failed ({}) after {:.0} s: {}", st.name, f.kind, o.report.wall_time_s, f.message);
-                    progress.finished(&line, st.max_steps as f64, o.report.wall_time_s, false);
+                    progress.finished(&line, st.cost_steps as f64, o.report.wall_time_s, false);
                 }
             }
             done.insert(st.name.clone(), o);

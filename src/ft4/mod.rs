@@ -399,32 +399,47 @@ mod tests {
 
     /// The loading allowance by hand: a hold that loads to σ may also run
     /// ⌈f·H/(v·w·Δt)⌉ windows, the tool's travel over f = 0.5 of the vessel
-    /// height at its speed bound v (w = 2000 steps, Δt the compression's
-    /// time step), beyond `max_windows` (30). As v ∝ H, the count is
-    /// f·d/(1e-3·√(σ/ρ)·w·Δt) whatever the vessel. The deck's hold loops
-    /// run to those caps, the stage's bound counts them, and the critical
-    /// path weighs the stage without them; `loading_travel_fraction = 0`
-    /// gives the plain cap.
+    /// height at its speed bound v (w = 2000 steps, Δt the stage kind's time
+    /// step, set apart per kind here), beyond `max_windows` (30). While v is
+    /// below the approach speed, v = 1e-3·H·√(σ/ρ)/d, so the count is
+    /// f·d/(1e-3·√(σ/ρ)·w·Δt). The compression steps and the two
+    /// consolidations run to those caps, the wall-friction steps (unloading)
+    /// to 30; the bounds count them, the critical path's costs do not;
+    /// `loading_travel_fraction = 0` gives the plain caps.
     #[test]
     fn loading_holds_may_run_the_windows_of_their_travel() {
-        let s = scene("");
-        let p = crate::deck::Planner::new(&s, vec![TestKind::Compress], StageRanks::all(1)).unwrap();
-        let dt = p.stage_dt_s("compress");
-        let travel = |sigma: f64| 0.5 * 200e-6 / (1e-3 * (sigma / 1540.0f64).sqrt() * 2000.0 * dt);
+        let kinds = "[numerics.stage_dt_fraction]\ncompress = 0.15\nshear_pre = 0.1\nwallfric = 0.25\n";
+        let s = scene(kinds);
+        let p = crate::deck::Planner::new(&s, TestKind::ALL.to_vec(), StageRanks::all(1)).unwrap();
+        let rayleigh = p.timestep.rayleigh_s;
+        let cap = |sigma: f64, fraction: f64| {
+            let v = 1e-3 * p.geometry.vessel_height_m * (sigma / 1540.0f64).sqrt() / 200e-6;
+            assert!(v < 0.05, "σ = {sigma}: the hand formula holds below the approach speed");
+            30 + (0.5 * p.geometry.vessel_height_m / (v * 2000.0 * fraction * rayleigh)).ceil() as u64
+        };
+        let planned = plan(&s, None, Ranks::Fixed(1), 1).unwrap();
+        let deck = |stage: &str| &planned.decks[planned.manifest.stages.iter().position(|st| st.name == stage).unwrap()];
+        let stage = |name: &str| planned.manifest.stage(name).unwrap();
+        let loops = |text: &str, label: &str, n: u64| assert!(text.contains(&format!("variable n_{label} loop {n}\n")), "{label}: {n}\n{text}");
         let steps = &s.compress.steps_pa;
-        let caps: Vec<u64> = steps.iter().map(|&sigma| 30 + travel(sigma).ceil() as u64).collect();
-        assert!(caps[0] > caps[caps.len() - 1] && caps[caps.len() - 1] > 30, "{caps:?}");
-        let planned = plan(&s, Some(&[TestKind::Compress]), Ranks::Fixed(1), 1).unwrap();
-        let deck = &planned.decks[2];
-        for (k, cap) in caps.iter().enumerate() {
-            assert!(deck.contains(&format!("variable n_step{} loop {cap}\n", k + 1)), "step {}: {cap}\n{deck}", k + 1);
+        let caps: Vec<u64> = steps.iter().map(|&sigma| cap(sigma, 0.15)).collect();
+        for (k, c) in caps.iter().enumerate() {
+            loops(deck("compress"), &format!("step{}", k + 1), *c);
         }
-        let st = planned.manifest.stage("compress").unwrap();
-        assert_eq!(st.max_steps, caps.iter().map(|c| (c + 1) * 2000).sum::<u64>());
-        assert_eq!(st.cost_steps, steps.len() as u64 * 31 * 2000);
-        let plain = plan(&scene("[numerics]\nloading_travel_fraction = 0\n"), Some(&[TestKind::Compress]), Ranks::Fixed(1), 1).unwrap();
-        assert!(plain.decks[2].contains("variable n_step1 loop 30\n"));
-        assert_eq!(plain.manifest.stage("compress").unwrap().max_steps, plain.manifest.stage("compress").unwrap().cost_steps);
+        assert_eq!(stage("compress").max_steps, caps.iter().map(|c| (c + 1) * 2000).sum::<u64>());
+        assert_eq!(stage("compress").cost_steps, steps.len() as u64 * 31 * 2000);
+        let pre = cap(s.shear.pre_shear_pa, 0.1);
+        loops(deck("shear_pre"), "consolidate", pre);
+        assert_eq!(stage("shear_pre").max_steps - stage("shear_pre").cost_steps, (pre - 30) * 2000);
+        let wall = cap(s.wallfric.consolidation_pa, 0.25);
+        loops(deck("wallfric"), "consolidate", wall);
+        for k in 1..=s.wallfric.steps_pa.len() {
+            loops(deck("wallfric"), &format!("step{k}"), 30);
+        }
+        assert_eq!(stage("wallfric").max_steps - stage("wallfric").cost_steps, (wall - 30) * 2000);
+        assert!(caps.iter().chain([&pre, &wall]).all(|&c| c > 30) && pre != wall, "{caps:?} {pre} {wall}");
+        let plain = plan(&scene(&format!("{kinds}[numerics]\nloading_travel_fraction = 0\n")), None, Ranks::Fixed(1), 1).unwrap();
+        assert!(plain.manifest.stages.iter().all(|st| st.max_steps == st.cost_steps));
         let e = Scene::parse(Path::new("s.toml"), "[numerics]\nloading_travel_fraction = 1.5\n").unwrap_err().to_string();
         assert!(e.contains("numerics.loading_travel_fraction") && e.contains("[0, 1]"), "{e}");
     }

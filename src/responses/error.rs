@@ -69,7 +69,7 @@ impl ResponseError {
     /// The error as a compression step reports it: a missing steady window
     /// says that a loose bed may still be collapsing under the piston.
     pub fn on_the_compression(self) -> ResponseError {
-        self.with_hint(": a loose bed may still be collapsing under the piston, which moves at most at its quasi-static speed; `numerics.loading_travel_fraction` gives each step the windows of that travel (docs/ft4-procedures.md#compressibility)")
+        self.with_hint(": a loose bed may still be collapsing under the piston, which moves at most at its quasi-static speed; `numerics.loading_travel_fraction` gives each step the windows of that travel over a fraction of the vessel height, up to 1 (docs/ft4-procedures.md#windows-and-hold-loops)")
     }
 }
 
