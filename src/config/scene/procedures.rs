@@ -276,11 +276,11 @@ pub struct CompressTest {
     pub initial_height: InitialHeight,
     /// With `initial_height = "contact"`: the piston has met the split
     /// surface when σ first reaches this fraction of the first step
-    /// **\[decision\]**. 0.5 since the thesis-none sweep read with each zero
-    /// (`validation/thesis-none/compress-zero/`): the residual SD of the
-    /// compressibility's fit 0.068 against 0.121 at 0.1, the centre points'
-    /// SD 0.079 against 0.107, the level 3.63 % (Eq. 17: 3.57 %); below
-    /// half the first step the piston is still settling on the top grains.
+    /// **\[decision\]**. 0.1: on cohesionless beds 0.5 is quieter (the
+    /// thesis-none sweep's residual SD 0.068 against 0.121,
+    /// `validation/thesis-none/compress-zero/`), but on cohesive beds the
+    /// travel between 0.1 and 0.5 of the first step is the bed's collapse
+    /// (the SJKR2 standard preset 9.54 % → 7.08 %), which the FT4 counts.
     pub contact_fraction: f64,
 }
 
@@ -304,7 +304,7 @@ impl Default for CompressTest {
             creep_tolerance: 1e-3,
             creep_windows: 3,
             initial_height: InitialHeight::Contact,
-            contact_fraction: 0.5,
+            contact_fraction: 0.1,
         }
     }
 }

@@ -3,7 +3,7 @@
 travel? For every run of run.sh, the curve C(σ_k) = 100·(z0 − z̄_k)/z0 [%]
 recomputed from the compression stage's series with other zeros z0: the
 piston height where σ first reaches f × the first step (f = 0.1 is the
-default `compress.contact_fraction` of these runs, 0.5 since 2026-12-25;
+default `compress.contact_fraction`;
 checked against the run's own `initial_bed_height_m`), and the rim (`initial_height = "rim"`).
 z̄_k is the run's own hold mean of each step (H − travel_k).
 
@@ -30,7 +30,7 @@ def curves(run_dir, fractions=FRACTIONS, own_fraction=0.1):
     """The run's responses and its compressibility curve [%] per zero:
     {"f=F": [C(σ_1), …], "rim": […]}, a zero the series never reaches left
     out. Exits when `own_fraction` (the `compress.contact_fraction` the run
-    was made with: 0.1 for every run here, the default before 2026-12-25)
+    was made with: 0.1, the default, for every run here)
     does not give the run's own zero."""
     r = json.load(open(os.path.join(run_dir, "responses.json")))
     c = r["details"]["compress"]["curve"]

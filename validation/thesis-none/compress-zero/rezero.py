@@ -5,7 +5,7 @@ again.
 
 Usage: python3 validation/thesis-none/compress-zero/rezero.py SWEEP OUT
 SWEEP is a finished sweep folder made with `compress.contact_fraction =
-0.1` (the default before 2026-12-25): design.json, results.csv and
+0.1` (the default): design.json, results.csv and
 runs/run-NNN/ with responses.json and compress/series.txt. Writes
 OUT/contact-0.3, OUT/contact-0.5 and OUT/rim, each a copy of SWEEP's
 design.json and results.csv with the compressibility of that zero, ready

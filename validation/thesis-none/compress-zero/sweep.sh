@@ -6,7 +6,7 @@
 #   validation/thesis-none/compress-zero/sweep.sh OUT
 #
 # 1. OUT/contact-0.1: the sweep with `compress.contact_fraction = 0.1` (the
-#    default before 2026-12-25), the compression test only, one core per
+#    default, written out), the compression test only, one core per
 #    point, two points at a time; fitted with `ft4cal fit --select all`.
 # 2. rezero.py: OUT/zeros/contact-0.3, contact-0.5 and rim, the same runs
 #    with the compressibility of that zero recomputed from each run's series
