@@ -12,12 +12,13 @@ design.json and results.csv with the compressibility of that zero, ready
 for `ft4cal fit --results OUT/ZERO --select all`. Every run's recomputed
 value at 0.1 must equal its results.csv entry (to 1e-9, relative).
 
-The tool itself gives the same numbers: a sweep from a scene with
-`[compress] contact_fraction` or `initial_height` changed, with
-`--rerun-changed`, reuses every stage and extracts again (sweep.sh), when
-the stages were run by a binary at the same path. Measured: run 1 of the
-thesis-none sweep re-extracted by ft4cal at f = 0.3 reads
-4.4700805728732425 %; this script gives the same to 1e-12.
+The tool itself gives the same numbers: a sweep of a scene with `[compress]
+contact_fraction = 0.3`, `--rerun-changed`, read run 1 of the thesis-none
+sweep at 4.4700805728732425 %, this script's value to 1e-12. That sweep ran
+the run's stages again (they had been run by a binary at another path, and
+a native stage is reused only by the same binary at the same path; its
+series came out bit for bit the same), so the tool was not used for the
+other 62 readings.
 """
 import csv, os, shutil, sys
 
