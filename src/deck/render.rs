@@ -413,7 +413,7 @@ impl<'a> Planner<'a> {
     /// the window's steps and Δt the kind's time step. While v is below
     /// `numerics.approach_speed_m_s`, v ∝ H, and the allowance is the same
     /// number of windows at any vessel size; where that speed caps v (the
-    /// standard preset from about 10 kPa), the allowance grows with H.
+    /// standard preset from about 8.4 kPa), the allowance grows with H.
     pub fn loading_max_windows(&self, kind: &str, sigma_pa: f64) -> u64 {
         let n = &self.scene.numerics;
         let travel_m = n.loading_travel_fraction * self.geometry.vessel_height_m;
