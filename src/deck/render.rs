@@ -159,9 +159,12 @@ pub struct StageSpec {
     pub kind: StageKind,
     pub depends_on: Option<String>,
     pub restart: Option<String>,
-    pub max_steps: u64,
     /// [`Stage::cost_steps`].
     pub cost_steps: u64,
+    /// The steps its holds' loading allowance adds to the bound
+    /// ([`Planner::allowance_steps`]): [`Stage::max_steps`] is
+    /// `cost_steps + allowance_steps`.
+    pub allowance_steps: u64,
     /// The fastest the stage moves anything on purpose [m/s] ([`FigureScales`]).
     pub reference_speed_m_s: f64,
 }
@@ -421,6 +424,14 @@ impl<'a> Planner<'a> {
         n.max_windows as u64 + (travel_m / per_window_m).ceil() as u64
     }
 
+    /// The steps the loading allowance adds to a stage whose loading holds
+    /// have the window caps `caps` ([`Planner::loading_max_windows`]): each
+    /// cap's windows beyond `numerics.max_windows`.
+    pub fn allowance_steps(&self, caps: &[u64]) -> u64 {
+        let plain = self.scene.numerics.max_windows as u64;
+        caps.iter().map(|cap| (cap - plain) * self.window_steps()).sum()
+    }
+
     /// Rows `fix print` writes per window.
     pub fn rows_per_window(&self) -> usize {
         20
@@ -516,7 +527,7 @@ impl<'a> Planner<'a> {
             restart: spec.restart,
             deck: "in.deck".into(),
             sha256: crate::util::sha256_hex(text.as_bytes()),
-            max_steps: spec.max_steps,
+            max_steps: spec.cost_steps + spec.allowance_steps,
             cost_steps: spec.cost_steps,
             figures,
             dt_fraction: fraction,

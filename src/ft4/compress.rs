@@ -81,8 +81,8 @@ impl Ft4Test for Compress {
             kind: StageKind::Compress { steps_pa: cs.steps_pa.clone() },
             depends_on: Some(p.start()?.stage.clone()),
             restart: None,
-            max_steps: caps.iter().map(|cap| (cap + 1) * p.window_steps()).sum(),
             cost_steps: cs.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
+            allowance_steps: p.allowance_steps(&caps),
             reference_speed_m_s: cs.steps_pa.iter().map(|&s| p.tool_speed_m_s(s)).fold(0.0, f64::max),
         };
         p.stage(spec, "compress.tera", &c)?;

@@ -43,14 +43,13 @@ pub fn plan(p: &mut Planner) -> Result<(), DeckError> {
     ctx.insert("split", &p.scene.conditioning.split);
     // The bed top is below the insertion column's top: a traverse is at most that far.
     let traverse_steps = ((g.insert_top_m + gap + height / 2.0 - z_low) / (axial * p.stage_dt_s("condition"))).ceil() as u64;
-    let bound = 2 * c.cycles as u64 * traverse_steps + (p.scene.numerics.max_settle_windows as u64 + 1) * p.window_steps();
     let spec = StageSpec {
         name: CONDITION.into(),
         kind: StageKind::Condition { cycles: c.cycles },
         depends_on: Some(FILL.into()),
         restart: Some(CONDITION_RESTART.into()),
-        max_steps: bound,
-        cost_steps: bound,
+        cost_steps: 2 * c.cycles as u64 * traverse_steps + (p.scene.numerics.max_settle_windows as u64 + 1) * p.window_steps(),
+        allowance_steps: 0,
         reference_speed_m_s: c.tip_speed_m_s,
     };
     p.stage(spec, "condition.tera", &ctx)?;

@@ -41,14 +41,13 @@ pub fn plan(p: &mut Planner) -> Result<(), DeckError> {
     if !scene.cohesion.during_fill {
         p.without_cohesion(&mut c)?;
     }
-    let bound = (n.max_settle_windows as u64 + 1) * p.window_steps();
     let spec = StageSpec {
         name: FILL.into(),
         kind: StageKind::Fill,
         depends_on: None,
         restart: Some(FILL_RESTART.into()),
-        max_steps: bound,
-        cost_steps: bound,
+        cost_steps: (n.max_settle_windows as u64 + 1) * p.window_steps(),
+        allowance_steps: 0,
         reference_speed_m_s: n.terminal_velocity_m_s,
     };
     p.stage(spec, "fill.tera", &c)?;

@@ -63,8 +63,8 @@ fn plan_pre_shear(p: &mut Planner) -> Result<(), DeckError> {
         kind: StageKind::ShearPre { sigma_pa: s.pre_shear_pa },
         depends_on: Some(p.start()?.stage.clone()),
         restart: Some(PRE_RESTART.into()),
-        max_steps: (consolidate + max_windows as u64 + 1 + s.relax_windows as u64) * p.window_steps(),
         cost_steps: p.loop_cap_steps() + (max_windows + 1 + s.relax_windows) as u64 * p.window_steps(),
+        allowance_steps: p.allowance_steps(&[consolidate]),
         reference_speed_m_s: s.tip_speed_m_s.max(p.tool_speed_m_s(s.pre_shear_pa)),
     };
     p.stage(spec, "shear_pre.tera", &c)
@@ -89,8 +89,8 @@ fn plan_yield(p: &mut Planner, k: usize, sigma_pa: f64, rule: &YieldRule) -> Res
         kind: StageKind::ShearYield { sigma_pa },
         depends_on: Some(PRE.into()),
         restart: None,
-        max_steps: p.loop_cap_steps() + max_peak as u64 * peak_window as u64,
         cost_steps: p.loop_cap_steps() + max_peak as u64 * peak_window as u64,
+        allowance_steps: 0,
         reference_speed_m_s: s.yield_tip_speed_m_s(sigma_pa).max(p.tool_speed_m_s(sigma_pa)),
     };
     p.stage(spec, "shear_yield.tera", &c)

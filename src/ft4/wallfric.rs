@@ -55,8 +55,8 @@ impl Ft4Test for WallFriction {
             kind: StageKind::Wallfric { consolidation_pa: wf.consolidation_pa, steps_pa: wf.steps_pa.clone() },
             depends_on: Some(p.start()?.stage.clone()),
             restart: None,
-            max_steps: consolidate * p.window_steps() + wf.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
             cost_steps: p.loop_cap_steps() + wf.steps_pa.len() as u64 * (p.loop_cap_steps() + p.window_steps()),
+            allowance_steps: p.allowance_steps(&[consolidate]),
             reference_speed_m_s: wf.steps_pa.iter().map(|&s| wf.step_tip_speed_m_s(s).max(p.tool_speed_m_s(s))).fold(p.tool_speed_m_s(wf.consolidation_pa), f64::max),
         };
         p.stage(spec, "wallfric.tera", &c)?;
