@@ -38,13 +38,14 @@ def is_centre(r):
 zeros = [z for z in ZEROS if os.path.isdir(os.path.join(out, z))]
 if not zeros:
     sys.exit(f"{out}: none of {', '.join(ZEROS)} is there (sweep.sh OUT makes them)")
-first_rows, _ = load(zeros[0])
+loaded = {z: load(z) for z in zeros}
+first_rows = loaded[zeros[0]][0]
 levels = [(min(float(r[f]) for r in first_rows), max(float(r[f]) for r in first_rows)) for f, _, _ in FACTORS]
 
 print("| zero of travel | runs | centre mean ± SD (n) [%] | factorial min … max [%] | residual SD of the fit |")
 print("|---|---|---|---|---|")
 for z in zeros:
-    rows, model = load(z)
+    rows, model = loaded[z]
     centre = [float(r[KEY]) for r in rows if is_centre(r)]
     fact = [float(r[KEY]) for r in rows if not is_centre(r)]
     if len(centre) < 2 or not fact:
@@ -57,7 +58,7 @@ print("| zero of travel | " + " | ".join(f"{n} (Eq. 17 {c:+.2f})" for _, n, c in
 print("|---|" + "---|" * len(FACTORS))
 noises = set()
 for z in zeros:
-    _, model = load(z)
+    model = loaded[z][1]
     se = model["fit"]["standard_errors"]
     noises.add(f"{se['noise']['source']}, {se['noise']['df']} df")
     print(f"| {z} | " + " | ".join(f"{model['terms'][f]:+.3f} ± {se['terms'][f]:.3f}" for f, _, _ in FACTORS) + " |")
