@@ -1,9 +1,10 @@
 //! `report.html` of the main job: built by `ft4cal report` from a
 //! calibration directory assembled from the committed main job
-//! (`validation/main-job/`: design, results with a failed run, inversion
-//! with intervals, the validation run), refit by `ft4cal fit` and exported
-//! by `ft4cal export`; then rendered by headless Chromium (Debian's
-//! `chromium-headless-shell`, installed by scripts/test.sh).
+//! (`validation/main-job/`: design, results, inversion with intervals,
+//! the validation run), one run marked failed as a sweep marks it, refit
+//! by `ft4cal fit` and exported by `ft4cal export`; then rendered by
+//! headless Chromium (Debian's `chromium-headless-shell`, installed by
+//! scripts/test.sh).
 
 use crate::helpers::{ft4cal, repo, require_program};
 use std::path::Path;
@@ -27,6 +28,26 @@ fn chromium(page: &Path, args: &[&str]) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
+/// Mark run 3 of `results.csv` failed, as the sweep wrote it when that
+/// run's compression found no steady window (the main job of 2026-12-21,
+/// before loading holds had their allowance): no compressibility, status
+/// `failed`, the stage's message. Every run of the committed main job
+/// succeeded, and the report must still show a failure and its cause.
+fn fail_run_3(results: &Path) {
+    let text = std::fs::read_to_string(results).unwrap();
+    let message = "compress: extraction no steady window in stage `compress:1000Pa` column `head_z_m`: over the last 4.0552e-3 s (60 samples) the trend changes by 0.018 of the reference (window mean or given scale; accepted ≤ 0.002); run the stage longer or relax the criterion";
+    let mut rows: Vec<String> = text.lines().map(str::to_owned).collect();
+    let head: Vec<&str> = rows[0].split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+    let (comp, status, msg) = (col("compressibility"), col("status"), col("message"));
+    let row = rows.iter().position(|r| r.starts_with("3,")).expect("run 3");
+    let mut cells: Vec<String> = rows[row].split(',').map(str::to_owned).collect();
+    assert_eq!(cells[status], "ok", "run 3 of the committed main job succeeded");
+    (cells[comp], cells[status], cells[msg]) = (String::new(), "failed".into(), message.into());
+    rows[row] = cells.join(",");
+    std::fs::write(results, rows.join("\n") + "\n").unwrap();
+}
+
 #[test]
 fn report_html_of_the_main_job_renders_in_chromium() {
     require_program(CHROMIUM);
@@ -35,6 +56,7 @@ fn report_html_of_the_main_job_renders_in_chromium() {
     let q = "validation/main-job";
     copy(&format!("{q}/design.json"), &dir.join("sweep/design.json"));
     copy(&format!("{q}/results.csv"), &dir.join("sweep/results.csv"));
+    fail_run_3(&dir.join("sweep/results.csv"));
     copy(&format!("{q}/inversion.json"), &dir.join("inversion.json"));
     copy(&format!("{q}/uncertainty.svg"), &dir.join("uncertainty.svg"));
     copy(&format!("{q}/validation-responses.json"), &dir.join("validation/responses.json"));
@@ -47,10 +69,10 @@ fn report_html_of_the_main_job_renders_in_chromium() {
         assert!(html.contains(&format!("id=\"{section}\"")), "section {section}");
     }
     assert!(html.contains("Calibration for Lactohale 100") && !html.contains("is missing"), "every part found");
-    assert_eq!(html.matches("<tr class=\"failed\">").count(), 1 + 2, "run 3 failed; 2 targets out of reach");
+    assert_eq!(html.matches("<tr class=\"failed\">").count(), 1 + 1, "run 3 failed; 1 target out of reach");
     assert!(html.contains("run 3 (failed): compress") && html.contains("no steady window"), "failures with their causes");
     assert!(html.contains("target: τ = 0.608·σ + 0.140 kPa"), "the validation locus against the target's");
-    assert!(html.contains("cohesionEnergyDensity peratomtypepair 2 4.047001350166398e4"), "the exported material");
+    assert!(html.contains("cohesionEnergyDensity peratomtypepair 2 3.093700127169116e4"), "the exported material");
     assert_eq!(html.matches("Lack of fit: no test").count(), 6, "lack of fit per response (no repeats in the main job)");
     let svgs = html.matches("<svg").count();
     // 6 responses × (main effects + half-normal), the draws, the target
