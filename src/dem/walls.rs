@@ -6,9 +6,10 @@
 //! system rebuilds it whenever it rebuilds the particle pairs (some
 //! particle moved more than skin/2; the walls are static), and a candidate
 //! listed before keeps its history. Contacts are evaluated in parallel (a
-//! wall with fewer than [`PARALLEL_MIN_SLOTS`] candidates serially), one
-//! task per particle (a mesh applies its edge and corner rules to the
-//! particle's candidates together, [`Mesh::resolve`]), and summed per
+//! wall with fewer than [`PARALLEL_MIN_SLOTS`] candidates serially): a
+//! mesh one task per particle (it applies its edge and corner rules to the
+//! particle's candidates together, [`Mesh::resolve`]), a primitive one per
+//! candidate with its geometry inlined. They are summed per
 //! particle in element order by the block that owns the particle
 //! ([`Wall::add_to`]); the wall's load is summed afterwards, in candidate
 //! order ([`Wall::settle_load`]).
@@ -78,7 +79,6 @@ struct WallOutcome {
     torque: Vec3,
     /// The contact point on the wall [m].
     point: Vec3,
-    sample: Option<ContactSample>,
 }
 
 /// The motion of a mesh wall about the vessel's axis (z through the
@@ -155,6 +155,9 @@ pub struct Wall<C: Cohesion> {
     /// The particle count the candidates were built for (`None`: to build).
     built_for: Option<usize>,
     slots: Vec<Slot<C::History>>,
+    /// The slots' contacts of the last force pass, one per slot (`None`:
+    /// not touching), when it recorded them; empty otherwise.
+    samples: Vec<Option<ContactSample>>,
     /// A mesh's triangles binned for the candidate search.
     bins: TriangleBins,
 }
@@ -174,6 +177,7 @@ impl<C: Cohesion> Wall<C> {
             old_candidates: Vec::new(),
             built_for: None,
             slots: Vec::new(),
+            samples: Vec::new(),
             bins: TriangleBins::default(),
         }
     }
@@ -316,46 +320,69 @@ impl<C: Cohesion> Wall<C> {
     /// share them out on the rayon pool (false on a team's thread, which
     /// is no pool's).
     pub(crate) fn evaluate(&mut self, state: ParticleState<'_>, dt: f64, update: bool, w: usize, record: bool, fork: bool) {
-        let (shape, law, velocity, motion) = (&self.shape, &self.law, self.velocity, self.moved_by);
-        let contacts_of = |slots: &mut [Slot<C::History>]| {
-            let k = slots[0].particle as usize;
-            let (x, r) = (state.x[k], state.radius[k]);
-            for s in slots.iter_mut() {
-                s.rules.raw = shape.contact(s.rules.triangle as usize, x, r);
-                s.rules.counts = s.rules.raw.is_some();
+        let Wall { shape, law, velocity, moved_by, slots, samples, .. } = self;
+        let (velocity, motion) = (*velocity, *moved_by);
+        samples.clear();
+        if record {
+            samples.resize(slots.len(), None);
+        }
+        // The law on a candidate of particle k at x whose rules are settled.
+        let settle = |k: usize, x: Vec3, s: &mut Slot<C::History>, sample: Option<&mut Option<ContactSample>>| {
+            s.rules.partner = s.rules.counts;
+            let raw = s.rules.raw.filter(|_| s.rules.counts);
+            let Some(RawContact { geometry: g, .. }) = raw else {
+                s.history = ContactHistory::default();
+                s.out.touching = false;
+                return;
+            };
+            let point = x - g.delta;
+            let partner = Partner::Wall { velocity: velocity + motion.velocity_at(point) };
+            let c = law.evaluate(&g, &state.body(k), &partner, &mut s.history, dt, update);
+            if let Some(sample) = sample {
+                *sample = Some(ContactSample::new(k, ContactPartner::Wall(w, s.rules.triangle as usize), &g, &c));
             }
-            if let WallShape::Mesh(m) = shape {
-                m.resolve(slots);
-                for i in 0..slots.len() {
-                    if let Some(from) = slots[i].rules.history_from {
-                        slots[i].history = slots[from as usize].history;
+            s.out = WallOutcome { touching: true, force: c.force_i, torque: c.torque_i, point };
+        };
+        let parallel = fork && slots.len() >= PARALLEL_MIN_SLOTS;
+        match shape {
+            WallShape::Mesh(m) => {
+                // One particle's candidates together: the edge and corner rules.
+                let contacts_of = |slots: &mut [Slot<C::History>], samples: Option<&mut [Option<ContactSample>]>| {
+                    let k = slots[0].particle as usize;
+                    let (x, r) = (state.x[k], state.radius[k]);
+                    for s in slots.iter_mut() {
+                        s.rules.raw = m.contact(s.rules.triangle as usize, x, r);
+                        s.rules.counts = s.rules.raw.is_some();
                     }
+                    m.resolve(slots);
+                    for i in 0..slots.len() {
+                        if let Some(from) = slots[i].rules.history_from {
+                            slots[i].history = slots[from as usize].history;
+                        }
+                    }
+                    match samples {
+                        Some(samples) => slots.iter_mut().zip(samples).for_each(|(s, sample)| settle(k, x, s, Some(sample))),
+                        None => slots.iter_mut().for_each(|s| settle(k, x, s, None)),
+                    }
+                };
+                let same_particle = |a: &Slot<C::History>, b: &Slot<C::History>| a.particle == b.particle;
+                if record {
+                    let mut first = 0;
+                    for chunk in slots.chunk_by_mut(same_particle) {
+                        let n = chunk.len();
+                        contacts_of(chunk, Some(&mut samples[first..first + n]));
+                        first += n;
+                    }
+                } else if parallel {
+                    slots.par_chunk_by_mut(same_particle).for_each(|c| contacts_of(c, None));
+                } else {
+                    // Few candidates (a small bed's tool): on this thread,
+                    // sparing the fork and join of a parallel loop.
+                    slots.chunk_by_mut(same_particle).for_each(|c| contacts_of(c, None));
                 }
             }
-            let body = state.body(k);
-            for s in slots.iter_mut() {
-                s.rules.partner = s.rules.counts;
-                let raw = s.rules.raw.filter(|_| s.rules.counts);
-                let Some(RawContact { geometry: g, .. }) = raw else {
-                    s.history = ContactHistory::default();
-                    s.out = WallOutcome::default();
-                    continue;
-                };
-                let point = x - g.delta;
-                let partner = Partner::Wall { velocity: velocity + motion.velocity_at(point) };
-                let c = law.evaluate(&g, &body, &partner, &mut s.history, dt, update);
-                let sample = record.then(|| ContactSample::new(k, ContactPartner::Wall(w, s.rules.triangle as usize), &g, &c));
-                s.out = WallOutcome { touching: true, force: c.force_i, torque: c.torque_i, point, sample };
-            }
-        };
-        // One task per particle; a wall with few candidates (the floor, the
-        // cylinder of a small bed) runs them on this thread, sparing the
-        // fork and join of a parallel loop.
-        let same_particle = |a: &Slot<C::History>, b: &Slot<C::History>| a.particle == b.particle;
-        if !fork || self.slots.len() < PARALLEL_MIN_SLOTS {
-            self.slots.chunk_by_mut(same_particle).for_each(contacts_of);
-        } else {
-            self.slots.par_chunk_by_mut(same_particle).for_each(contacts_of);
+            WallShape::Plane(p) => evaluate_faces(slots, samples, state, parallel, &|x, r| sphere_plane::geometry(x, r, p), &settle),
+            WallShape::Cylinder(c) => evaluate_faces(slots, samples, state, parallel, &|x, r| sphere_cylinder::geometry(x, r, c), &settle),
         }
     }
 
@@ -385,7 +412,35 @@ impl<C: Cohesion> Wall<C> {
         }
         self.load = load;
         if let Some(contacts) = contacts {
-            contacts.extend(self.slots.iter().filter_map(|s| s.out.sample));
+            contacts.extend(self.samples.iter().filter_map(|s| *s));
         }
+    }
+}
+
+/// [`Wall::evaluate`] of a primitive wall: each candidate a face contact of
+/// its particle (centre x, radius r) by `geometry`, then `settle`d; its
+/// sample into `samples` when they are recorded (`samples` as long as
+/// `slots`), else in parallel when `parallel`. The geometry is the
+/// primitive's own function, inlined here, instead of a call through
+/// [`WallShape::contact`] for every candidate.
+fn evaluate_faces<H, G, S>(slots: &mut [Slot<H>], samples: &mut [Option<ContactSample>], state: ParticleState<'_>, parallel: bool, geometry: &G, settle: &S)
+where
+    H: Send,
+    G: Fn(Vec3, f64) -> Option<super::contact::ContactGeometry> + Sync,
+    S: Fn(usize, Vec3, &mut Slot<H>, Option<&mut Option<ContactSample>>) + Sync,
+{
+    let face = |s: &mut Slot<H>, sample: Option<&mut Option<ContactSample>>| {
+        let k = s.particle as usize;
+        let x = state.x[k];
+        s.rules.raw = geometry(x, state.radius[k]).map(|geometry| RawContact { geometry, face: true });
+        s.rules.counts = s.rules.raw.is_some();
+        settle(k, x, s, sample);
+    };
+    if !samples.is_empty() {
+        slots.iter_mut().zip(samples).for_each(|(s, sample)| face(s, Some(sample)));
+    } else if parallel {
+        slots.par_iter_mut().for_each(|s| face(s, None));
+    } else {
+        slots.iter_mut().for_each(|s| face(s, None));
     }
 }
