@@ -6,7 +6,8 @@
 //! system rebuilds it whenever it rebuilds the particle pairs (some
 //! particle moved more than skin/2; the walls are static), and a candidate
 //! listed before keeps its history. Contacts are evaluated in parallel (a
-//! wall with fewer than [`PARALLEL_MIN_SLOTS`] candidates serially): a
+//! wall with fewer than [`PARALLEL_MIN_SLOTS`] candidates, or a pass that
+//! records its contacts, serially): a
 //! mesh one task per particle (it applies its edge and corner rules to the
 //! particle's candidates together, [`Mesh::resolve`]), a primitive one per
 //! candidate with its geometry inlined. They are summed per
@@ -50,27 +51,20 @@ pub enum WallShape {
 }
 
 impl WallShape {
-    /// The contact of a sphere (centre `x`, radius `r`) with element `e`,
-    /// before a mesh's per-particle rules (a primitive's is a face contact).
-    fn contact(&self, e: usize, x: Vec3, r: f64) -> Option<RawContact> {
-        let face = |geometry| RawContact { geometry, face: true };
-        match self {
-            WallShape::Plane(p) => sphere_plane::geometry(x, r, p).map(face),
-            WallShape::Cylinder(c) => sphere_cylinder::geometry(x, r, c).map(face),
-            WallShape::Mesh(m) => m.contact(e, x, r),
-        }
-    }
-
-    /// Whether element `e` is within `r` of a sphere centred at `x`.
+    /// Whether element `e` (0 for a primitive) is within `r` of a sphere
+    /// centred at `x`.
     fn near(&self, e: usize, x: Vec3, r: f64) -> bool {
         match self {
+            WallShape::Plane(p) => sphere_plane::geometry(x, r, p).is_some(),
+            WallShape::Cylinder(c) => sphere_cylinder::geometry(x, r, c).is_some(),
             WallShape::Mesh(m) => m.near(e, x, r),
-            _ => self.contact(e, x, r).is_some(),
         }
     }
 }
 
 /// What one candidate's evaluation leaves for the sum into its particle.
+/// The force, torque and point are this step's only when `touching`: a
+/// candidate that does not touch clears the flag alone.
 #[derive(Debug, Clone, Copy, Default)]
 struct WallOutcome {
     touching: bool,
@@ -313,12 +307,13 @@ impl<C: Cohesion> Wall<C> {
     }
 
     /// Evaluate this wall's contacts with the particles of `state` (wall
-    /// `w` in the recorded samples; a sample is kept only when `record`).
-    /// `update` advances the histories (false in the set-up pass). The
-    /// outcomes wait in the candidates for [`Wall::add_to`] and
-    /// [`Wall::settle_load`]. `fork`: a wall with many candidates may
-    /// share them out on the rayon pool (false on a team's thread, which
-    /// is no pool's).
+    /// `w` in the recorded samples; samples are kept, one per candidate,
+    /// only when `record`). `update` advances the histories (false in the
+    /// set-up pass). The outcomes wait in the candidates, the samples
+    /// beside them, for [`Wall::add_to`] and [`Wall::settle_load`].
+    /// `fork`: a wall with many candidates may share them out on the rayon
+    /// pool (false on a team's thread, which is no pool's); a recording
+    /// pass (the cross-checks' small scenes) runs on this thread.
     pub(crate) fn evaluate(&mut self, state: ParticleState<'_>, dt: f64, update: bool, w: usize, record: bool, fork: bool) {
         let Wall { shape, law, velocity, moved_by, slots, samples, .. } = self;
         let (velocity, motion) = (*velocity, *moved_by);
@@ -411,6 +406,7 @@ impl<C: Cohesion> Wall<C> {
             load = WallLoad { force_n: load.force_n - s.out.force, torque_n_m: load.torque_n_m + s.out.point.cross(-s.out.force), contacts: load.contacts + 1 };
         }
         self.load = load;
+        debug_assert!(self.samples.is_empty() || self.samples.len() == self.slots.len(), "one sample per candidate");
         if let Some(contacts) = contacts {
             contacts.extend(self.samples.iter().filter_map(|s| *s));
         }

@@ -28,24 +28,28 @@ fn chromium(page: &Path, args: &[&str]) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-/// Mark run 3 of `results.csv` failed, as the sweep wrote it when that
-/// run's compression found no steady window (the main job of 2026-12-21,
-/// before loading holds had their allowance): no compressibility, status
-/// `failed`, the stage's message. Every run of the committed main job
-/// succeeded, and the report must still show a failure and its cause.
+/// Mark run 3 of `results.csv` failed, as the sweep of 2026-12-21 wrote
+/// it when that run's compression found no steady window (before loading
+/// holds had their allowance; the message in that sweep's wording): no
+/// compressibility, status `failed`, the stage's message. Every run of the
+/// committed main job succeeded, and the report must still show a failure
+/// and its cause.
 fn fail_run_3(results: &Path) {
-    let text = std::fs::read_to_string(results).unwrap();
     let message = "compress: extraction no steady window in stage `compress:1000Pa` column `head_z_m`: over the last 4.0552e-3 s (60 samples) the trend changes by 0.018 of the reference (window mean or given scale; accepted ≤ 0.002); run the stage longer or relax the criterion";
-    let mut rows: Vec<String> = text.lines().map(str::to_owned).collect();
-    let head: Vec<&str> = rows[0].split(',').collect();
-    let col = |name: &str| head.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
-    let (comp, status, msg) = (col("compressibility"), col("status"), col("message"));
-    let row = rows.iter().position(|r| r.starts_with("3,")).expect("run 3");
-    let mut cells: Vec<String> = rows[row].split(',').map(str::to_owned).collect();
-    assert_eq!(cells[status], "ok", "run 3 of the committed main job succeeded");
-    (cells[comp], cells[status], cells[msg]) = (String::new(), "failed".into(), message.into());
-    rows[row] = cells.join(",");
-    std::fs::write(results, rows.join("\n") + "\n").unwrap();
+    let mut reader = csv::Reader::from_path(results).unwrap();
+    let head = reader.headers().unwrap().clone();
+    let col = |name: &str| head.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
+    let (run, comp, status, msg) = (col("run"), col("compressibility"), col("status"), col("message"));
+    let mut rows: Vec<Vec<String>> = reader.records().map(|r| r.unwrap().iter().map(str::to_owned).collect()).collect();
+    let row = rows.iter_mut().find(|r| r[run] == "3").expect("run 3");
+    assert_eq!(row[status], "ok", "run 3 of the committed main job succeeded");
+    (row[comp], row[status], row[msg]) = (String::new(), "failed".into(), message.into());
+    let mut writer = csv::Writer::from_path(results).unwrap();
+    writer.write_record(&head).unwrap();
+    for r in &rows {
+        writer.write_record(r).unwrap();
+    }
+    writer.flush().unwrap();
 }
 
 #[test]

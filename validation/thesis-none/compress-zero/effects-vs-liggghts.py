@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""The compressibility effects of the thesis-none sweep, LIGGGHTS against native.
+"""The compressibility coefficients of the thesis-none sweep, LIGGGHTS against native.
 
 Reads the committed fits of the same 2^4 + 1 design (five centre seeds each):
 the LIGGGHTS sweep's (`validation/thesis-none/model.json`) and the native sweep's
 read at the default zero, 0.1 of the first step (`zeros/contact-0.1/model.json`).
-Prints every term with its standard error (from each fit's covariance, whose
+Prints every term (a coefficient in coded units: half the effect of a factor
+going from its low to its high level) with its standard error (from each fit's covariance, whose
 noise is the five centre points' pure error, 4 df) and their difference in
 combined standard errors, z = (native − LIGGGHTS) / sqrt(se_L² + se_N²).
 
